@@ -1,0 +1,1 @@
+# bridge: lattice parameters <-> continuum properties (filled in by the bridge issue).

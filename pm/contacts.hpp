@@ -1,0 +1,54 @@
+// Anti-interpenetration contacts between particles that are not (or no longer) bonded.
+//   paper mode:   candidates are all pairs within R of the initial configuration (paper,
+//                 section 2); a candidate repels once closer than the activation distance.
+//   dynamic mode: a Verlet list over all pairs within activation + skin, rebuilt from a cell
+//                 list whenever some particle has moved more than skin / 2 since the build.
+// Pairs whose bond is intact are skipped; broken bonds therefore turn into contacts.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bond_slots.hpp"
+#include "contact_law.hpp"
+#include "particles.hpp"
+
+namespace pm {
+
+enum class ContactMode { Off, Paper, Dynamic };
+
+struct ContactSettings {
+  ContactMode mode = ContactMode::Off;
+  ContactLaw law;              // activation r_a [m] and stiffness k_c [N/m]
+  double candidate_radius = 0; // paper mode R [m]
+  double skin = 0;             // dynamic mode Verlet skin [m]
+};
+
+class Contacts {
+public:
+  Contacts() = default;
+  Contacts(const ContactSettings& settings, const Particles& p, const BondSlots& slots);
+
+  // Adds contact forces to p.f (deterministic: pairs applied in list order).
+  void add_forces(Particles& p, const BondSlots& slots);
+  // Potential energy of the active contacts [J].
+  double energy(const Particles& p, const BondSlots& slots) const;
+
+  const ContactSettings& settings() const { return settings_; }
+  std::size_t candidate_pairs() const { return pair_i_.size(); }
+  std::size_t active_pairs() const { return active_; }
+  std::size_t rebuilds() const { return rebuilds_; }
+
+private:
+  ContactSettings settings_;
+  std::vector<std::uint32_t> pair_i_, pair_j_; // i < j, sorted
+  std::vector<std::uint32_t> pair_slot_;       // slot of the bond i-j in i's row, or ~0u
+  std::vector<double> reference_[3];           // positions at the last list build (dynamic)
+  std::size_t active_ = 0;
+  std::size_t rebuilds_ = 0;
+
+  void build_pairs(const Particles& p, const BondSlots& slots, double cutoff);
+  bool needs_rebuild(const Particles& p) const;
+};
+
+} // namespace pm

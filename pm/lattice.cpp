@@ -1,0 +1,152 @@
+#include "lattice.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace pm {
+
+LatticeKind lattice_kind_from_string(const std::string& s) {
+  if (s == "hex2d") return LatticeKind::Hex2D;
+  if (s == "bcc3d") return LatticeKind::Bcc3D;
+  if (s == "bcc3d_nearest") return LatticeKind::Bcc3DNearest;
+  throw std::invalid_argument("unknown lattice '" + s + "' (expected hex2d, bcc3d or bcc3d_nearest)");
+}
+
+std::string to_string(LatticeKind k) {
+  switch (k) {
+  case LatticeKind::Hex2D: return "hex2d";
+  case LatticeKind::Bcc3D: return "bcc3d";
+  case LatticeKind::Bcc3DNearest: return "bcc3d_nearest";
+  }
+  return "?";
+}
+
+int lattice_dim(LatticeKind k) { return k == LatticeKind::Hex2D ? 2 : 3; }
+int lattice_stride(LatticeKind k) {
+  return k == LatticeKind::Hex2D ? 6 : (k == LatticeKind::Bcc3D ? 14 : 8);
+}
+int lattice_shells(LatticeKind k) { return k == LatticeKind::Bcc3D ? 2 : 1; }
+
+double shell_distance(LatticeKind k, double r0, int s) {
+  if (s == 0) return r0;
+  if (k == LatticeKind::Bcc3D && s == 1) return 2.0 * r0 / std::sqrt(3.0);
+  throw std::invalid_argument("lattice " + to_string(k) + " has no shell " + std::to_string(s));
+}
+
+double site_measure(LatticeKind k, double r0) {
+  if (k == LatticeKind::Hex2D) return std::sqrt(3.0) / 2.0 * r0 * r0;
+  const double a = 2.0 * r0 / std::sqrt(3.0);
+  return a * a * a / 2.0; // two sites per cubic cell
+}
+
+namespace {
+
+struct Offset {
+  int di, dj, dk, ds; // lattice-coordinate step; ds: target sublattice (BCC) or -1 for same
+  int shell;
+};
+
+// Fills sites and bonds given a site generator over an integer box.
+// index(i, j, k, s) -> linear grid id; site_pos(i, j, k, s) -> position.
+template <class PosFn, class NeighbourFn>
+LatticeSites build(int dim, int stride, int ni, int nj, int nk, int ns, double r0,
+                   const Region& region, PosFn site_pos, NeighbourFn neighbours) {
+  const double tol = 1e-6 * r0;
+  const std::size_t grid = std::size_t(ni) * nj * nk * ns;
+  std::vector<std::int64_t> id(grid, -1);
+  auto gid = [&](int i, int j, int k, int s) {
+    return ((std::size_t(k) * nj + j) * ni + i) * ns + s;
+  };
+  LatticeSites out;
+  out.dim = dim;
+  out.stride = stride;
+  // Row-major order: k slowest, then j, then i, sublattice fastest.
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i)
+        for (int s = 0; s < ns; ++s) {
+          const Vec3 p = site_pos(i, j, k, s);
+          if (region.contains(p, tol)) {
+            id[gid(i, j, k, s)] = std::int64_t(out.position.size());
+            out.position.push_back(p);
+          }
+        }
+  const std::size_t n = out.position.size();
+  if (n > 0xFFFFFFF0u) throw std::length_error("lattice too large for 32-bit particle indices");
+  out.neighbour.resize(n * stride);
+  out.shell.assign(n * stride, 0);
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i)
+        for (int s = 0; s < ns; ++s) {
+          const std::int64_t me = id[gid(i, j, k, s)];
+          if (me < 0) continue;
+          int slot = 0;
+          neighbours(i, j, k, s, [&](int i2, int j2, int k2, int s2, int shell) {
+            const std::size_t at = std::size_t(me) * stride + slot++;
+            out.neighbour[at] = std::uint32_t(me);
+            if (i2 < 0 || j2 < 0 || k2 < 0 || i2 >= ni || j2 >= nj || k2 >= nk) return;
+            const std::int64_t other = id[gid(i2, j2, k2, s2)];
+            if (other < 0) return;
+            out.neighbour[at] = std::uint32_t(other);
+            out.shell[at] = std::uint8_t(shell + 1);
+          });
+        }
+  return out;
+}
+
+} // namespace
+
+LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region) {
+  if (!(r0 > 0)) throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (region.dim() != lattice_dim(kind))
+    throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +
+                                to_string(kind) + " lattice");
+  const Bounds b = region.bounds();
+  if (kind == LatticeKind::Hex2D) {
+    const double h = std::sqrt(3.0) / 2.0 * r0; // row spacing
+    const int ni = int(std::floor((b.hi[0] - b.lo[0]) / r0 + 1e-9)) + 2;
+    const int nj = int(std::floor((b.hi[1] - b.lo[1]) / h + 1e-9)) + 1;
+    auto pos = [&](int i, int j, int, int) {
+      return Vec3{b.lo[0] + (i + 0.5 * (j & 1)) * r0, b.lo[1] + j * h, 0.0};
+    };
+    // Slot order: +x, -x, then the four diagonal neighbours (row parity decides the column).
+    auto nbrs = [](int i, int j, int, int, auto&& emit) {
+      const int o = (j & 1) ? 1 : 0; // odd rows are shifted by +r0/2
+      emit(i + 1, j, 0, 0, 0);
+      emit(i - 1, j, 0, 0, 0);
+      emit(i - 1 + o, j + 1, 0, 0, 0);
+      emit(i + o, j + 1, 0, 0, 0);
+      emit(i - 1 + o, j - 1, 0, 0, 0);
+      emit(i + o, j - 1, 0, 0, 0);
+    };
+    return build(2, 6, ni, nj, 1, 1, r0, region, pos, nbrs);
+  }
+  const double a = 2.0 * r0 / std::sqrt(3.0); // cubic cell edge; nearest distance sqrt(3) a / 2 = r0
+  const int ni = int(std::floor((b.hi[0] - b.lo[0]) / a + 1e-9)) + 1;
+  const int nj = int(std::floor((b.hi[1] - b.lo[1]) / a + 1e-9)) + 1;
+  const int nk = int(std::floor((b.hi[2] - b.lo[2]) / a + 1e-9)) + 1;
+  const bool second = kind == LatticeKind::Bcc3D;
+  auto pos = [&](int i, int j, int k, int s) {
+    const double h = 0.5 * s;
+    return Vec3{b.lo[0] + (i + h) * a, b.lo[1] + (j + h) * a, b.lo[2] + (k + h) * a};
+  };
+  // Corner site s = 0 at (i, j, k); body site s = 1 at (i, j, k) + (1/2, 1/2, 1/2).
+  auto nbrs = [second](int i, int j, int k, int s, auto&& emit) {
+    const int lo = s == 0 ? -1 : 0; // corner: body sites of the 8 cells around it
+    for (int dk = 0; dk < 2; ++dk)
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di) emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
+    if (second) {
+      emit(i + 1, j, k, s, 1);
+      emit(i - 1, j, k, s, 1);
+      emit(i, j + 1, k, s, 1);
+      emit(i, j - 1, k, s, 1);
+      emit(i, j, k + 1, s, 1);
+      emit(i, j, k - 1, s, 1);
+    }
+  };
+  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, nbrs);
+}
+
+} // namespace pm

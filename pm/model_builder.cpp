@@ -1,0 +1,221 @@
+#include "model_builder.hpp"
+
+#include <algorithm>
+#include <map>
+#include <stdexcept>
+
+namespace pm {
+
+PowerLaw resolve_shell_law(const ShellLawSpec& s, double rest_length) {
+  if (s.k.has_value() == s.G.has_value())
+    throw std::invalid_argument("give exactly one of k (stiffness) and G for a bond law");
+  if (s.k) {
+    if (!(*s.k > 0)) throw std::invalid_argument("bond stiffness k must be positive");
+    return PowerLaw::from_stiffness(s.p, s.q, *s.k, rest_length);
+  }
+  if (!(*s.G > 0)) throw std::invalid_argument("bond coefficient G must be positive");
+  return PowerLaw::from_G(s.p, s.q, *s.G, rest_length);
+}
+
+double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double rest_length) {
+  switch (t.rule) {
+  case BreakRule::PeakForce: return law.peak_distance();
+  case BreakRule::CriticalStretch:
+    if (!(t.critical_stretch > 0))
+      throw std::invalid_argument("bond type '" + t.name + "': critical stretch must be positive");
+    return rest_length * (1.0 + t.critical_stretch);
+  case BreakRule::Never: return 1e300;
+  }
+  return 1e300;
+}
+
+BuiltModel build_model(const ModelSpec& spec) {
+  const SpecimenSpec& sp = spec.specimen;
+  if (!sp.shape) throw std::invalid_argument("the specimen needs a shape");
+  const int dim = lattice_dim(sp.lattice);
+  if (dim == 2 && !(sp.thickness > 0))
+    throw std::invalid_argument("a 2-D specimen needs a positive plate thickness");
+  if (spec.phases.empty() || spec.phases.size() > 255)
+    throw std::invalid_argument("between 1 and 255 phases are needed");
+
+  std::map<std::string, int> phase_id;
+  for (std::size_t k = 0; k < spec.phases.size(); ++k) {
+    if (!(spec.phases[k].density > 0))
+      throw std::invalid_argument("phase '" + spec.phases[k].name + "': density must be positive");
+    if (!phase_id.emplace(spec.phases[k].name, int(k)).second)
+      throw std::invalid_argument("phase '" + spec.phases[k].name + "' is defined twice");
+  }
+  auto phase_of = [&](const std::string& name) {
+    auto it = phase_id.find(name);
+    if (it == phase_id.end()) throw std::invalid_argument("unknown phase '" + name + "'");
+    return it->second;
+  };
+
+  // 1. Lattice sites in the shape, phases by region, voids removed.
+  LatticeSites sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+  const double tol = 1e-6 * sp.r0;
+  const std::size_t n_all = sites.size();
+  std::vector<int> phase(n_all, phase_of(sp.base_phase));
+  for (const PhaseRegionSpec& inc : sp.inclusions) {
+    const int ph = phase_of(inc.phase);
+    for (std::size_t i = 0; i < n_all; ++i)
+      if (inc.region->contains(sites.position[i], tol)) phase[i] = ph;
+  }
+  std::vector<std::int64_t> new_id(n_all, -1);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < n_all; ++i) {
+    bool removed = false;
+    for (const RegionPtr& v : sp.voids) removed = removed || v->contains(sites.position[i], tol);
+    if (!removed) new_id[i] = std::int64_t(n++);
+  }
+  if (n == 0) throw std::invalid_argument("the specimen holds no particles");
+
+  BuiltModel out;
+  Model& model = out.model;
+  State& state = out.state;
+  model.r0 = sp.r0;
+  model.thickness = dim == 2 ? sp.thickness : 0.0;
+  for (const PhaseSpec& ph : spec.phases) model.phase_names.push_back(ph.name);
+  Particles& p = state.particles;
+  p.resize(dim, n);
+  for (std::size_t i = 0; i < n_all; ++i) {
+    if (new_id[i] < 0) continue;
+    const std::size_t me = std::size_t(new_id[i]);
+    for (int d = 0; d < dim; ++d) p.x[d][me] = sites.position[i][d];
+    p.phase[me] = std::uint8_t(phase[i]);
+  }
+
+  // 2. Bond classes: one per (bond type, shell), created on first use.
+  const int nphase = int(spec.phases.size());
+  std::vector<int> type_of_pair(std::size_t(nphase * nphase), -1);
+  for (std::size_t t = 0; t < spec.bond_types.size(); ++t) {
+    const BondTypeSpec& bt = spec.bond_types[t];
+    const int a = phase_of(bt.phase_a), b = phase_of(bt.phase_b);
+    for (int pair : {a * nphase + b, b * nphase + a}) {
+      if (type_of_pair[pair] >= 0 && type_of_pair[pair] != int(t))
+        throw std::invalid_argument("phases '" + bt.phase_a + "' and '" + bt.phase_b +
+                                    "' have two bond types");
+      type_of_pair[pair] = int(t);
+    }
+    if (lattice_shells(sp.lattice) == 2 && !bt.next)
+      throw std::invalid_argument("bond type '" + bt.name +
+                                  "': the bcc3d lattice needs a next-nearest law ([bond.next])");
+  }
+  std::map<std::pair<int, int>, int> class_of; // (type, shell) -> class id
+  auto class_for = [&](int type, int shell) {
+    auto it = class_of.find({type, shell});
+    if (it != class_of.end()) return it->second;
+    const BondTypeSpec& bt = spec.bond_types[type];
+    const double rest = shell_distance(sp.lattice, sp.r0, shell);
+    BondClass c;
+    c.type_name = bt.name;
+    c.shell = shell;
+    c.law = resolve_shell_law(shell == 0 ? bt.nearest : *bt.next, rest);
+    c.rest_length = rest;
+    c.break_length = resolve_break_length(bt, c.law, rest);
+    if (model.classes.size() >= 255) throw std::invalid_argument("more than 254 bond classes");
+    const int id = model.classes.add(c);
+    class_of[{type, shell}] = id;
+    return id;
+  };
+
+  BondSlots& slots = state.slots;
+  slots.stride = sites.stride;
+  slots.neighbour.assign(n * sites.stride, 0);
+  slots.bond_class.assign(n * sites.stride, 0);
+  slots.initial_count.assign(n, 0);
+  for (std::size_t i = 0; i < n_all; ++i) {
+    if (new_id[i] < 0) continue;
+    const std::size_t me = std::size_t(new_id[i]);
+    int count = 0;
+    for (int k = 0; k < sites.stride; ++k) {
+      const std::size_t s = i * sites.stride + k;
+      const std::size_t out_s = me * sites.stride + k;
+      slots.neighbour[out_s] = std::uint32_t(me);
+      const std::uint32_t j = sites.neighbour[s];
+      if (sites.shell[s] == 0 || new_id[j] < 0) continue;
+      const int type = type_of_pair[phase[i] * nphase + phase[j]];
+      if (type < 0)
+        throw std::invalid_argument("no bond type for phases '" + spec.phases[phase[i]].name +
+                                    "' and '" + spec.phases[phase[j]].name + "'");
+      slots.neighbour[out_s] = std::uint32_t(new_id[j]);
+      slots.bond_class[out_s] = std::uint8_t(class_for(type, sites.shell[s] - 1));
+      ++count;
+    }
+    slots.initial_count[me] = std::uint8_t(count);
+  }
+
+  // 3. Groups by region.
+  std::map<std::string, std::size_t> group_id;
+  for (const GroupSpec& g : spec.groups) {
+    Group grp;
+    grp.name = g.name;
+    for (std::size_t i = 0; i < n; ++i)
+      if (g.region->contains(p.position(i), tol)) grp.particles.push_back(std::uint32_t(i));
+    if (grp.particles.empty())
+      throw std::invalid_argument("group '" + g.name + "' selects no particles");
+    if (!group_id.emplace(g.name, model.groups.size()).second)
+      throw std::invalid_argument("group '" + g.name + "' is defined twice");
+    model.groups.push_back(std::move(grp));
+  }
+  auto group_of = [&](const std::string& name) {
+    auto it = group_id.find(name);
+    if (it == group_id.end()) throw std::invalid_argument("unknown group '" + name + "'");
+    return it->second;
+  };
+
+  // 4. Motion classes: (phase, constrained components). Mass = density * site measure (* t).
+  const double measure = site_measure(sp.lattice, sp.r0) * (dim == 2 ? sp.thickness : 1.0);
+  std::vector<std::uint8_t> mask(n, 0);
+  for (const ConstraintSpec& c : spec.constraints) {
+    VelocityConstraint vc;
+    vc.name = c.name;
+    vc.group = group_of(c.group);
+    vc.mask = c.mask;
+    vc.velocity = c.velocity;
+    if (c.mask == 0 || (c.mask >> dim) != 0)
+      throw std::invalid_argument("boundary condition '" + c.name + "' prescribes no valid component");
+    for (std::uint32_t i : model.groups[vc.group].particles) {
+      if (mask[i] & c.mask)
+        throw std::invalid_argument("boundary condition '" + c.name +
+                                    "' prescribes a component another condition already prescribes");
+      mask[i] |= c.mask;
+    }
+    model.constraints.push_back(vc);
+  }
+  std::map<std::pair<int, int>, int> motion_of;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto key = std::make_pair(int(p.phase[i]), int(mask[i]));
+    auto it = motion_of.find(key);
+    if (it == motion_of.end()) {
+      MotionClass mc;
+      mc.phase = p.phase[i];
+      mc.constrained_mask = mask[i];
+      mc.mass = spec.phases[p.phase[i]].density * measure;
+      for (int d = 0; d < 3; ++d) mc.inv_mass[d] = (mask[i] >> d & 1) || d >= dim ? 0.0 : 1.0 / mc.mass;
+      if (model.motion.size() >= 255) throw std::invalid_argument("too many motion classes");
+      it = motion_of.emplace(key, int(model.motion.size())).first;
+      model.motion.push_back(mc);
+    }
+    p.motion[i] = std::uint8_t(it->second);
+  }
+
+  // 5. Initial velocities, then prescribed velocities at t = 0 (so that the constraint
+  //    holds from the first step on).
+  for (const InitialVelocitySpec& iv : spec.initial_velocities) {
+    const std::size_t g = group_of(iv.group);
+    for (std::uint32_t i : model.groups[g].particles)
+      for (int d = 0; d < dim; ++d)
+        if (iv.mask >> d & 1) p.v[d][i] = iv.value[d];
+  }
+  for (const VelocityConstraint& c : model.constraints)
+    for (std::uint32_t i : model.groups[c.group].particles)
+      for (int d = 0; d < dim; ++d)
+        if (c.mask >> d & 1) p.v[d][i] = c.velocity[d](0.0);
+
+  model.contacts = spec.contacts;
+  model.classes.finalize();
+  return out;
+}
+
+} // namespace pm

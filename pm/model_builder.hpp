@@ -1,0 +1,97 @@
+// From a specimen and material description to a ready Model and initial State: cuts the
+// lattice, assigns phases, removes voids, resolves bond classes, masses and groups.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "boundary.hpp"
+#include "contacts.hpp"
+#include "lattice.hpp"
+#include "region.hpp"
+#include "simulation.hpp"
+
+namespace pm {
+
+struct PhaseSpec {
+  std::string name;
+  double density = 0; // [kg/m^3]
+};
+
+enum class BreakRule { PeakForce, CriticalStretch, Never };
+
+// The law of one neighbour shell: exponents and either the stiffness k at rest [N/m] or G.
+struct ShellLawSpec {
+  int p = 7, q = 14;
+  std::optional<double> k;  // [N/m]
+  std::optional<double> G;  // [N m^p]
+};
+
+struct BondTypeSpec {
+  std::string name;
+  std::string phase_a, phase_b;   // unordered pair
+  ShellLawSpec nearest;
+  std::optional<ShellLawSpec> next; // BCC next-nearest shell (required for bcc3d)
+  BreakRule rule = BreakRule::PeakForce;
+  double critical_stretch = 0;      // (r_b - r_rest) / r_rest, for CriticalStretch
+};
+
+struct PhaseRegionSpec {
+  RegionPtr region;
+  std::string phase;
+};
+
+struct SpecimenSpec {
+  LatticeKind lattice = LatticeKind::Hex2D;
+  double r0 = 0;          // [m]
+  double thickness = 0;   // [m], 2-D only
+  RegionPtr shape;        // the specimen outline (may be a union of parts)
+  std::string base_phase; // phase of every particle not in an inclusion
+  std::vector<PhaseRegionSpec> inclusions; // later entries win
+  std::vector<RegionPtr> voids;
+};
+
+struct GroupSpec {
+  std::string name;
+  RegionPtr region;
+};
+
+struct ConstraintSpec {
+  std::string name;
+  std::string group;
+  std::uint8_t mask = 0;
+  std::array<TimeFunction, 3> velocity{TimeFunction::constant(0), TimeFunction::constant(0),
+                                       TimeFunction::constant(0)};
+};
+
+struct InitialVelocitySpec {
+  std::string group;
+  std::uint8_t mask = 0;
+  std::array<double, 3> value{};
+};
+
+struct ModelSpec {
+  SpecimenSpec specimen;
+  std::vector<PhaseSpec> phases;
+  std::vector<BondTypeSpec> bond_types;
+  std::vector<GroupSpec> groups;
+  std::vector<ConstraintSpec> constraints;
+  std::vector<InitialVelocitySpec> initial_velocities;
+  ContactSettings contacts; // activation and stiffness already in SI units
+};
+
+struct BuiltModel {
+  Model model;
+  State state;
+};
+
+// Throws std::invalid_argument with a message naming the offending item.
+BuiltModel build_model(const ModelSpec& spec);
+
+// The bond-class law of one shell: H from the shell's rest length.
+PowerLaw resolve_shell_law(const ShellLawSpec& s, double rest_length);
+double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double rest_length);
+
+} // namespace pm

@@ -1,0 +1,180 @@
+#include "simulation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "bond_forces.hpp"
+
+namespace pm {
+
+Simulation::Simulation(Model model, State state)
+    : model_(std::move(model)), state_(std::move(state)) {
+  model_.classes.finalize();
+  contacts_ = Contacts(model_.contacts, state_.particles, state_.slots);
+  compute_forces();
+  record_constraint_forces(constrained_force_before_);
+  const EnergyLedger e = energy();
+  initial_energy_ = e.kinetic + e.bond + e.contact;
+}
+
+void Simulation::step() {
+  const double dt = model_.dt;
+  record_constraint_forces(constrained_force_before_);
+  apply_prescribed_velocities(state_.time + 0.5 * dt); // v on prescribed components
+  kick_and_drift();                                     // v += dt/2 f/m; x += dt v
+  state_.time += dt;
+  ++state_.step;
+  compute_forces();                                     // bonds, then contacts
+  break_bonds();                                        // after the force evaluation
+  kick();                                               // v += dt/2 f/m
+  account_boundary_work();                              // work of the prescribed motion
+}
+
+void Simulation::apply_prescribed_velocities(double t) {
+  Particles& p = state_.particles;
+  for (const VelocityConstraint& c : model_.constraints)
+    for (std::uint32_t i : model_.groups[c.group].particles)
+      for (int d = 0; d < p.dim; ++d) {
+        if (!(c.mask >> d & 1)) continue;
+        const double v_new = c.velocity[d](t);
+        const double m = model_.motion[p.motion[i]].mass;
+        // The kinetic energy the constraint injects by changing the velocity.
+        state_.boundary_work += 0.5 * m * (v_new * v_new - p.v[d][i] * p.v[d][i]);
+        p.v[d][i] = v_new;
+      }
+}
+
+void Simulation::kick_and_drift() {
+  Particles& p = state_.particles;
+  const double dt = model_.dt, h = 0.5 * model_.dt;
+  const std::size_t n = p.size();
+  const MotionClass* mc = model_.motion.data();
+  for (int d = 0; d < p.dim; ++d) {
+    double* x = p.x[d].data();
+    double* v = p.v[d].data();
+    const double* f = p.f[d].data();
+    const std::uint8_t* m = p.motion.data();
+#pragma omp parallel for simd schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += h * f[i] * mc[m[i]].inv_mass[d];
+      x[i] += dt * v[i];
+    }
+  }
+}
+
+void Simulation::kick() {
+  Particles& p = state_.particles;
+  const double h = 0.5 * model_.dt;
+  const std::size_t n = p.size();
+  const MotionClass* mc = model_.motion.data();
+  for (int d = 0; d < p.dim; ++d) {
+    double* v = p.v[d].data();
+    const double* f = p.f[d].data();
+    const std::uint8_t* m = p.motion.data();
+#pragma omp parallel for simd schedule(static)
+    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * mc[m[i]].inv_mass[d];
+  }
+}
+
+void Simulation::compute_forces() {
+  compute_bond_forces(state_.slots, model_.classes, state_.particles, over_break_);
+  contacts_.add_forces(state_.particles, state_.slots);
+}
+
+void Simulation::break_bonds() {
+  const std::size_t before = events_.size();
+  state_.broken_energy += break_overstretched_bonds(state_.slots, model_.classes,
+                                                    state_.particles, over_break_, state_.time,
+                                                    state_.step, events_);
+  state_.broken_bonds += events_.size() - before;
+}
+
+void Simulation::record_constraint_forces(std::vector<double>& out) const {
+  out.clear();
+  const Particles& p = state_.particles;
+  for (const VelocityConstraint& c : model_.constraints)
+    for (std::uint32_t i : model_.groups[c.group].particles)
+      for (int d = 0; d < p.dim; ++d)
+        if (c.mask >> d & 1) out.push_back(p.f[d][i]);
+}
+
+// The constraint force on a prescribed component is m a - f; its work over the step is
+// m a v dt (already booked as the kinetic-energy change in apply_prescribed_velocities)
+// minus f v dt, with f averaged over the step (trapezoid).
+void Simulation::account_boundary_work() {
+  const Particles& p = state_.particles;
+  std::size_t k = 0;
+  double w = 0.0;
+  for (const VelocityConstraint& c : model_.constraints)
+    for (std::uint32_t i : model_.groups[c.group].particles)
+      for (int d = 0; d < p.dim; ++d)
+        if (c.mask >> d & 1) {
+          w -= model_.dt * p.v[d][i] * 0.5 * (constrained_force_before_[k] + p.f[d][i]);
+          ++k;
+        }
+  state_.boundary_work += w;
+}
+
+std::vector<BreakEvent> Simulation::take_break_events() {
+  std::vector<BreakEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+double Simulation::kinetic_energy() const {
+  const Particles& p = state_.particles;
+  const std::size_t n = p.size();
+  const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(nblocks, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    double e = 0.0;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+      double v2 = 0.0;
+      for (int d = 0; d < p.dim; ++d) v2 += p.v[d][i] * p.v[d][i];
+      e += 0.5 * model_.motion[p.motion[i]].mass * v2;
+    }
+    partial[b] = e;
+  }
+  double total = 0.0;
+  for (double e : partial) total += e;
+  return total;
+}
+
+EnergyLedger Simulation::energy() const {
+  EnergyLedger e;
+  e.kinetic = kinetic_energy();
+  e.bond = bond_energy(state_.slots, model_.classes, state_.particles);
+  e.contact = contacts_.energy(state_.particles, state_.slots);
+  e.broken = state_.broken_energy;
+  e.work = state_.boundary_work;
+  e.initial = initial_energy_;
+  return e;
+}
+
+std::string Simulation::health_check() const {
+  const Particles& p = state_.particles;
+  // A particle moving half a lattice spacing in one step means the integration has failed.
+  const double v_limit = 0.5 * model_.r0 / model_.dt;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int d = 0; d < p.dim; ++d) {
+      if (!std::isfinite(p.x[d][i]) || !std::isfinite(p.v[d][i])) {
+        std::ostringstream s;
+        s << "particle " << i << " has a non-finite position or velocity at t = " << state_.time
+          << " s (step " << state_.step << ")";
+        return s.str();
+      }
+      if (std::abs(p.v[d][i]) > v_limit) {
+        std::ostringstream s;
+        s << "particle " << i << " moves " << std::abs(p.v[d][i]) * model_.dt / model_.r0
+          << " r0 per step at t = " << state_.time << " s (step " << state_.step
+          << "): the time step is too large for this loading";
+        return s.str();
+      }
+    }
+  return {};
+}
+
+const char* Simulation::kernel_name() const { return bond_kernel_name(model_.classes); }
+
+} // namespace pm

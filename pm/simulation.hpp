@@ -1,0 +1,87 @@
+// The time integrator and the state it advances: velocity Verlet over bonds and contacts,
+// with prescribed-velocity constraints, bond breaking, and the energy ledger.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bond_classes.hpp"
+#include "bond_slots.hpp"
+#include "boundary.hpp"
+#include "contacts.hpp"
+#include "fracture.hpp"
+#include "particles.hpp"
+
+namespace pm {
+
+// Everything a run needs besides the evolving state; fixed after set-up.
+struct Model {
+  double r0 = 0;                         // lattice spacing [m]
+  double thickness = 0;                  // plate thickness (2-D) [m]; 0 in 3-D
+  std::vector<std::string> phase_names;
+  BondClassTable classes;
+  std::vector<MotionClass> motion;
+  std::vector<Group> groups;
+  std::vector<VelocityConstraint> constraints;
+  ContactSettings contacts;
+  double dt = 0;                          // [s]
+};
+
+// The evolving state: everything a checkpoint must hold.
+struct State {
+  Particles particles;
+  BondSlots slots;
+  double time = 0;                        // [s]
+  std::uint64_t step = 0;
+  double broken_energy = 0;               // bond energy carried off by broken bonds [J]
+  double boundary_work = 0;               // work done by prescribed motion [J]
+  std::uint64_t broken_bonds = 0;
+};
+
+struct EnergyLedger {
+  double kinetic = 0, bond = 0, contact = 0, broken = 0, work = 0;
+  double initial = 0; // kinetic + bond + contact at t = 0
+  // kinetic + bond + contact + broken - work - initial: zero up to integration error.
+  double residual() const { return kinetic + bond + contact + broken - work - initial; }
+};
+
+class Simulation {
+public:
+  Simulation(Model model, State state);
+
+  // One velocity-Verlet step of size dt; reads like the algorithm.
+  void step();
+
+  const Model& model() const { return model_; }
+  const State& state() const { return state_; }
+  State& mutable_state() { return state_; }
+  const Contacts& contacts() const { return contacts_; }
+
+  // Break events since the last call (the runner writes and clears them).
+  std::vector<BreakEvent> take_break_events();
+  EnergyLedger energy() const;
+  double kinetic_energy() const;
+  // Empty string if the state is healthy; otherwise what went wrong (NaN, runaway speed).
+  std::string health_check() const;
+  const char* kernel_name() const;
+
+private:
+  Model model_;
+  State state_;
+  Contacts contacts_;
+  std::vector<std::uint8_t> over_break_;
+  std::vector<BreakEvent> events_;
+  std::vector<double> constrained_force_before_; // f on prescribed components at step start
+  double initial_energy_ = 0;
+
+  void apply_prescribed_velocities(double t);
+  void kick_and_drift();
+  void compute_forces();
+  void break_bonds();
+  void kick();
+  void record_constraint_forces(std::vector<double>& out) const;
+  void account_boundary_work();
+};
+
+} // namespace pm

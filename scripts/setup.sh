@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every Debian package pmfrag needs. Idempotent: re-running only checks.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake ninja-build pkg-config
+  libeigen3-dev libboost-dev libhdf5-dev hdf5-tools
+  libtomlplusplus-dev libgtest-dev googletest
+  libdeal.ii-dev
+  python3 python3-numpy python3-h5py python3-matplotlib
+)
+# Peer benchmark only (bench/run_bench.sh); not needed by the build or tests.
+if [[ "${PMFRAG_WITH_PEERS:-0}" == "1" ]]; then
+  PACKAGES+=(lammps time)
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}"
+  SUDO=""; [[ $(id -u) -ne 0 ]] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all packages present"
+fi

@@ -1,0 +1,84 @@
+// Small model factories shared by the engine tests.
+#pragma once
+
+#include <random>
+
+#include "pm/model_builder.hpp"
+#include "pm/shapes.hpp"
+#include "pm/simulation.hpp"
+#include "pm/stable_time_step.hpp"
+
+namespace pmtest {
+
+constexpr double r0 = 0.002;      // [m]
+constexpr double k = 8.660254e7;  // [N/m]
+constexpr double rho = 2700;      // [kg/m^3]
+
+inline pm::ModelSpec hex_spec(double w, double h, int p = 7, int q = 14,
+                              pm::BreakRule rule = pm::BreakRule::Never) {
+  pm::ModelSpec s;
+  s.specimen.lattice = pm::LatticeKind::Hex2D;
+  s.specimen.r0 = r0;
+  s.specimen.thickness = r0;
+  s.specimen.shape = pm::make_box(2, {0, 0, 0}, {w, h, 0});
+  s.specimen.base_phase = "rock";
+  s.phases = {{"rock", rho}};
+  pm::BondTypeSpec b;
+  b.name = "rock-rock";
+  b.phase_a = b.phase_b = "rock";
+  b.nearest.p = p;
+  b.nearest.q = q;
+  b.nearest.k = k;
+  b.rule = rule;
+  s.bond_types = {b};
+  return s;
+}
+
+inline pm::ModelSpec bcc_spec(double edge) {
+  pm::ModelSpec s;
+  s.specimen.lattice = pm::LatticeKind::Bcc3D;
+  s.specimen.r0 = r0;
+  s.specimen.shape = pm::make_box(3, {0, 0, 0}, {edge, edge, edge});
+  s.specimen.base_phase = "rock";
+  s.phases = {{"rock", rho}};
+  pm::BondTypeSpec b;
+  b.name = "rock-rock";
+  b.phase_a = b.phase_b = "rock";
+  b.nearest.k = k;
+  b.next = pm::ShellLawSpec{7, 14, 0.5 * k, std::nullopt};
+  b.rule = pm::BreakRule::Never;
+  s.bond_types = {b};
+  return s;
+}
+
+// dt = safety * Gershgorin bound.
+inline pm::Simulation make_sim(const pm::ModelSpec& spec, double safety = 0.3,
+                               double compression = 0.0,
+                               void (*init)(pm::State&) = nullptr) {
+  pm::BuiltModel b = pm::build_model(spec);
+  const pm::StableStep st = pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles,
+                                                 b.model.motion, compression,
+                                                 spec.contacts.mode == pm::ContactMode::Off
+                                                     ? 0.0
+                                                     : spec.contacts.law.stiffness);
+  b.model.dt = safety * st.bound;
+  if (init) init(b.state);
+  return pm::Simulation(std::move(b.model), std::move(b.state));
+}
+
+inline void random_velocities(pm::State& s, double v_rms, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0.0, v_rms);
+  auto& p = s.particles;
+  for (int d = 0; d < p.dim; ++d) {
+    double mean = 0;
+    for (auto& v : p.v[d]) {
+      v = g(rng);
+      mean += v;
+    }
+    mean /= double(p.size());
+    for (auto& v : p.v[d]) v -= mean; // zero net momentum (equal masses)
+  }
+}
+
+} // namespace pmtest
