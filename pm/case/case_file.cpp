@@ -1,0 +1,310 @@
+#include "case_file.hpp"
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+#include "pm/case/shape_reader.hpp"
+#include "pm/case/toml_reader.hpp"
+
+namespace pm {
+namespace {
+
+std::uint8_t component_bit(char c) { return std::uint8_t(1u << (c - 'x')); }
+const char* kComponents[3] = {"x", "y", "z"};
+
+ShellLawSpec read_shell_law(TomlReader& t, const ShellLawSpec* fallback) {
+  ShellLawSpec s;
+  if (fallback) {
+    s.p = int(t.optional_integer("p", 2, 29).value_or(fallback->p));
+    s.q = int(t.optional_integer("q", 3, 30).value_or(fallback->q));
+  } else {
+    s.p = int(t.integer("p", 2, 29));
+    s.q = int(t.integer("q", 3, 30));
+  }
+  if (s.q <= s.p) t.fail("q", "expected q > p");
+  s.k = t.optional_number("k", positive());
+  s.G = t.optional_number("G", positive());
+  if (s.k.has_value() == s.G.has_value())
+    t.fail_here("give exactly one of 'k' (bond stiffness at rest, N/m) and 'G' (N m^p)");
+  return s;
+}
+
+BondTypeSpec read_bond(TomlReader& t, int dim) {
+  BondTypeSpec b;
+  const auto phases = t.strings("phases", 2);
+  b.phase_a = phases[0];
+  b.phase_b = phases[1];
+  b.name = t.string_or("name", phases[0] + "-" + phases[1]);
+  b.nearest = read_shell_law(t, nullptr);
+  const std::string rule = t.string_or("break", "peak", {"peak", "stretch", "never"});
+  if (rule == "peak") b.rule = BreakRule::PeakForce;
+  if (rule == "never") b.rule = BreakRule::Never;
+  if (rule == "stretch") {
+    b.rule = BreakRule::CriticalStretch;
+    b.critical_stretch = t.number("critical_stretch", positive());
+  } else if (t.has("critical_stretch")) {
+    t.fail("critical_stretch", "only allowed with break = \"stretch\"");
+  }
+  if (auto next = t.optional_table("next")) {
+    if (dim != 3) next->fail_here("a next-nearest law is only used by the bcc3d lattice");
+    b.next = read_shell_law(*next, &b.nearest);
+    next->finish();
+  }
+  t.finish();
+  return b;
+}
+
+// A velocity component: a number, {t = [...], value = [...]} or {csv = "file"}.
+TimeFunction read_time_function(TomlReader& parent, const std::string& key,
+                                const std::string& base_dir) {
+  toml::node* n = parent.raw().get(key);
+  if (n->is_number()) return TimeFunction::constant(parent.number(key));
+  if (!n->is_table()) parent.fail(key, "expected a number or a table {t = [...], value = [...]} or {csv = \"file\"}");
+  TomlReader t = parent.table(key);
+  TimeFunction f = TimeFunction::constant(0);
+  if (auto csv = t.optional_string("csv")) {
+    std::filesystem::path p(*csv);
+    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    try {
+      f = read_time_table_csv(p.string());
+    } catch (const std::exception& e) {
+      t.fail("csv", e.what());
+    }
+  } else {
+    const auto times = t.numbers("t", 0);
+    const auto values = t.numbers("value", times.size());
+    try {
+      f = TimeFunction::table(times, values);
+    } catch (const std::exception& e) {
+      t.fail("t", e.what());
+    }
+  }
+  t.finish();
+  return f;
+}
+
+ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir) {
+  ConstraintSpec c;
+  c.group = t.string("group");
+  c.name = t.string_or("name", c.group);
+  const std::string type = t.string("type", {"fixed", "velocity", "acceleration"});
+  if (type == "fixed") {
+    c.mask = std::uint8_t((1u << dim) - 1);
+    for (int d = 0; d < dim; ++d) c.velocity[d] = TimeFunction::constant(0);
+    if (auto comps = t.has("components") ? std::optional(t.strings("components", 0)) : std::nullopt) {
+      c.mask = 0;
+      for (const std::string& s : *comps) {
+        if (s.size() != 1 || s[0] < 'x' || s[0] >= 'x' + dim) t.fail("components", "expected names among x, y" + std::string(dim == 3 ? ", z" : ""));
+        c.mask |= component_bit(s[0]);
+      }
+    }
+  } else {
+    const std::string prefix = type == "velocity" ? "v" : "a";
+    for (int d = 0; d < 3; ++d) {
+      const std::string key = prefix + kComponents[d];
+      if (!t.has(key)) continue;
+      if (d >= dim) t.fail(key, "a 2-D case has no z component");
+      TimeFunction f = read_time_function(t, key, base_dir);
+      if (type == "acceleration") {
+        const double v0 = t.number_or(std::string("v") + kComponents[d] + "0", 0.0);
+        f = TimeFunction::integral_of(f, v0);
+      }
+      c.velocity[d] = f;
+      c.mask |= std::uint8_t(1u << d);
+    }
+    if (c.mask == 0)
+      t.fail_here("a '" + type + "' boundary needs at least one of " + prefix + "x, " + prefix + "y" +
+                  (dim == 3 ? ", " + prefix + "z" : std::string()));
+  }
+  t.finish();
+  return c;
+}
+
+} // namespace
+
+CaseFile read_case_file(const std::string& path) {
+  toml::table root = parse_toml_file(path);
+  TomlReader top(root, path, "");
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  CaseFile cf;
+  cf.path = path;
+
+  // [run]
+  {
+    TomlReader run = top.table("run");
+    cf.name = run.string_or("name", std::filesystem::path(path).stem().string());
+    cf.end_time = run.number("end_time", positive());
+    run.finish();
+  }
+  // [lattice]
+  SpecimenSpec& sp = cf.model.specimen;
+  int dim = 2;
+  {
+    TomlReader lat = top.table("lattice");
+    const std::string kind = lat.string("kind", {"hex2d", "bcc3d", "bcc3d_nearest"});
+    sp.lattice = lattice_kind_from_string(kind);
+    dim = lattice_dim(sp.lattice);
+    sp.r0 = lat.number("r0", positive());
+    if (dim == 2) sp.thickness = lat.number("thickness", positive());
+    else if (lat.has("thickness")) lat.fail("thickness", "only a 2-D lattice has a plate thickness");
+    lat.finish();
+  }
+  // [time_step]
+  {
+    auto ts = top.optional_table("time_step");
+    TomlReader t = ts ? *ts : TomlReader(root.insert("time_step", toml::table{}).first->second.ref<toml::table>(), path, "time_step");
+    cf.time_step.safety = t.number_or("safety", 0.5, in_range(1e-6, 1.0));
+    cf.time_step.max_compression = t.number_or("max_compression", 0.1, in_range(0.0, 0.5));
+    cf.time_step.dt = t.optional_number("dt", positive());
+    t.finish();
+  }
+  // [[phase]]
+  std::map<std::string, int> phases;
+  for (TomlReader& ph : top.table_array("phase")) {
+    PhaseSpec p;
+    p.name = ph.string("name");
+    p.density = ph.number("density", positive());
+    if (!phases.emplace(p.name, int(cf.model.phases.size())).second)
+      ph.fail("name", "phase '" + p.name + "' is defined twice");
+    cf.model.phases.push_back(p);
+    ph.finish();
+  }
+  auto check_phase = [&](TomlReader& t, const std::string& key, const std::string& name) {
+    if (!phases.count(name)) t.fail(key, "unknown phase '" + name + "' (define it in a [[phase]] table)");
+  };
+  // [[bond]]
+  for (TomlReader& b : top.table_array("bond")) {
+    BondTypeSpec bt = read_bond(b, dim);
+    check_phase(b, "phases", bt.phase_a);
+    check_phase(b, "phases", bt.phase_b);
+    if (lattice_shells(sp.lattice) == 2 && !bt.next)
+      b.fail_here("the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
+    cf.model.bond_types.push_back(bt);
+  }
+  // [specimen]
+  {
+    TomlReader s = top.table("specimen");
+    sp.base_phase = s.string("phase");
+    check_phase(s, "phase", sp.base_phase);
+    TomlReader shape = s.table("shape");
+    sp.shape = read_shape(shape, dim);
+    for (TomlReader& inc : s.tables("inclusion")) {
+      PhaseRegionSpec pr;
+      pr.phase = inc.string("phase");
+      check_phase(inc, "phase", pr.phase);
+      TomlReader sh = inc.table("shape");
+      pr.region = read_shape(sh, dim);
+      inc.finish();
+      sp.inclusions.push_back(pr);
+    }
+    for (TomlReader& v : s.tables("void")) {
+      TomlReader sh = v.table("shape");
+      sp.voids.push_back(read_shape(sh, dim));
+      v.finish();
+    }
+    s.finish();
+  }
+  // [[group]]
+  std::map<std::string, int> groups;
+  for (TomlReader& g : top.tables("group")) {
+    GroupSpec gs;
+    gs.name = g.string("name");
+    if (!groups.emplace(gs.name, 0).second) g.fail("name", "group '" + gs.name + "' is defined twice");
+    TomlReader sh = g.table("region");
+    gs.region = read_shape(sh, dim);
+    g.finish();
+    cf.model.groups.push_back(gs);
+  }
+  auto check_group = [&](TomlReader& t, const std::string& name) {
+    if (!groups.count(name)) t.fail("group", "unknown group '" + name + "' (define it in a [[group]] table)");
+  };
+  // [[initial_velocity]]
+  for (TomlReader& iv : top.tables("initial_velocity")) {
+    InitialVelocitySpec s;
+    s.group = iv.string("group");
+    check_group(iv, s.group);
+    for (int d = 0; d < 3; ++d) {
+      const std::string key = std::string("v") + kComponents[d];
+      if (!iv.has(key)) continue;
+      if (d >= dim) iv.fail(key, "a 2-D case has no z component");
+      s.value[d] = iv.number(key);
+      s.mask |= std::uint8_t(1u << d);
+    }
+    if (s.mask == 0) iv.fail_here("give at least one of vx, vy" + std::string(dim == 3 ? ", vz" : ""));
+    iv.finish();
+    cf.model.initial_velocities.push_back(s);
+  }
+  // [[boundary]]
+  for (TomlReader& b : top.tables("boundary")) {
+    ConstraintSpec c = read_boundary(b, dim, base_dir);
+    check_group(b, c.group);
+    cf.model.constraints.push_back(c);
+  }
+  // [contacts]
+  {
+    ContactSettings& c = cf.model.contacts;
+    if (auto ct = top.optional_table("contacts")) {
+      const std::string mode = ct->string("mode", {"off", "paper", "dynamic"});
+      c.mode = mode == "off" ? ContactMode::Off : mode == "paper" ? ContactMode::Paper : ContactMode::Dynamic;
+      c.law.activation = ct->number_or("activation", 0.1 * sp.r0, positive());
+      if (c.mode == ContactMode::Paper) {
+        c.candidate_radius = ct->number_or("radius", 10 * sp.r0, positive());
+        if (c.candidate_radius < c.law.activation) ct->fail("radius", "expected radius >= activation");
+      } else if (ct->has("radius")) {
+        ct->fail("radius", "only used by mode = \"paper\"");
+      }
+      if (c.mode == ContactMode::Dynamic) c.skin = ct->number_or("skin", 0.3 * sp.r0, positive());
+      else if (ct->has("skin")) ct->fail("skin", "only used by mode = \"dynamic\"");
+      // Default stiffness: the stiffest bond at rest, so contacts do not shrink the step.
+      double k_max = 0;
+      for (const BondTypeSpec& bt : cf.model.bond_types)
+        k_max = std::max(k_max, resolve_shell_law(bt.nearest, sp.r0).stiffness(sp.r0));
+      c.law.stiffness = ct->number_or("stiffness", k_max, positive());
+      ct->finish();
+    }
+  }
+  // [[probe]]
+  for (TomlReader& p : top.tables("probe")) {
+    ProbeSpec ps;
+    ps.name = p.string("name");
+    const std::string type = p.string("type", {"point", "group"});
+    if (type == "point") {
+      const auto at = p.numbers("at", std::size_t(dim));
+      for (int d = 0; d < dim; ++d) ps.at[d] = at[d];
+    } else {
+      ps.kind = ProbeSpec::Kind::Group;
+      ps.group = p.string("group");
+      check_group(p, ps.group);
+    }
+    p.finish();
+    cf.probes.push_back(ps);
+  }
+  // [output]
+  {
+    auto out = top.optional_table("output");
+    TomlReader o = out ? *out : TomlReader(root.insert("output", toml::table{}).first->second.ref<toml::table>(), path, "output");
+    if (auto times = o.optional_numbers("frame_times", 0)) {
+      cf.output.frame_times = *times;
+      for (std::size_t k = 0; k < times->size(); ++k)
+        if ((*times)[k] < 0 || (*times)[k] > cf.end_time || (k && (*times)[k] <= (*times)[k - 1]))
+          o.fail("frame_times", "expected increasing times within [0, run.end_time]");
+    }
+    cf.output.frame_interval = o.optional_number("frame_interval", positive());
+    if (cf.output.frame_times.empty() && !cf.output.frame_interval) {
+      cf.output.frame_interval = cf.end_time / 10;
+      o.raw().insert("frame_interval", *cf.output.frame_interval);
+    }
+    cf.output.series_interval = o.number_or("series_interval", cf.end_time / 1000, positive());
+    cf.output.breaks = o.boolean_or("break_events", true);
+    o.finish();
+  }
+  top.finish();
+
+  std::ostringstream resolved;
+  resolved << toml::toml_formatter(root);
+  cf.resolved_toml = resolved.str();
+  return cf;
+}
+
+} // namespace pm

@@ -1,0 +1,81 @@
+// Checked access to a TOML table: every read names the file, line and key on error, records
+// which keys were used so that unknown keys are rejected, and writes defaults back into the
+// table so that the table becomes the fully resolved case.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace pm {
+
+// A case-file error: "file:line:column: where: what was expected".
+class CaseError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+class TomlReader {
+public:
+  TomlReader(toml::table& table, std::string file, std::string where);
+
+  bool has(const std::string& key) const { return table_->contains(key); }
+  const std::string& where() const { return where_; }
+  const std::string& file() const { return file_; }
+
+  // Numbers: integers are accepted where floats are expected. `check` returns an empty
+  // string if the value is acceptable, otherwise what was expected.
+  using Check = std::function<std::string(double)>;
+  double number(const std::string& key, const Check& check = {});
+  double number_or(const std::string& key, double fallback, const Check& check = {});
+  std::optional<double> optional_number(const std::string& key, const Check& check = {});
+  long long integer(const std::string& key, long long lo, long long hi);
+  std::optional<long long> optional_integer(const std::string& key, long long lo, long long hi);
+  std::string string(const std::string& key, const std::vector<std::string>& allowed = {});
+  std::string string_or(const std::string& key, const std::string& fallback,
+                        const std::vector<std::string>& allowed = {});
+  std::optional<std::string> optional_string(const std::string& key);
+  bool boolean_or(const std::string& key, bool fallback);
+  // A fixed-length array of numbers (size 0: any length >= 1).
+  std::vector<double> numbers(const std::string& key, std::size_t size);
+  std::optional<std::vector<double>> optional_numbers(const std::string& key, std::size_t size);
+  std::vector<std::string> strings(const std::string& key, std::size_t size);
+
+  TomlReader table(const std::string& key);
+  std::optional<TomlReader> optional_table(const std::string& key);
+  std::vector<TomlReader> tables(const std::string& key); // array of tables; may be absent
+  // An array of inline tables, e.g. `of = [{...}, {...}]`.
+  std::vector<TomlReader> table_array(const std::string& key);
+
+  // Rejects every key that no read asked for.
+  void finish() const;
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
+  [[noreturn]] void fail_here(const std::string& message) const;
+  toml::table& raw() { return *table_; }
+
+private:
+  toml::table* table_;
+  std::string file_, where_;
+  mutable std::set<std::string> used_;
+
+  toml::node* node(const std::string& key);
+  std::string location(const toml::node* n) const;
+  double as_number(const std::string& key, toml::node& n, const Check& check);
+};
+
+// Common checks.
+TomlReader::Check positive();
+TomlReader::Check non_negative();
+TomlReader::Check finite();
+TomlReader::Check in_range(double lo, double hi); // lo <= v <= hi
+
+// Parses a file; syntax errors become CaseError with file, line and column.
+toml::table parse_toml_file(const std::string& path);
+
+} // namespace pm
