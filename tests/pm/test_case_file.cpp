@@ -1,0 +1,142 @@
+// Case files: a good case reads completely; each kind of bad input gives file, line and what
+// was expected.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "pm/case/case_file.hpp"
+#include "pm/case/toml_reader.hpp"
+
+namespace {
+
+const std::string kGood = std::string(PMFRAG_TEST_DATA_DIR) + "/cases/small_pull.toml";
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Writes the good case with `from` replaced by `to` and returns the path.
+std::string variant(const std::string& from, const std::string& to, const std::string& name) {
+  std::string text = read_text(kGood);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto dir = std::filesystem::temp_directory_path() / "pmfrag_case_tests";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / (name + ".toml")).string();
+  std::ofstream(path) << text;
+  return path;
+}
+
+int line_of(const std::string& path, const std::string& needle) {
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n)
+    if (line.find(needle) != std::string::npos) return n;
+  return -1;
+}
+
+// Expects a CaseError naming path:line and containing `what`.
+void expect_error(const std::string& path, int line, const std::string& what) {
+  try {
+    pm::read_case_file(path);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path + ":" + std::to_string(line) + ":"), std::string::npos)
+        << "message lacks file:line " << line << ": " << msg;
+    EXPECT_NE(msg.find(what), std::string::npos) << "message lacks '" << what << "': " << msg;
+  }
+}
+
+TEST(CaseFile, GoodCaseReadsCompletelyWithDefaultsResolved) {
+  const pm::CaseFile cf = pm::read_case_file(kGood);
+  EXPECT_EQ(cf.name, "small_pull");
+  EXPECT_DOUBLE_EQ(cf.end_time, 2e-5);
+  EXPECT_EQ(cf.model.specimen.lattice, pm::LatticeKind::Hex2D);
+  EXPECT_DOUBLE_EQ(cf.model.specimen.r0, 0.002);
+  ASSERT_EQ(cf.model.bond_types.size(), 1u);
+  EXPECT_EQ(cf.model.bond_types[0].name, "rock-rock");
+  EXPECT_EQ(cf.model.bond_types[0].rule, pm::BreakRule::PeakForce);
+  ASSERT_EQ(cf.model.constraints.size(), 2u);
+  EXPECT_EQ(cf.model.constraints[0].mask, 3);
+  EXPECT_EQ(cf.model.constraints[1].mask, 1);
+  EXPECT_DOUBLE_EQ(cf.model.constraints[1].velocity[0](0.5e-5), 10.0);
+  EXPECT_EQ(cf.probes.size(), 2u);
+  EXPECT_DOUBLE_EQ(cf.time_step.safety, 0.5);
+  // Defaults appear in the resolved case.
+  EXPECT_NE(cf.resolved_toml.find("safety = 0.5"), std::string::npos) << cf.resolved_toml;
+  EXPECT_NE(cf.resolved_toml.find("max_compression"), std::string::npos);
+  // The resolved case reads back to the same settings.
+  const auto dir = std::filesystem::temp_directory_path() / "pmfrag_case_tests";
+  std::filesystem::create_directories(dir);
+  const std::string again = (dir / "resolved.toml").string();
+  std::ofstream(again) << cf.resolved_toml;
+  const pm::CaseFile cf2 = pm::read_case_file(again);
+  EXPECT_EQ(cf2.resolved_toml, cf.resolved_toml);
+}
+
+TEST(CaseFile, UnknownKeyIsRejectedWithItsLine) {
+  const auto p = variant("thickness = 0.002", "thickness = 0.002\nspacing = 0.002", "unknown_key");
+  expect_error(p, line_of(p, "spacing"), "unknown key 'spacing'");
+}
+
+TEST(CaseFile, MissingRequiredKeyIsNamed) {
+  const auto p = variant("r0 = 0.002\n", "", "missing_key");
+  expect_error(p, line_of(p, "[lattice]"), "missing required key 'r0'");
+}
+
+TEST(CaseFile, BadValuesSayWhatWasExpected) {
+  auto p = variant("r0 = 0.002", "r0 = -0.002", "negative_r0");
+  expect_error(p, line_of(p, "r0 ="), "[lattice] r0: expected a positive number, got -0.002");
+  p = variant("density = 2700", "density = \"heavy\"", "string_density");
+  expect_error(p, line_of(p, "density"), "density: expected a number");
+  p = variant("kind = \"hex2d\"", "kind = \"square\"", "bad_kind");
+  expect_error(p, line_of(p, "kind"), "expected one of 'hex2d', 'bcc3d' or 'bcc3d_nearest', got 'square'");
+  p = variant("k = 8.66e7", "k = 8.66e7\nG = 1.0", "k_and_G");
+  expect_error(p, line_of(p, "[[bond]]"), "exactly one of 'k'");
+  p = variant("q = 14", "q = 5", "q_below_p");
+  expect_error(p, line_of(p, "q = 5"), "expected q > p");
+  p = variant("frame_interval = 5.0e-6", "frame_times = [1e-5, 5e-6]", "frame_order");
+  expect_error(p, line_of(p, "frame_times"), "increasing times");
+}
+
+TEST(CaseFile, ReferencesToUndefinedNamesAreRejected) {
+  auto p = variant("phases = [\"rock\", \"rock\"]", "phases = [\"rock\", \"ore\"]", "unknown_phase");
+  expect_error(p, line_of(p, "phases ="), "unknown phase 'ore'");
+  p = variant("group = \"left\"\ntype = \"fixed\"", "group = \"lft\"\ntype = \"fixed\"", "unknown_group");
+  expect_error(p, line_of(p, "\"lft\""), "unknown group 'lft'");
+  p = variant("vx = { t = [0.0, 1.0e-5], value = [0.0, 20.0] }", "vx = { csv = \"no_such_table.csv\" }",
+              "missing_csv");
+  expect_error(p, line_of(p, "no_such_table"), "cannot open time table");
+}
+
+TEST(CaseFile, SyntaxErrorGivesLineAndColumn) {
+  const auto p = variant("end_time = 2.0e-5", "end_time = = 2.0e-5", "syntax");
+  expect_error(p, line_of(p, "end_time"), "TOML syntax error");
+}
+
+TEST(CaseFile, BccNeedsANextNearestLaw) {
+  auto p = variant("kind = \"hex2d\"", "kind = \"bcc3d\"", "bcc_next");
+  // Remove the 2-D-only thickness and give 3-D shapes so that the bond check is reached.
+  std::string text = read_text(p);
+  text.replace(text.find("thickness = 0.002\n"), 18, "");
+  std::ofstream(p) << text;
+  expect_error(p, line_of(p, "[[bond]]"), "next-nearest law");
+}
+
+TEST(CaseFile, MissingFileIsReported) {
+  try {
+    pm::read_case_file("/nonexistent/case.toml");
+    ADD_FAILURE();
+  } catch (const pm::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/case.toml"), std::string::npos);
+  }
+}
+
+} // namespace
