@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Fresh machine -> installed, built, and the default demo case run end to end.
+# Output: out/demo/drop_weight_hex.{h5,xmf} and drop_weight_hex_series.csv.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+bash scripts/build.sh
+./build/release/apps/pmfrag run cases/drop_weight_hex.toml --out out/demo --overwrite
