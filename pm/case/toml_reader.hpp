@@ -52,6 +52,8 @@ public:
   // An array of inline tables, e.g. `of = [{...}, {...}]`.
   std::vector<TomlReader> table_array(const std::string& key);
 
+  // For keys read through raw(): counts them as known.
+  void mark_used(const std::string& key) { used_.insert(key); }
   // Rejects every key that no read asked for.
   void finish() const;
 
