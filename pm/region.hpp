@@ -1,5 +1,5 @@
 // The interface of a specimen region: a point-membership test and a bounding box. Shapes
-// (region_shapes.hpp) implement it; lattices are cut, phases and groups assigned by it.
+// (shapes.hpp) implement it; lattices are cut, phases and groups assigned by it.
 #pragma once
 
 #include <memory>

@@ -3,3 +3,4 @@ pmfrag_add_test(test_pm_core
   LIBS pmfrag::pm)
 pmfrag_add_test(test_case_file SOURCES pm/test_case_file.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_golden SOURCES pm/test_golden.cpp LIBS pmfrag::pm)
+pmfrag_add_test(test_shapes SOURCES pm/test_shapes.cpp LIBS pmfrag::pm)
