@@ -140,3 +140,24 @@ TEST(CaseFile, MissingFileIsReported) {
 }
 
 } // namespace
+
+namespace {
+
+// Every case shipped in cases/ reads and builds (lattice cut, phases, groups all non-empty).
+TEST(CaseFile, ShippedCasesReadAndBuild) {
+  int n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(PMFRAG_SOURCE_DIR) + "/cases")) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const pm::CaseFile cf = pm::read_case_file(entry.path().string());
+    const pm::BuiltModel b = pm::build_model(cf.model);
+    EXPECT_GT(b.state.particles.size(), 1000u);
+    for (const pm::Group& g : b.model.groups) EXPECT_FALSE(g.particles.empty()) << g.name;
+    std::printf("%s: %zu particles, %zu bond classes\n", entry.path().filename().c_str(),
+                b.state.particles.size(), b.model.classes.size() - 1);
+    ++n;
+  }
+  EXPECT_GE(n, 4);
+}
+
+} // namespace
