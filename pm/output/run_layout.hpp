@@ -1,0 +1,42 @@
+// Names shared by the run writer, reader and XDMF sidecar: the one place the file layout's
+// paths are spelled (documented in doc/output.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+namespace pm::run_layout {
+
+inline constexpr const char* format_name = "pmfrag-run";
+inline constexpr int format_version = 1;
+
+inline constexpr const char* meta = "/meta";
+inline constexpr const char* lattice = "/lattice";
+inline constexpr const char* lattice_groups = "/lattice/groups";
+inline constexpr const char* bond_classes = "/lattice/bond_classes";
+inline constexpr const char* frames = "/frames";
+inline constexpr const char* breaks = "/breaks";
+inline constexpr const char* series = "/series";
+inline constexpr const char* series_values = "/series/values";
+inline constexpr const char* series_columns = "/series/columns";
+
+// Frame k lives in /frames/NNNNNN (six digits, zero padded; wider past 999999).
+inline std::string frame_name(std::size_t k) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%06zu", k);
+  return buffer;
+}
+inline std::string frame_path(std::size_t k) { return std::string(frames) + "/" + frame_name(k); }
+
+// Sidecars next to `<stem>.h5`: `<stem>.xmf` and `<stem>_series.csv`.
+inline std::string path_stem(const std::string& h5_path) {
+  return std::filesystem::path(h5_path).replace_extension().string();
+}
+inline std::string xdmf_path(const std::string& h5_path) { return path_stem(h5_path) + ".xmf"; }
+inline std::string csv_path(const std::string& h5_path) {
+  return path_stem(h5_path) + "_series.csv";
+}
+
+} // namespace pm::run_layout

@@ -1,0 +1,407 @@
+// RunWriter: one HDF5 file per run, written with kill-safe flushes (see run_writer.hpp).
+#include "run_writer.hpp"
+
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <stdexcept>
+
+#include "hdf5_support.hpp"
+#include "run_layout.hpp"
+#include "xdmf.hpp"
+
+#ifndef PMFRAG_VERSION
+#define PMFRAG_VERSION "unknown"
+#endif
+
+namespace pm {
+
+namespace {
+
+// Columns of /breaks, one extendible dataset each (midpoint is k x 3).
+enum BreakColumn { kTime, kStep, kI, kJ, kSlot, kClass, kMidpoint, kStretch, kEnergy, kBreakColumns };
+constexpr std::array<const char*, kBreakColumns> break_column_names = {
+    "time", "step", "i", "j", "slot", "class", "midpoint", "stretch", "energy"};
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm parts{};
+  gmtime_r(&now, &parts);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &parts);
+  return buffer;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string quoted = "\"";
+  for (char c : s) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+} // namespace
+
+struct RunWriter::Hdf5State {
+  h5::Handle file, frames, series_values, frame_dcpl;
+  std::array<h5::Handle, kBreakColumns> breaks;
+};
+
+RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMetadata& meta)
+    : path_(path), xdmf_path_(run_layout::xdmf_path(path)), csv_path_(run_layout::csv_path(path)) {
+  h5::QuietErrors quiet;
+  const Particles& p = sim.state().particles;
+  particle_count_ = p.size();
+  dim_ = p.dim;
+  series_columns_ = meta.series_columns.size();
+  if (dim_ != 2 && dim_ != 3) throw std::invalid_argument(path + ": particles must be 2-D or 3-D");
+  if (!meta.overwrite)
+    for (const std::string& existing : {path_, xdmf_path_, csv_path_})
+      if (exists(existing))
+        throw std::runtime_error(existing + ": refusing to overwrite an existing run file (set "
+                                            "RunMetadata::overwrite to replace it)");
+
+  // Kill safety rests on two file settings: (1) no free-space reuse, so space the last
+  // flushed metadata points to is never overwritten by later raw data; (2) no metadata
+  // cache evictions, so no metadata reaches the disk between flushes. The second keeps the
+  // metadata of the run in memory (a few kB per frame). Superblock v2 (not v3) also means
+  // a crashed file carries no "open for writing" flag that would block reopening it.
+  h5::Handle fcpl(h5::check_id(H5Pcreate(H5P_FILE_CREATE), path_, "cannot create a property list"),
+                  H5Pclose);
+  h5::check(H5Pset_file_space_strategy(fcpl.get(), H5F_FSPACE_STRATEGY_NONE, 0, 1), path_,
+            "cannot set the file space strategy");
+  h5::Handle fapl(h5::check_id(H5Pcreate(H5P_FILE_ACCESS), path_, "cannot create a property list"),
+                  H5Pclose);
+  H5AC_cache_config_t cache{};
+  cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  h5::check(H5Pget_mdc_config(fapl.get(), &cache), path_, "cannot read the metadata cache config");
+  cache.evictions_enabled = false;
+  cache.incr_mode = H5C_incr__off;
+  cache.flash_incr_mode = H5C_flash_incr__off;
+  cache.decr_mode = H5C_decr__off;
+  h5::check(H5Pset_mdc_config(fapl.get(), &cache), path_, "cannot set the metadata cache config");
+
+  h5_ = std::make_unique<Hdf5State>();
+  h5_->file = h5::Handle(
+      h5::check_id(H5Fcreate(path_.c_str(), meta.overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL,
+                             fcpl.get(), fapl.get()),
+                   path_, "cannot create the run file"),
+      H5Fclose);
+  try {
+    write_meta(meta);
+    write_lattice(sim);
+    h5_->frames = h5::create_group(h5_->file.get(), run_layout::frames, path_);
+    h5_->frame_dcpl = h5::Handle(
+        h5::check_id(H5Pcreate(H5P_DATASET_CREATE), path_, "cannot create a property list"), H5Pclose);
+    h5::check(H5Pset_fill_time(h5_->frame_dcpl.get(), H5D_FILL_TIME_NEVER), path_,
+              "cannot set the fill time");
+    create_extendible_sets();
+    h5::Handle series = h5::create_group(h5_->file.get(), run_layout::series, path_);
+    h5::write_strings(h5_->file.get(), run_layout::series_columns, meta.series_columns, path_);
+    if (series_columns_ > 0)
+      h5_->series_values = h5::create_extendible(h5_->file.get(), run_layout::series_values,
+                                                 H5T_IEEE_F64LE, series_columns_, 256, path_);
+
+    csv_.reset(std::fopen(csv_path_.c_str(), meta.overwrite ? "w" : "wx"));
+    if (!csv_) throw std::runtime_error(csv_path_ + ": cannot create the series CSV (" +
+                                        std::strerror(errno) + ")");
+    std::string header;
+    for (std::size_t c = 0; c < meta.series_columns.size(); ++c) {
+      if (c > 0) header += ',';
+      header += csv_field(meta.series_columns[c]);
+    }
+    header += "\n";
+    if (std::fputs(header.c_str(), csv_.get()) < 0)
+      throw std::runtime_error(csv_path_ + ": cannot write the series CSV header");
+    flush();
+  } catch (...) {
+    // Leave nothing half-made behind: these files were created (or truncated) by us.
+    const bool csv_created = csv_ != nullptr;
+    csv_.reset();
+    h5_.reset();
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+    if (csv_created) std::filesystem::remove(csv_path_, ec);
+    if (meta.overwrite) std::filesystem::remove(xdmf_path_, ec); // it described the old run
+    throw;
+  }
+}
+
+RunWriter::~RunWriter() {
+  try {
+    close();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pmfrag: error closing run file: %s\n", e.what());
+  }
+}
+
+void RunWriter::require_open(const char* operation) const {
+  if (!h5_) throw std::logic_error(path_ + ": " + operation + " on a closed RunWriter");
+}
+
+void RunWriter::write_meta(const RunMetadata& meta) {
+  const std::string& f = path_;
+  h5::Handle group = h5::create_group(h5_->file.get(), run_layout::meta, f);
+  h5::write_string_attribute(group.get(), "format", run_layout::format_name, f);
+  const int version = run_layout::format_version;
+  h5::write_scalar_attribute(group.get(), "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version, f);
+  h5::write_string(group.get(), "case_toml", meta.case_toml, f);
+  h5::write_string(group.get(), "case_path", meta.case_path, f);
+  h5::write_string(group.get(), "build_info", meta.build_info, f);
+  h5::write_string(group.get(), "pmfrag_version", PMFRAG_VERSION, f);
+  h5::write_string(group.get(), "created", utc_now_iso8601(), f);
+}
+
+namespace {
+
+// Structure of arrays -> row-major (n x dim), the layout of the file.
+void interleave(const std::array<std::vector<double>, 3>& components, int dim, std::size_t n,
+                std::vector<double>& out) {
+  out.resize(n * std::size_t(dim));
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < dim; ++d) out[i * std::size_t(dim) + std::size_t(d)] = components[std::size_t(d)][i];
+}
+
+template <class T>
+void write_vector(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
+                  const std::vector<T>& values, const std::string& file) {
+  h5::write_dataset(parent, name, file_type, memory_type, {hsize_t(values.size())}, values.data(), file);
+}
+
+} // namespace
+
+void RunWriter::write_lattice(const Simulation& sim) {
+  const std::string& f = path_;
+  const Model& model = sim.model();
+  const State& state = sim.state();
+  const Particles& p = state.particles;
+  const BondSlots& slots = state.slots;
+  const std::size_t n = particle_count_;
+  h5::Handle group = h5::create_group(h5_->file.get(), run_layout::lattice, f);
+  const hid_t g = group.get();
+
+  const std::int32_t dim = dim_;
+  const std::uint64_t count = n;
+  h5::write_scalar_attribute(g, "dim", H5T_STD_I32LE, H5T_NATIVE_INT32, &dim, f);
+  h5::write_scalar_attribute(g, "particle_count", H5T_STD_U64LE, H5T_NATIVE_UINT64, &count, f);
+  h5::write_scalar_attribute(g, "r0", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.r0, f);
+  h5::write_scalar_attribute(g, "thickness", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.thickness, f);
+  h5::write_scalar_attribute(g, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.dt, f);
+  h5::write_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &state.time, f);
+  h5::write_scalar_attribute(g, "step", H5T_STD_U64LE, H5T_NATIVE_UINT64, &state.step, f);
+
+  interleave(p.x, dim_, n, scratch_);
+  h5::write_dataset(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n), hsize_t(dim_)},
+                    scratch_.data(), f);
+  write_vector(g, "phase", H5T_STD_U8LE, H5T_NATIVE_UINT8, p.phase, f);
+  write_vector(g, "motion_class", H5T_STD_U8LE, H5T_NATIVE_UINT8, p.motion, f);
+  h5::write_strings(g, "phase_names", model.phase_names, f);
+
+  std::vector<double> mass;
+  std::vector<std::uint8_t> mask, motion_phase;
+  for (const MotionClass& m : model.motion) {
+    mass.push_back(m.mass);
+    mask.push_back(m.constrained_mask);
+    motion_phase.push_back(m.phase);
+  }
+  write_vector(g, "motion_class_mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass, f);
+  write_vector(g, "motion_class_constrained_mask", H5T_STD_U8LE, H5T_NATIVE_UINT8, mask, f);
+  write_vector(g, "motion_class_phase", H5T_STD_U8LE, H5T_NATIVE_UINT8, motion_phase, f);
+
+  // Half bond list: each intact bond once, as (i, j, class) with i < j.
+  std::vector<std::uint32_t> bonds;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < slots.stride; ++k) {
+      const std::size_t s = slots.slot(i, k);
+      if (slots.bond_class[s] != 0 && i < slots.neighbour[s]) {
+        bonds.push_back(std::uint32_t(i));
+        bonds.push_back(slots.neighbour[s]);
+        bonds.push_back(slots.bond_class[s]);
+      }
+    }
+  h5::write_dataset(g, "bonds", H5T_STD_U32LE, H5T_NATIVE_UINT32, {hsize_t(bonds.size() / 3), 3},
+                    bonds.data(), f);
+  write_vector(g, "initial_bond_count", H5T_STD_U8LE, H5T_NATIVE_UINT8, slots.initial_count, f);
+
+  h5::Handle classes = h5::create_group(g, "bond_classes", f);
+  std::vector<std::string> type_name;
+  std::vector<std::int32_t> shell, law_p, law_q;
+  std::vector<double> G, H, rest, breaking;
+  for (const BondClass& c : model.classes.classes) {
+    type_name.push_back(c.type_name);
+    shell.push_back(c.shell);
+    law_p.push_back(c.law.p);
+    law_q.push_back(c.law.q);
+    G.push_back(c.law.G);
+    H.push_back(c.law.H);
+    rest.push_back(c.rest_length);
+    breaking.push_back(c.break_length);
+  }
+  const hid_t cg = classes.get();
+  h5::write_strings(cg, "type_name", type_name, f);
+  write_vector(cg, "shell", H5T_STD_I32LE, H5T_NATIVE_INT32, shell, f);
+  write_vector(cg, "p", H5T_STD_I32LE, H5T_NATIVE_INT32, law_p, f);
+  write_vector(cg, "q", H5T_STD_I32LE, H5T_NATIVE_INT32, law_q, f);
+  write_vector(cg, "G", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, G, f);
+  write_vector(cg, "H", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, H, f);
+  write_vector(cg, "rest_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rest, f);
+  write_vector(cg, "break_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, breaking, f);
+
+  std::vector<std::string> group_names;
+  h5::Handle groups = h5::create_group(g, "groups", f);
+  for (const Group& grp : model.groups) {
+    if (grp.name.empty() || grp.name == "." || grp.name.find('/') != std::string::npos)
+      throw std::runtime_error(f + ": group name '" + grp.name +
+                               "' cannot be stored (empty, '.' or containing '/')");
+    write_vector(groups.get(), grp.name.c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, grp.particles, f);
+    group_names.push_back(grp.name);
+  }
+  h5::write_strings(g, "group_names", group_names, f);
+}
+
+void RunWriter::create_extendible_sets() {
+  h5::Handle group = h5::create_group(h5_->file.get(), run_layout::breaks, path_);
+  const std::array<hid_t, kBreakColumns> types = {H5T_IEEE_F64LE, H5T_STD_U64LE, H5T_STD_U32LE,
+                                                  H5T_STD_U32LE,  H5T_STD_U32LE, H5T_STD_U8LE,
+                                                  H5T_IEEE_F64LE, H5T_IEEE_F64LE, H5T_IEEE_F64LE};
+  for (int c = 0; c < kBreakColumns; ++c)
+    h5_->breaks[std::size_t(c)] = h5::create_extendible(group.get(), break_column_names[std::size_t(c)],
+                                                        types[std::size_t(c)], c == kMidpoint ? 3 : 0,
+                                                        1024, path_);
+}
+
+void RunWriter::write_frame(const Simulation& sim) {
+  require_open("write_frame");
+  h5::QuietErrors quiet;
+  const State& state = sim.state();
+  const Particles& p = state.particles;
+  const std::size_t n = particle_count_;
+  if (p.size() != n || p.dim != dim_)
+    throw std::invalid_argument(path_ + ": write_frame: the simulation has " +
+                                std::to_string(p.size()) + " particles in " + std::to_string(p.dim) +
+                                "-D, the run was created with " + std::to_string(n) + " in " +
+                                std::to_string(dim_) + "-D");
+  if (state.slots.initial_count.size() != n ||
+      state.slots.bond_class.size() != n * std::size_t(state.slots.stride))
+    throw std::invalid_argument(path_ + ": write_frame: bond slots do not match the particles");
+
+  const std::size_t k = frame_times_.size();
+  const std::string name = run_layout::frame_name(k);
+  h5::Handle group = h5::create_group(h5_->frames.get(), name, path_);
+  const hid_t g = group.get();
+  h5::write_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &state.time, path_);
+  h5::write_scalar_attribute(g, "step", H5T_STD_U64LE, H5T_NATIVE_UINT64, &state.step, path_);
+  const std::vector<hsize_t> vector_dims = {hsize_t(n), hsize_t(dim_)};
+  const hid_t dcpl = h5_->frame_dcpl.get();
+  interleave(p.x, dim_, n, scratch_);
+  h5::write_dataset(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  interleave(p.v, dim_, n, scratch_);
+  h5::write_dataset(g, "velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  interleave(p.f, dim_, n, scratch_);
+  h5::write_dataset(g, "forces", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  scratch_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) scratch_[i] = state.slots.damage(i);
+  h5::write_dataset(g, "damage", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n)}, scratch_.data(), path_, dcpl);
+  h5::check(group.close(), path_, "cannot close frame group " + name);
+  frame_times_.push_back(state.time);
+}
+
+void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
+  require_open("append_break_events");
+  if (events.empty()) return;
+  h5::QuietErrors quiet;
+  const std::size_t k = events.size();
+  std::vector<double> time(k), midpoint(3 * k), stretch(k), energy(k);
+  std::vector<std::uint64_t> step(k);
+  std::vector<std::uint32_t> i(k), j(k), slot(k);
+  std::vector<std::uint8_t> bond_class(k);
+  for (std::size_t e = 0; e < k; ++e) {
+    const BreakEvent& b = events[e];
+    time[e] = b.time;
+    step[e] = b.step;
+    i[e] = b.i;
+    j[e] = b.j;
+    slot[e] = b.slot;
+    bond_class[e] = b.bond_class;
+    for (int c = 0; c < 3; ++c) midpoint[3 * e + std::size_t(c)] = b.midpoint[c];
+    stretch[e] = b.stretch;
+    energy[e] = b.energy;
+  }
+  const std::array<std::pair<hid_t, const void*>, kBreakColumns> columns = {{
+      {H5T_NATIVE_DOUBLE, time.data()},
+      {H5T_NATIVE_UINT64, step.data()},
+      {H5T_NATIVE_UINT32, i.data()},
+      {H5T_NATIVE_UINT32, j.data()},
+      {H5T_NATIVE_UINT32, slot.data()},
+      {H5T_NATIVE_UINT8, bond_class.data()},
+      {H5T_NATIVE_DOUBLE, midpoint.data()},
+      {H5T_NATIVE_DOUBLE, stretch.data()},
+      {H5T_NATIVE_DOUBLE, energy.data()},
+  }};
+  for (std::size_t c = 0; c < kBreakColumns; ++c)
+    h5::append_rows(h5_->breaks[c].get(), columns[c].first, c == kMidpoint ? 3 : 0, k,
+                    columns[c].second, path_, std::string(run_layout::breaks) + "/" + break_column_names[c]);
+}
+
+void RunWriter::append_series(const std::vector<double>& row) {
+  require_open("append_series");
+  if (series_columns_ == 0 || row.size() != series_columns_)
+    throw std::invalid_argument(path_ + ": append_series: row of " + std::to_string(row.size()) +
+                                " values, the run declared " + std::to_string(series_columns_) +
+                                " series columns");
+  h5::QuietErrors quiet;
+  h5::append_rows(h5_->series_values.get(), H5T_NATIVE_DOUBLE, series_columns_, 1, row.data(), path_,
+                  run_layout::series_values);
+  std::string line;
+  char buffer[40];
+  for (std::size_t c = 0; c < row.size(); ++c) {
+    std::snprintf(buffer, sizeof buffer, c ? ",%.17g" : "%.17g", row[c]);
+    line += buffer;
+  }
+  line += "\n";
+  if (std::fputs(line.c_str(), csv_.get()) < 0 || std::fflush(csv_.get()) != 0)
+    throw std::runtime_error(csv_path_ + ": cannot append to the series CSV (" + std::strerror(errno) + ")");
+}
+
+void RunWriter::flush() {
+  require_open("flush");
+  h5::QuietErrors quiet;
+  h5::check(H5Fflush(h5_->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
+  if (csv_ && std::fflush(csv_.get()) != 0)
+    throw std::runtime_error(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) + ")");
+  // Only after the HDF5 flush: the sidecar never lists a frame the file might lose.
+  write_xdmf();
+}
+
+void RunWriter::write_xdmf() const {
+  const std::string h5_name = std::filesystem::path(path_).filename().string();
+  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, frame_times_));
+}
+
+void RunWriter::close() {
+  if (!h5_) return;
+  h5::QuietErrors quiet;
+  std::unique_ptr<Hdf5State> state = std::move(h5_); // closed even if flushing fails
+  std::unique_ptr<std::FILE, CloseFile> csv = std::move(csv_);
+  h5::check(H5Fflush(state->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
+  const std::string h5_name = std::filesystem::path(path_).filename().string();
+  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, frame_times_));
+  for (auto& dataset : state->breaks) h5::check(dataset.close(), path_, "cannot close a /breaks dataset");
+  h5::check(state->series_values.close(), path_, "cannot close /series/values");
+  h5::check(state->frames.close(), path_, "cannot close /frames");
+  h5::check(state->frame_dcpl.close(), path_, "cannot close a property list");
+  h5::check(state->file.close(), path_, "cannot close the run file");
+  if (csv && std::fclose(csv.release()) != 0)
+    throw std::runtime_error(csv_path_ + ": cannot close the series CSV");
+}
+
+} // namespace pm
