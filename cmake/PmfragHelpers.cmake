@@ -1,10 +1,11 @@
-# pmfrag_add_test(NAME SOURCES... LIBS...): one GoogleTest executable, discovered by ctest.
+# pmfrag_add_test(NAME SOURCES... LIBS... [PREFIX p]): one GoogleTest executable, discovered by
+# ctest; PREFIX is prepended to every discovered test name (so `ctest -R p` selects them).
 include(GoogleTest)
 function(pmfrag_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "PREFIX" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} pmfrag_options GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PMFRAG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${ARG_PREFIX}" PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction()

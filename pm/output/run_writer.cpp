@@ -128,10 +128,13 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
     const bool csv_created = csv_ != nullptr;
     csv_.reset();
     h5_.reset();
-    std::error_code ec;
-    std::filesystem::remove(path_, ec);
-    if (csv_created) std::filesystem::remove(csv_path_, ec);
-    if (meta.overwrite) std::filesystem::remove(xdmf_path_, ec); // it described the old run
+    auto remove_regular_file = [](const std::string& file) {
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(file, ec)) std::filesystem::remove(file, ec);
+    };
+    remove_regular_file(path_);
+    if (csv_created) remove_regular_file(csv_path_);
+    if (meta.overwrite) remove_regular_file(xdmf_path_); // it described the replaced run
     throw;
   }
 }
