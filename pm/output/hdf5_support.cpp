@@ -14,14 +14,18 @@ QuietErrors::QuietErrors() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
-QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, previous_func_, previous_data_); }
+QuietErrors::~QuietErrors() {
+  H5Eset_auto2(H5E_DEFAULT, previous_func_, previous_data_);
+}
 
 namespace {
 
 herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
   auto* text = static_cast<std::string*>(client);
-  if (text->size() > 600) return 0;
-  if (!text->empty()) text->append("; ");
+  if (text->size() > 600)
+    return 0;
+  if (!text->empty())
+    text->append("; ");
   text->append(err->desc ? err->desc : "?");
   return 0;
 }
@@ -31,7 +35,8 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
 std::size_t plausible_bytes(hid_t object, int filters) {
   Handle file_id(H5Iget_file_id(object), H5Fclose);
   hsize_t size = 0;
-  if (!file_id.valid() || H5Fget_filesize(file_id.get(), &size) < 0) return 0;
+  if (!file_id.valid() || H5Fget_filesize(file_id.get(), &size) < 0)
+    return 0;
   const hsize_t factor = filters > 0 ? 1032 : 1;
   const hsize_t cap = std::numeric_limits<std::size_t>::max() / factor;
   return size > cap ? std::numeric_limits<std::size_t>::max() : std::size_t(size * factor);
@@ -43,17 +48,23 @@ void check_bytes(hid_t object, const DatasetInfo& info, std::size_t element_size
   if (element_size != 0 && n > std::numeric_limits<std::size_t>::max() / element_size)
     throw std::runtime_error(file + ": dataset " + object_name + " has an impossible size");
   if (n * element_size > plausible_bytes(object, info.filters))
-    throw std::runtime_error(file + ": dataset " + object_name + " claims " +
-                             std::to_string(n) + " elements, more than the file can hold");
+    throw std::runtime_error(file + ": dataset " + object_name + " claims " + std::to_string(n) +
+                             " elements, more than the file can hold");
 }
 
 template <class T> hid_t native_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return H5T_NATIVE_UINT64;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return H5T_NATIVE_INT32;
-  else static_assert(sizeof(T) == 0, "unsupported element type");
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return H5T_NATIVE_UINT8;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return H5T_NATIVE_UINT64;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return H5T_NATIVE_INT32;
+  else
+    static_assert(sizeof(T) == 0, "unsupported element type");
 }
 
 Handle string_type(std::size_t size, const std::string& file) {
@@ -66,7 +77,8 @@ Handle string_type(std::size_t size, const std::string& file) {
 
 std::string strip_padding(const char* data, std::size_t size) {
   std::size_t len = 0;
-  while (len < size && data[len] != '\0') ++len;
+  while (len < size && data[len] != '\0')
+    ++len;
   return std::string(data, len);
 }
 
@@ -75,15 +87,15 @@ Handle open_scalar_attribute(hid_t object, const std::string& name, H5T_class_t 
                              const std::string& file, const std::string& object_name) {
   const std::string what = "attribute " + name + " of " + object_name;
   const htri_t exists = H5Aexists(object, name.c_str());
-  if (exists <= 0) fail(file, "missing " + what);
+  if (exists <= 0)
+    fail(file, "missing " + what);
   Handle attr(check_id(H5Aopen(object, name.c_str(), H5P_DEFAULT), file, "cannot open " + what),
               H5Aclose);
   Handle space(check_id(H5Aget_space(attr.get()), file, "cannot read the shape of " + what),
                H5Sclose);
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
     throw std::runtime_error(file + ": " + what + " is not a single value");
-  Handle type(check_id(H5Aget_type(attr.get()), file, "cannot read the type of " + what),
-              H5Tclose);
+  Handle type(check_id(H5Aget_type(attr.get()), file, "cannot read the type of " + what), H5Tclose);
   if (H5Tget_class(type.get()) != expected)
     throw std::runtime_error(file + ": " + what + " has the wrong type");
   return attr;
@@ -104,12 +116,14 @@ void fail(const std::string& file, const std::string& what) {
 }
 
 hid_t check_id(hid_t id, const std::string& file, const std::string& what) {
-  if (id < 0) fail(file, what);
+  if (id < 0)
+    fail(file, what);
   return id;
 }
 
 void check(herr_t status, const std::string& file, const std::string& what) {
-  if (status < 0) fail(file, what);
+  if (status < 0)
+    fail(file, what);
 }
 
 Handle create_group(hid_t parent, const std::string& name, const std::string& file) {
@@ -130,7 +144,8 @@ void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t
                        file, "cannot create dataset " + name),
               H5Dclose);
   std::size_t n = 1;
-  for (hsize_t d : dims) n *= std::size_t(d);
+  for (hsize_t d : dims)
+    n *= std::size_t(d);
   if (n > 0)
     check(H5Dwrite(dset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file,
           "cannot write dataset " + name);
@@ -148,21 +163,23 @@ void write_string(hid_t parent, const std::string& name, const std::string& valu
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values,
                    const std::string& file) {
   std::size_t width = 1;
-  for (const auto& v : values) width = std::max(width, v.size());
+  for (const auto& v : values)
+    width = std::max(width, v.size());
   Handle type = string_type(width, file);
   std::vector<char> buffer(std::max<std::size_t>(values.size(), 1) * width, '\0');
   for (std::size_t k = 0; k < values.size(); ++k)
     std::memcpy(buffer.data() + k * width, values[k].data(), values[k].size());
-  write_dataset(parent, name, type.get(), type.get(), {hsize_t(values.size())}, buffer.data(), file);
+  write_dataset(parent, name, type.get(), type.get(), {hsize_t(values.size())}, buffer.data(),
+                file);
 }
 
 void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_type,
                             hid_t memory_type, const void* value, const std::string& file) {
   Handle space(check_id(H5Screate(H5S_SCALAR), file, "cannot create a scalar dataspace"), H5Sclose);
-  Handle attr(check_id(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                                  H5P_DEFAULT),
-                       file, "cannot create attribute " + name),
-              H5Aclose);
+  Handle attr(
+      check_id(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+               file, "cannot create attribute " + name),
+      H5Aclose);
   check(H5Awrite(attr.get(), memory_type, value), file, "cannot write attribute " + name);
   check(attr.close(), file, "cannot close attribute " + name);
 }
@@ -195,7 +212,8 @@ Handle create_extendible(hid_t parent, const std::string& name, hid_t file_type,
 
 void append_rows(hid_t dataset, hid_t memory_type, std::size_t columns, std::size_t rows,
                  const void* data, const std::string& file, const std::string& object) {
-  if (rows == 0) return;
+  if (rows == 0)
+    return;
   const int rank = columns == 0 ? 1 : 2;
   Handle old_space(check_id(H5Dget_space(dataset), file, "cannot read the shape of " + object),
                    H5Sclose);
@@ -210,9 +228,9 @@ void append_rows(hid_t dataset, hid_t memory_type, std::size_t columns, std::siz
                H5Sclose);
   check(H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, start, nullptr, count, nullptr), file,
         "cannot select rows of " + object);
-  Handle memory(check_id(H5Screate_simple(rank, count, nullptr), file,
-                         "cannot create a memory dataspace"),
-                H5Sclose);
+  Handle memory(
+      check_id(H5Screate_simple(rank, count, nullptr), file, "cannot create a memory dataspace"),
+      H5Sclose);
   check(H5Dwrite(dataset, memory_type, memory.get(), space.get(), H5P_DEFAULT, data), file,
         "cannot append to " + object);
 }
@@ -235,31 +253,35 @@ bool link_exists(hid_t parent, const std::string& path) {
     const std::string prefix = path.substr(0, pos);
     if (!prefix.empty() && prefix != "/" && H5Lexists(parent, prefix.c_str(), H5P_DEFAULT) <= 0)
       return false;
-    if (pos == std::string::npos) return true;
+    if (pos == std::string::npos)
+      return true;
   }
 }
 
 Handle open_group(hid_t parent, const std::string& name, const std::string& file) {
-  if (!link_exists(parent, name)) throw std::runtime_error(file + ": missing group " + name);
+  if (!link_exists(parent, name))
+    throw std::runtime_error(file + ": missing group " + name);
   H5O_info_t info;
   check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), file,
         "cannot inspect " + name);
-  if (info.type != H5O_TYPE_GROUP) throw std::runtime_error(file + ": " + name + " is not a group");
-  return Handle(check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), file,
-                         "cannot open group " + name),
-                H5Gclose);
+  if (info.type != H5O_TYPE_GROUP)
+    throw std::runtime_error(file + ": " + name + " is not a group");
+  return Handle(
+      check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), file, "cannot open group " + name),
+      H5Gclose);
 }
 
 Handle open_dataset(hid_t parent, const std::string& name, const std::string& file) {
-  if (!link_exists(parent, name)) throw std::runtime_error(file + ": missing dataset " + name);
+  if (!link_exists(parent, name))
+    throw std::runtime_error(file + ": missing dataset " + name);
   H5O_info_t info;
   check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), file,
         "cannot inspect " + name);
   if (info.type != H5O_TYPE_DATASET)
     throw std::runtime_error(file + ": " + name + " is not a dataset");
-  return Handle(check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), file,
-                         "cannot open dataset " + name),
-                H5Dclose);
+  return Handle(
+      check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), file, "cannot open dataset " + name),
+      H5Dclose);
 }
 
 DatasetInfo inspect(hid_t dataset, const std::string& file, const std::string& object) {
@@ -267,10 +289,12 @@ DatasetInfo inspect(hid_t dataset, const std::string& file, const std::string& o
   Handle space(check_id(H5Dget_space(dataset), file, "cannot read the shape of " + object),
                H5Sclose);
   const int rank = H5Sget_simple_extent_ndims(space.get());
-  if (rank < 0 || rank > 8) fail(file, "dataset " + object + " has an unusable rank");
+  if (rank < 0 || rank > 8)
+    fail(file, "dataset " + object + " has an unusable rank");
   info.dims.resize(std::size_t(rank));
-  if (rank > 0) check(H5Sget_simple_extent_dims(space.get(), info.dims.data(), nullptr), file,
-                      "cannot read the dimensions of " + object);
+  if (rank > 0)
+    check(H5Sget_simple_extent_dims(space.get(), info.dims.data(), nullptr), file,
+          "cannot read the dimensions of " + object);
   Handle type(check_id(H5Dget_type(dataset), file, "cannot read the type of " + object), H5Tclose);
   info.type_class = H5Tget_class(type.get());
   info.type_size = H5Tget_size(type.get());
@@ -334,7 +358,8 @@ std::vector<char> read_fixed_strings(hid_t parent, const std::string& name, std:
                              std::to_string(rank));
   width = info.type_size;
   count = info.elements();
-  if (width == 0) throw std::runtime_error(file + ": dataset " + name + " has zero-width strings");
+  if (width == 0)
+    throw std::runtime_error(file + ": dataset " + name + " has zero-width strings");
   check_bytes(dset.get(), info, width, file, name);
   std::vector<char> buffer(count * width, '\0');
   if (!buffer.empty()) {
@@ -360,7 +385,8 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name,
   const std::vector<char> buffer = read_fixed_strings(parent, name, 1, count, width, file);
   std::vector<std::string> values;
   values.reserve(count);
-  for (std::size_t k = 0; k < count; ++k) values.push_back(strip_padding(buffer.data() + k * width, width));
+  for (std::size_t k = 0; k < count; ++k)
+    values.push_back(strip_padding(buffer.data() + k * width, width));
   return values;
 }
 
@@ -373,8 +399,8 @@ double read_double_attribute(hid_t object, const std::string& name, const std::s
   return value;
 }
 
-std::uint64_t read_uint64_attribute(hid_t object, const std::string& name,
-                                    const std::string& file, const std::string& object_name) {
+std::uint64_t read_uint64_attribute(hid_t object, const std::string& name, const std::string& file,
+                                    const std::string& object_name) {
   Handle attr = open_scalar_attribute(object, name, H5T_INTEGER, file, object_name);
   std::uint64_t value = 0;
   check(H5Aread(attr.get(), H5T_NATIVE_UINT64, &value), file,
@@ -382,8 +408,8 @@ std::uint64_t read_uint64_attribute(hid_t object, const std::string& name,
   return value;
 }
 
-std::string read_string_attribute(hid_t object, const std::string& name,
-                                  const std::string& file, const std::string& object_name) {
+std::string read_string_attribute(hid_t object, const std::string& name, const std::string& file,
+                                  const std::string& object_name) {
   Handle attr = open_scalar_attribute(object, name, H5T_STRING, file, object_name);
   Handle type(check_id(H5Aget_type(attr.get()), file, "cannot read an attribute type"), H5Tclose);
   if (H5Tis_variable_str(type.get()) != 0)

@@ -36,7 +36,8 @@ public:
   // Closes now and reports the status (the destructor ignores it).
   herr_t close() {
     herr_t status = 0;
-    if (id_ >= 0 && closer_) status = closer_(id_);
+    if (id_ >= 0 && closer_)
+      status = closer_(id_);
     id_ = -1;
     return status;
   }
@@ -111,9 +112,9 @@ Handle open_group(hid_t parent, const std::string& name, const std::string& file
 Handle open_dataset(hid_t parent, const std::string& name, const std::string& file);
 DatasetInfo inspect(hid_t dataset, const std::string& file, const std::string& object);
 
-// Reads a numeric dataset whose file type is of `expected_class` into `memory_type`
-// elements of `element_size` bytes; `rank` must match, dims are returned for shape checks.
-// Refuses sizes the file cannot hold (`file_bytes` bound) before allocating.
+// Reads a numeric dataset into T (double, uint8/32/64, int32); the file's type class (float
+// or integer) and `rank` must match, dims are returned for the caller's shape checks.
+// Refuses element counts the file cannot hold (bounded by the file size) before allocating.
 template <class T>
 std::vector<T> read_numeric(hid_t parent, const std::string& name, std::size_t rank,
                             std::vector<hsize_t>& dims, const std::string& file);
@@ -122,10 +123,10 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name,
                                       const std::string& file);
 double read_double_attribute(hid_t object, const std::string& name, const std::string& file,
                              const std::string& object_name);
-std::uint64_t read_uint64_attribute(hid_t object, const std::string& name,
-                                    const std::string& file, const std::string& object_name);
-std::string read_string_attribute(hid_t object, const std::string& name,
-                                  const std::string& file, const std::string& object_name);
+std::uint64_t read_uint64_attribute(hid_t object, const std::string& name, const std::string& file,
+                                    const std::string& object_name);
+std::string read_string_attribute(hid_t object, const std::string& name, const std::string& file,
+                                  const std::string& object_name);
 // Names of the links directly under a group, in HDF5's (name) order.
 std::vector<std::string> list_links(hid_t group, const std::string& file,
                                     const std::string& object);

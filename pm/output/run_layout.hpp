@@ -28,13 +28,17 @@ inline std::string frame_name(std::size_t k) {
   std::snprintf(buffer, sizeof buffer, "%06zu", k);
   return buffer;
 }
-inline std::string frame_path(std::size_t k) { return std::string(frames) + "/" + frame_name(k); }
+inline std::string frame_path(std::size_t k) {
+  return std::string(frames) + "/" + frame_name(k);
+}
 
 // Sidecars next to `<stem>.h5`: `<stem>.xmf` and `<stem>_series.csv`.
 inline std::string path_stem(const std::string& h5_path) {
   return std::filesystem::path(h5_path).replace_extension().string();
 }
-inline std::string xdmf_path(const std::string& h5_path) { return path_stem(h5_path) + ".xmf"; }
+inline std::string xdmf_path(const std::string& h5_path) {
+  return path_stem(h5_path) + ".xmf";
+}
 inline std::string csv_path(const std::string& h5_path) {
   return path_stem(h5_path) + "_series.csv";
 }

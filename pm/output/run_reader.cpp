@@ -23,7 +23,8 @@ namespace {
 std::string shape_text(const std::vector<hsize_t>& dims) {
   std::string s = "(";
   for (std::size_t k = 0; k < dims.size(); ++k) {
-    if (k > 0) s += ", ";
+    if (k > 0)
+      s += ", ";
     s += std::to_string(dims[k]);
   }
   return s + ")";
@@ -37,10 +38,12 @@ void expect_shape(const std::vector<hsize_t>& dims, const std::vector<hsize_t>& 
 
 // A 1-D dataset of exactly `length` elements (any length if length < 0).
 template <class T>
-std::vector<T> read_1d(hid_t loc, const std::string& name, long long length, const std::string& file) {
+std::vector<T> read_1d(hid_t loc, const std::string& name, long long length,
+                       const std::string& file) {
   std::vector<hsize_t> dims;
   std::vector<T> values = h5::read_numeric<T>(loc, name, 1, dims, file);
-  if (length >= 0) expect_shape(dims, {hsize_t(length)}, file, name);
+  if (length >= 0)
+    expect_shape(dims, {hsize_t(length)}, file, name);
   return values;
 }
 
@@ -53,7 +56,8 @@ std::array<std::vector<double>, 3> read_vectors(hid_t loc, const std::string& na
   std::array<std::vector<double>, 3> out;
   for (int d = 0; d < dim; ++d) {
     out[std::size_t(d)].resize(n);
-    for (std::size_t i = 0; i < n; ++i) out[std::size_t(d)][i] = flat[i * std::size_t(dim) + std::size_t(d)];
+    for (std::size_t i = 0; i < n; ++i)
+      out[std::size_t(d)][i] = flat[i * std::size_t(dim) + std::size_t(d)];
   }
   return out;
 }
@@ -63,8 +67,9 @@ void check_below(const std::vector<T>& values, std::size_t limit, const std::str
                  const std::string& object, const std::string& limit_name) {
   for (std::size_t k = 0; k < values.size(); ++k)
     if (std::size_t(values[k]) >= limit)
-      malformed(file, object, "entry " + std::to_string(k) + " = " + std::to_string(values[k]) +
-                                  " is not below " + limit_name + " (" + std::to_string(limit) + ")");
+      malformed(file, object,
+                "entry " + std::to_string(k) + " = " + std::to_string(values[k]) +
+                    " is not below " + limit_name + " (" + std::to_string(limit) + ")");
 }
 
 } // namespace
@@ -72,27 +77,34 @@ void check_below(const std::vector<T>& values, std::size_t limit, const std::str
 RunReader::RunReader(const std::string& path) : path_(path), h5_(std::make_unique<Hdf5State>()) {
   h5::QuietErrors quiet;
   const htri_t is_hdf5 = H5Fis_hdf5(path_.c_str());
-  if (is_hdf5 < 0) h5::fail(path_, "cannot open the run file");
-  if (is_hdf5 == 0) throw std::runtime_error(path_ + ": not an HDF5 file");
+  if (is_hdf5 < 0)
+    h5::fail(path_, "cannot open the run file");
+  if (is_hdf5 == 0)
+    throw std::runtime_error(path_ + ": not an HDF5 file");
   h5_->file = h5::Handle(h5::check_id(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path_,
                                       "cannot open the run file"),
                          H5Fclose);
   const hid_t f = h5_->file.get();
   h5::Handle meta = h5::open_group(f, run_layout::meta, path_);
-  if (h5::read_string_attribute(meta.get(), "format", path_, run_layout::meta) != run_layout::format_name)
+  if (h5::read_string_attribute(meta.get(), "format", path_, run_layout::meta) !=
+      run_layout::format_name)
     throw std::runtime_error(path_ + ": not a pmfrag run file (/meta format tag)");
-  const std::uint64_t version = h5::read_uint64_attribute(meta.get(), "format_version", path_, run_layout::meta);
+  const std::uint64_t version =
+      h5::read_uint64_attribute(meta.get(), "format_version", path_, run_layout::meta);
   if (version != std::uint64_t(run_layout::format_version))
-    throw std::runtime_error(path_ + ": unsupported run file format version " + std::to_string(version));
+    throw std::runtime_error(path_ + ": unsupported run file format version " +
+                             std::to_string(version));
 
   h5::Handle lattice = h5::open_group(f, run_layout::lattice, path_);
   h5::Handle positions = h5::open_dataset(lattice.get(), "positions", path_);
   const h5::DatasetInfo info = h5::inspect(positions.get(), path_, "/lattice/positions");
   if (info.dims.size() != 2 || (info.dims[1] != 2 && info.dims[1] != 3))
-    malformed(path_, "/lattice/positions", "shape " + shape_text(info.dims) + ", expected (n, 2|3)");
+    malformed(path_, "/lattice/positions",
+              "shape " + shape_text(info.dims) + ", expected (n, 2|3)");
   particle_count_ = std::size_t(info.dims[0]);
   dim_ = int(info.dims[1]);
-  if (h5::read_uint64_attribute(lattice.get(), "particle_count", path_, run_layout::lattice) != particle_count_)
+  if (h5::read_uint64_attribute(lattice.get(), "particle_count", path_, run_layout::lattice) !=
+      particle_count_)
     malformed(path_, "/lattice", "particle_count attribute disagrees with /lattice/positions");
   list_frames();
 }
@@ -106,15 +118,18 @@ void RunReader::list_frames() {
   h5::Handle group = h5::open_group(h5_->file.get(), run_layout::frames, path_);
   std::vector<std::pair<std::uint64_t, std::string>> indexed;
   for (const std::string& name : h5::list_links(group.get(), path_, run_layout::frames)) {
-    const bool numeric = !name.empty() && name.size() <= 12 &&
-                         std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
-    if (!numeric) malformed(path_, run_layout::frames, "member '" + name + "' is not a frame number");
+    const bool numeric =
+        !name.empty() && name.size() <= 12 &&
+        std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (!numeric)
+      malformed(path_, run_layout::frames, "member '" + name + "' is not a frame number");
     indexed.emplace_back(std::stoull(name), name);
   }
   std::sort(indexed.begin(), indexed.end());
   for (std::size_t k = 1; k < indexed.size(); ++k)
     if (indexed[k].first == indexed[k - 1].first)
-      malformed(path_, run_layout::frames, "frame number " + std::to_string(indexed[k].first) + " appears twice");
+      malformed(path_, run_layout::frames,
+                "frame number " + std::to_string(indexed[k].first) + " appears twice");
   frames_.clear();
   for (const auto& [index, name] : indexed) {
     const std::string object = std::string(run_layout::frames) + "/" + name;
@@ -164,7 +179,8 @@ LatticeRecord RunReader::lattice() const {
 
   L.motion_class_mass = read_1d<double>(g, "motion_class_mass", -1, f);
   const long long motion_count = static_cast<long long>(L.motion_class_mass.size());
-  L.motion_class_constrained_mask = read_1d<std::uint8_t>(g, "motion_class_constrained_mask", motion_count, f);
+  L.motion_class_constrained_mask =
+      read_1d<std::uint8_t>(g, "motion_class_constrained_mask", motion_count, f);
   L.motion_class_phase = read_1d<std::uint8_t>(g, "motion_class_phase", motion_count, f);
   check_below(L.motion_class, L.motion_class_mass.size(), f, "/lattice/motion_class",
               "the number of motion classes");
@@ -174,7 +190,8 @@ LatticeRecord RunReader::lattice() const {
     const hid_t c = cg.get();
     const std::vector<std::string> type_name = h5::read_strings(c, "type_name", f);
     const long long m = static_cast<long long>(type_name.size());
-    if (m < 1) malformed(f, "/lattice/bond_classes", "no classes (class 0 must exist)");
+    if (m < 1)
+      malformed(f, "/lattice/bond_classes", "no classes (class 0 must exist)");
     const auto shell = read_1d<std::int32_t>(c, "shell", m, f);
     const auto p = read_1d<std::int32_t>(c, "p", m, f);
     const auto q = read_1d<std::int32_t>(c, "q", m, f);
@@ -183,18 +200,21 @@ LatticeRecord RunReader::lattice() const {
     const auto rest = read_1d<double>(c, "rest_length", m, f);
     const auto breaking = read_1d<double>(c, "break_length", m, f);
     for (std::size_t k = 0; k < type_name.size(); ++k)
-      L.bond_classes.push_back(BondClass{type_name[k], shell[k], PowerLaw{p[k], q[k], G[k], H[k]}, rest[k], breaking[k]});
+      L.bond_classes.push_back(BondClass{type_name[k], shell[k], PowerLaw{p[k], q[k], G[k], H[k]},
+                                         rest[k], breaking[k]});
   }
   {
     std::vector<hsize_t> dims;
     const auto flat = h5::read_numeric<std::uint32_t>(g, "bonds", 2, dims, f);
-    if (dims[1] != 3) malformed(f, "/lattice/bonds", "shape " + shape_text(dims) + ", expected (b, 3)");
+    if (dims[1] != 3)
+      malformed(f, "/lattice/bonds", "shape " + shape_text(dims) + ", expected (b, 3)");
     L.bonds.resize(std::size_t(dims[0]));
     for (std::size_t b = 0; b < L.bonds.size(); ++b) {
       const std::uint32_t i = flat[3 * b], j = flat[3 * b + 1], c = flat[3 * b + 2];
       if (!(i < j && j < n) || c == 0 || c >= L.bond_classes.size())
-        malformed(f, "/lattice/bonds", "row " + std::to_string(b) + " is not (i < j < n, 0 < class < " +
-                                           std::to_string(L.bond_classes.size()) + ")");
+        malformed(f, "/lattice/bonds",
+                  "row " + std::to_string(b) + " is not (i < j < n, 0 < class < " +
+                      std::to_string(L.bond_classes.size()) + ")");
       L.bonds[b] = BondRecord{i, j, std::uint8_t(c)};
     }
   }
@@ -226,7 +246,8 @@ FrameRecord RunReader::frame(std::size_t k) const {
   r.positions = read_vectors(g, "positions", particle_count_, dim_, path_ + ":" + object);
   r.velocities = read_vectors(g, "velocities", particle_count_, dim_, path_ + ":" + object);
   r.forces = read_vectors(g, "forces", particle_count_, dim_, path_ + ":" + object);
-  r.damage = read_1d<double>(g, "damage", static_cast<long long>(particle_count_), path_ + ":" + object);
+  r.damage =
+      read_1d<double>(g, "damage", static_cast<long long>(particle_count_), path_ + ":" + object);
   return r;
 }
 
@@ -271,21 +292,24 @@ SeriesRecord RunReader::series() const {
   SeriesRecord s;
   s.columns = h5::read_strings(f, run_layout::series_columns, path_);
   if (!h5::link_exists(f, run_layout::series_values)) {
-    if (!s.columns.empty()) malformed(path_, run_layout::series_values, "missing although columns are declared");
+    if (!s.columns.empty())
+      malformed(path_, run_layout::series_values, "missing although columns are declared");
     return s;
   }
   std::vector<hsize_t> dims;
   s.values = h5::read_numeric<double>(f, run_layout::series_values, 2, dims, path_);
   if (dims[1] != s.columns.size())
-    malformed(path_, run_layout::series_values, "shape " + shape_text(dims) + " does not match " +
-                                                     std::to_string(s.columns.size()) + " columns");
+    malformed(path_, run_layout::series_values,
+              "shape " + shape_text(dims) + " does not match " + std::to_string(s.columns.size()) +
+                  " columns");
   s.rows = std::size_t(dims[0]);
   return s;
 }
 
 bool RunReader::has_dataset(const std::string& dataset_path) const {
   h5::QuietErrors quiet;
-  if (!h5::link_exists(h5_->file.get(), dataset_path)) return false;
+  if (!h5::link_exists(h5_->file.get(), dataset_path))
+    return false;
   H5O_info_t info;
   if (H5Oget_info_by_name(h5_->file.get(), dataset_path.c_str(), &info, H5P_DEFAULT) < 0) {
     h5::take_error_stack();

@@ -29,17 +29,17 @@ struct BondRecord {
 struct LatticeRecord {
   int dim = 2;
   std::size_t particle_count = 0;
-  double r0 = 0, thickness = 0, dt = 0;        // [m], [m], [s]
-  double time = 0;                             // time of the state the lattice was taken at [s]
+  double r0 = 0, thickness = 0, dt = 0; // [m], [m], [s]
+  double time = 0;                      // time of the state the lattice was taken at [s]
   std::uint64_t step = 0;
   std::array<std::vector<double>, 3> positions; // [m]; components >= dim are empty
   std::vector<std::uint8_t> phase, motion_class, initial_bond_count;
   std::vector<std::string> phase_names;
-  std::vector<double> motion_class_mass;        // [kg]
+  std::vector<double> motion_class_mass; // [kg]
   std::vector<std::uint8_t> motion_class_constrained_mask, motion_class_phase;
-  std::vector<BondRecord> bonds;                // intact bonds at creation, i < j
-  std::vector<BondClass> bond_classes;          // index = class id; 0 is "none"
-  std::vector<Group> groups;                    // in model order
+  std::vector<BondRecord> bonds;       // intact bonds at creation, i < j
+  std::vector<BondClass> bond_classes; // index = class id; 0 is "none"
+  std::vector<Group> groups;           // in model order
 };
 
 struct FrameInfo {
@@ -52,14 +52,16 @@ struct FrameRecord {
   double time = 0;
   std::uint64_t step = 0;
   std::array<std::vector<double>, 3> positions, velocities, forces; // SoA, as in Particles
-  std::vector<double> damage;                                      // [-]
+  std::vector<double> damage;                                       // [-]
 };
 
 struct SeriesRecord {
   std::vector<std::string> columns;
   std::size_t rows = 0;
   std::vector<double> values; // row-major, rows x columns.size()
-  double at(std::size_t row, std::size_t column) const { return values[row * columns.size() + column]; }
+  double at(std::size_t row, std::size_t column) const {
+    return values[row * columns.size() + column];
+  }
 };
 
 class RunReader {

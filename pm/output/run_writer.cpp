@@ -21,7 +21,18 @@ namespace pm {
 namespace {
 
 // Columns of /breaks, one extendible dataset each (midpoint is k x 3).
-enum BreakColumn { kTime, kStep, kI, kJ, kSlot, kClass, kMidpoint, kStretch, kEnergy, kBreakColumns };
+enum BreakColumn {
+  kTime,
+  kStep,
+  kI,
+  kJ,
+  kSlot,
+  kClass,
+  kMidpoint,
+  kStretch,
+  kEnergy,
+  kBreakColumns
+};
 constexpr std::array<const char*, kBreakColumns> break_column_names = {
     "time", "step", "i", "j", "slot", "class", "midpoint", "stretch", "energy"};
 
@@ -35,10 +46,12 @@ std::string utc_now_iso8601() {
 }
 
 std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  if (s.find_first_of(",\"\n\r") == std::string::npos)
+    return s;
   std::string quoted = "\"";
   for (char c : s) {
-    if (c == '"') quoted += '"';
+    if (c == '"')
+      quoted += '"';
     quoted += c;
   }
   return quoted + "\"";
@@ -63,7 +76,8 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
   particle_count_ = p.size();
   dim_ = p.dim;
   series_columns_ = meta.series_columns.size();
-  if (dim_ != 2 && dim_ != 3) throw std::invalid_argument(path + ": particles must be 2-D or 3-D");
+  if (dim_ != 2 && dim_ != 3)
+    throw std::invalid_argument(path + ": particles must be 2-D or 3-D");
   if (!meta.overwrite)
     for (const std::string& existing : {path_, xdmf_path_, csv_path_})
       if (exists(existing))
@@ -101,7 +115,8 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
     write_lattice(sim);
     h5_->frames = h5::create_group(h5_->file.get(), run_layout::frames, path_);
     h5_->frame_dcpl = h5::Handle(
-        h5::check_id(H5Pcreate(H5P_DATASET_CREATE), path_, "cannot create a property list"), H5Pclose);
+        h5::check_id(H5Pcreate(H5P_DATASET_CREATE), path_, "cannot create a property list"),
+        H5Pclose);
     h5::check(H5Pset_fill_time(h5_->frame_dcpl.get(), H5D_FILL_TIME_NEVER), path_,
               "cannot set the fill time");
     create_extendible_sets();
@@ -112,11 +127,13 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
                                                  H5T_IEEE_F64LE, series_columns_, 256, path_);
 
     csv_.reset(std::fopen(csv_path_.c_str(), meta.overwrite ? "w" : "wx"));
-    if (!csv_) throw std::runtime_error(csv_path_ + ": cannot create the series CSV (" +
-                                        std::strerror(errno) + ")");
+    if (!csv_)
+      throw std::runtime_error(csv_path_ + ": cannot create the series CSV (" +
+                               std::strerror(errno) + ")");
     std::string header;
     for (std::size_t c = 0; c < meta.series_columns.size(); ++c) {
-      if (c > 0) header += ',';
+      if (c > 0)
+        header += ',';
       header += csv_field(meta.series_columns[c]);
     }
     header += "\n";
@@ -130,11 +147,14 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
     h5_.reset();
     auto remove_regular_file = [](const std::string& file) {
       std::error_code ec;
-      if (std::filesystem::is_regular_file(file, ec)) std::filesystem::remove(file, ec);
+      if (std::filesystem::is_regular_file(file, ec))
+        std::filesystem::remove(file, ec);
     };
     remove_regular_file(path_);
-    if (csv_created) remove_regular_file(csv_path_);
-    if (meta.overwrite) remove_regular_file(xdmf_path_); // it described the replaced run
+    if (csv_created)
+      remove_regular_file(csv_path_);
+    if (meta.overwrite)
+      remove_regular_file(xdmf_path_); // it described the replaced run
     throw;
   }
 }
@@ -148,7 +168,8 @@ RunWriter::~RunWriter() {
 }
 
 void RunWriter::require_open(const char* operation) const {
-  if (!h5_) throw std::logic_error(path_ + ": " + operation + " on a closed RunWriter");
+  if (!h5_)
+    throw std::logic_error(path_ + ": " + operation + " on a closed RunWriter");
 }
 
 void RunWriter::write_meta(const RunMetadata& meta) {
@@ -156,7 +177,8 @@ void RunWriter::write_meta(const RunMetadata& meta) {
   h5::Handle group = h5::create_group(h5_->file.get(), run_layout::meta, f);
   h5::write_string_attribute(group.get(), "format", run_layout::format_name, f);
   const int version = run_layout::format_version;
-  h5::write_scalar_attribute(group.get(), "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version, f);
+  h5::write_scalar_attribute(group.get(), "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version,
+                             f);
   h5::write_string(group.get(), "case_toml", meta.case_toml, f);
   h5::write_string(group.get(), "case_path", meta.case_path, f);
   h5::write_string(group.get(), "build_info", meta.build_info, f);
@@ -171,13 +193,15 @@ void interleave(const std::array<std::vector<double>, 3>& components, int dim, s
                 std::vector<double>& out) {
   out.resize(n * std::size_t(dim));
   for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < dim; ++d) out[i * std::size_t(dim) + std::size_t(d)] = components[std::size_t(d)][i];
+    for (int d = 0; d < dim; ++d)
+      out[i * std::size_t(dim) + std::size_t(d)] = components[std::size_t(d)][i];
 }
 
 template <class T>
 void write_vector(hid_t parent, const char* name, hid_t file_type, hid_t memory_type,
                   const std::vector<T>& values, const std::string& file) {
-  h5::write_dataset(parent, name, file_type, memory_type, {hsize_t(values.size())}, values.data(), file);
+  h5::write_dataset(parent, name, file_type, memory_type, {hsize_t(values.size())}, values.data(),
+                    file);
 }
 
 } // namespace
@@ -197,7 +221,8 @@ void RunWriter::write_lattice(const Simulation& sim) {
   h5::write_scalar_attribute(g, "dim", H5T_STD_I32LE, H5T_NATIVE_INT32, &dim, f);
   h5::write_scalar_attribute(g, "particle_count", H5T_STD_U64LE, H5T_NATIVE_UINT64, &count, f);
   h5::write_scalar_attribute(g, "r0", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.r0, f);
-  h5::write_scalar_attribute(g, "thickness", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.thickness, f);
+  h5::write_scalar_attribute(g, "thickness", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.thickness,
+                             f);
   h5::write_scalar_attribute(g, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &model.dt, f);
   h5::write_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &state.time, f);
   h5::write_scalar_attribute(g, "step", H5T_STD_U64LE, H5T_NATIVE_UINT64, &state.step, f);
@@ -265,7 +290,8 @@ void RunWriter::write_lattice(const Simulation& sim) {
     if (grp.name.empty() || grp.name == "." || grp.name.find('/') != std::string::npos)
       throw std::runtime_error(f + ": group name '" + grp.name +
                                "' cannot be stored (empty, '.' or containing '/')");
-    write_vector(groups.get(), grp.name.c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, grp.particles, f);
+    write_vector(groups.get(), grp.name.c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, grp.particles,
+                 f);
     group_names.push_back(grp.name);
   }
   h5::write_strings(g, "group_names", group_names, f);
@@ -273,13 +299,13 @@ void RunWriter::write_lattice(const Simulation& sim) {
 
 void RunWriter::create_extendible_sets() {
   h5::Handle group = h5::create_group(h5_->file.get(), run_layout::breaks, path_);
-  const std::array<hid_t, kBreakColumns> types = {H5T_IEEE_F64LE, H5T_STD_U64LE, H5T_STD_U32LE,
-                                                  H5T_STD_U32LE,  H5T_STD_U32LE, H5T_STD_U8LE,
+  const std::array<hid_t, kBreakColumns> types = {H5T_IEEE_F64LE, H5T_STD_U64LE,  H5T_STD_U32LE,
+                                                  H5T_STD_U32LE,  H5T_STD_U32LE,  H5T_STD_U8LE,
                                                   H5T_IEEE_F64LE, H5T_IEEE_F64LE, H5T_IEEE_F64LE};
   for (int c = 0; c < kBreakColumns; ++c)
-    h5_->breaks[std::size_t(c)] = h5::create_extendible(group.get(), break_column_names[std::size_t(c)],
-                                                        types[std::size_t(c)], c == kMidpoint ? 3 : 0,
-                                                        1024, path_);
+    h5_->breaks[std::size_t(c)] =
+        h5::create_extendible(group.get(), break_column_names[std::size_t(c)],
+                              types[std::size_t(c)], c == kMidpoint ? 3 : 0, 1024, path_);
 }
 
 void RunWriter::write_frame(const Simulation& sim) {
@@ -290,9 +316,9 @@ void RunWriter::write_frame(const Simulation& sim) {
   const std::size_t n = particle_count_;
   if (p.size() != n || p.dim != dim_)
     throw std::invalid_argument(path_ + ": write_frame: the simulation has " +
-                                std::to_string(p.size()) + " particles in " + std::to_string(p.dim) +
-                                "-D, the run was created with " + std::to_string(n) + " in " +
-                                std::to_string(dim_) + "-D");
+                                std::to_string(p.size()) + " particles in " +
+                                std::to_string(p.dim) + "-D, the run was created with " +
+                                std::to_string(n) + " in " + std::to_string(dim_) + "-D");
   if (state.slots.initial_count.size() != n ||
       state.slots.bond_class.size() != n * std::size_t(state.slots.stride))
     throw std::invalid_argument(path_ + ": write_frame: bond slots do not match the particles");
@@ -306,21 +332,27 @@ void RunWriter::write_frame(const Simulation& sim) {
   const std::vector<hsize_t> vector_dims = {hsize_t(n), hsize_t(dim_)};
   const hid_t dcpl = h5_->frame_dcpl.get();
   interleave(p.x, dim_, n, scratch_);
-  h5::write_dataset(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  h5::write_dataset(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(),
+                    path_, dcpl);
   interleave(p.v, dim_, n, scratch_);
-  h5::write_dataset(g, "velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  h5::write_dataset(g, "velocities", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims,
+                    scratch_.data(), path_, dcpl);
   interleave(p.f, dim_, n, scratch_);
-  h5::write_dataset(g, "forces", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(), path_, dcpl);
+  h5::write_dataset(g, "forces", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, vector_dims, scratch_.data(),
+                    path_, dcpl);
   scratch_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) scratch_[i] = state.slots.damage(i);
-  h5::write_dataset(g, "damage", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n)}, scratch_.data(), path_, dcpl);
+  for (std::size_t i = 0; i < n; ++i)
+    scratch_[i] = state.slots.damage(i);
+  h5::write_dataset(g, "damage", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n)}, scratch_.data(),
+                    path_, dcpl);
   h5::check(group.close(), path_, "cannot close frame group " + name);
   frame_times_.push_back(state.time);
 }
 
 void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
   require_open("append_break_events");
-  if (events.empty()) return;
+  if (events.empty())
+    return;
   h5::QuietErrors quiet;
   const std::size_t k = events.size();
   std::vector<double> time(k), midpoint(3 * k), stretch(k), energy(k);
@@ -335,7 +367,8 @@ void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
     j[e] = b.j;
     slot[e] = b.slot;
     bond_class[e] = b.bond_class;
-    for (int c = 0; c < 3; ++c) midpoint[3 * e + std::size_t(c)] = b.midpoint[c];
+    for (int c = 0; c < 3; ++c)
+      midpoint[3 * e + std::size_t(c)] = b.midpoint[c];
     stretch[e] = b.stretch;
     energy[e] = b.energy;
   }
@@ -352,7 +385,8 @@ void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
   }};
   for (std::size_t c = 0; c < kBreakColumns; ++c)
     h5::append_rows(h5_->breaks[c].get(), columns[c].first, c == kMidpoint ? 3 : 0, k,
-                    columns[c].second, path_, std::string(run_layout::breaks) + "/" + break_column_names[c]);
+                    columns[c].second, path_,
+                    std::string(run_layout::breaks) + "/" + break_column_names[c]);
 }
 
 void RunWriter::append_series(const std::vector<double>& row) {
@@ -362,8 +396,8 @@ void RunWriter::append_series(const std::vector<double>& row) {
                                 " values, the run declared " + std::to_string(series_columns_) +
                                 " series columns");
   h5::QuietErrors quiet;
-  h5::append_rows(h5_->series_values.get(), H5T_NATIVE_DOUBLE, series_columns_, 1, row.data(), path_,
-                  run_layout::series_values);
+  h5::append_rows(h5_->series_values.get(), H5T_NATIVE_DOUBLE, series_columns_, 1, row.data(),
+                  path_, run_layout::series_values);
   std::string line;
   char buffer[40];
   for (std::size_t c = 0; c < row.size(); ++c) {
@@ -372,7 +406,8 @@ void RunWriter::append_series(const std::vector<double>& row) {
   }
   line += "\n";
   if (std::fputs(line.c_str(), csv_.get()) < 0 || std::fflush(csv_.get()) != 0)
-    throw std::runtime_error(csv_path_ + ": cannot append to the series CSV (" + std::strerror(errno) + ")");
+    throw std::runtime_error(csv_path_ + ": cannot append to the series CSV (" +
+                             std::strerror(errno) + ")");
 }
 
 void RunWriter::flush() {
@@ -380,7 +415,8 @@ void RunWriter::flush() {
   h5::QuietErrors quiet;
   h5::check(H5Fflush(h5_->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
   if (csv_ && std::fflush(csv_.get()) != 0)
-    throw std::runtime_error(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) + ")");
+    throw std::runtime_error(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) +
+                             ")");
   // Only after the HDF5 flush: the sidecar never lists a frame the file might lose.
   write_xdmf();
 }
@@ -391,14 +427,16 @@ void RunWriter::write_xdmf() const {
 }
 
 void RunWriter::close() {
-  if (!h5_) return;
+  if (!h5_)
+    return;
   h5::QuietErrors quiet;
   std::unique_ptr<Hdf5State> state = std::move(h5_); // closed even if flushing fails
   std::unique_ptr<std::FILE, CloseFile> csv = std::move(csv_);
   h5::check(H5Fflush(state->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
   const std::string h5_name = std::filesystem::path(path_).filename().string();
   write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, frame_times_));
-  for (auto& dataset : state->breaks) h5::check(dataset.close(), path_, "cannot close a /breaks dataset");
+  for (auto& dataset : state->breaks)
+    h5::check(dataset.close(), path_, "cannot close a /breaks dataset");
   h5::check(state->series_values.close(), path_, "cannot close /series/values");
   h5::check(state->frames.close(), path_, "cannot close /frames");
   h5::check(state->frame_dcpl.close(), path_, "cannot close a property list");

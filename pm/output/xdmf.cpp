@@ -17,12 +17,23 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    case '\'': out += "&apos;"; break;
-    default: out += c;
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += c;
     }
   }
   return out;
@@ -82,7 +93,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
     return std::runtime_error(path + ": " + what + " (" + std::strerror(errno) + ")");
   };
   std::FILE* f = std::fopen(temp.c_str(), "w");
-  if (!f) throw failure("cannot create temporary file " + temp);
+  if (!f)
+    throw failure("cannot create temporary file " + temp);
   const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   const bool flushed = std::fflush(f) == 0;
   const bool closed = std::fclose(f) == 0;

@@ -70,7 +70,8 @@ std::vector<double> series_row(const pm::Simulation& sim) {
 }
 
 bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+  return a.size() == b.size() &&
+         (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
 }
 
 struct FrameCopy {
@@ -83,7 +84,8 @@ struct FrameCopy {
 FrameCopy copy_frame(const pm::Simulation& sim) {
   const auto& s = sim.state();
   FrameCopy c{s.time, s.step, s.particles.x, s.particles.v, s.particles.f, {}};
-  for (std::size_t i = 0; i < s.particles.size(); ++i) c.damage.push_back(s.slots.damage(i));
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    c.damage.push_back(s.slots.damage(i));
   return c;
 }
 
@@ -105,7 +107,8 @@ void expect_events_equal(const pm::BreakEvent& a, const pm::BreakEvent& b) {
   EXPECT_EQ(a.j, b.j);
   EXPECT_EQ(a.slot, b.slot);
   EXPECT_EQ(a.bond_class, b.bond_class);
-  for (int c = 0; c < 3; ++c) EXPECT_EQ(a.midpoint[c], b.midpoint[c]);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_EQ(a.midpoint[c], b.midpoint[c]);
   EXPECT_EQ(a.stretch, b.stretch);
   EXPECT_EQ(a.energy, b.energy);
 }
@@ -156,7 +159,8 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
   EXPECT_EQ(m.case_path, meta.case_path);
   EXPECT_EQ(m.build_info, meta.build_info);
   EXPECT_FALSE(m.pmfrag_version.empty());
-  EXPECT_TRUE(std::regex_match(m.created, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)"))) << m.created;
+  EXPECT_TRUE(std::regex_match(m.created, std::regex(R"(\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ)")))
+      << m.created;
 
   const pm::LatticeRecord L = reader.lattice();
   const auto& p0 = initial.particles;
@@ -164,7 +168,8 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
   EXPECT_EQ(L.dim, 2);
   EXPECT_EQ(L.r0, sim.model().r0);
   EXPECT_EQ(L.dt, sim.model().dt);
-  for (int d = 0; d < 3; ++d) EXPECT_TRUE(bitwise_equal(L.positions[d], p0.x[d]));
+  for (int d = 0; d < 3; ++d)
+    EXPECT_TRUE(bitwise_equal(L.positions[d], p0.x[d]));
   EXPECT_EQ(L.phase, p0.phase);
   EXPECT_EQ(L.motion_class, p0.motion);
   EXPECT_EQ(L.initial_bond_count, initial.slots.initial_count);
@@ -178,7 +183,8 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
   for (std::size_t i = 0; i < p0.size(); ++i)
     for (int k = 0; k < sl.stride; ++k) {
       const std::size_t s = sl.slot(i, k);
-      if (sl.bond_class[s] && i < sl.neighbour[s]) bonds.push_back({std::uint32_t(i), sl.neighbour[s], sl.bond_class[s]});
+      if (sl.bond_class[s] && i < sl.neighbour[s])
+        bonds.push_back({std::uint32_t(i), sl.neighbour[s], sl.bond_class[s]});
     }
   EXPECT_EQ(L.bonds, bonds);
   EXPECT_GT(L.bonds.size(), p0.size()); // ~3 bonds per particle in 2-D
@@ -211,13 +217,15 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
 
   const std::vector<pm::BreakEvent> read_events = reader.break_events();
   ASSERT_EQ(read_events.size(), events.size());
-  for (std::size_t e = 0; e < events.size(); ++e) expect_events_equal(read_events[e], events[e]);
+  for (std::size_t e = 0; e < events.size(); ++e)
+    expect_events_equal(read_events[e], events[e]);
 
   const pm::SeriesRecord series = reader.series();
   EXPECT_EQ(series.columns, meta.series_columns);
   ASSERT_EQ(series.rows, rows.size());
   for (std::size_t r = 0; r < rows.size(); ++r)
-    for (std::size_t c = 0; c < rows[r].size(); ++c) EXPECT_EQ(series.at(r, c), rows[r][c]);
+    for (std::size_t c = 0; c < rows[r].size(); ++c)
+      EXPECT_EQ(series.at(r, c), rows[r][c]);
 
   // The CSV sidecar: header, then %.17g values that parse back exactly.
   std::ifstream csv(file("run_series.csv"));
@@ -242,14 +250,19 @@ bool tags_balanced(const std::string& xml) {
   std::size_t pos = 0;
   while ((pos = xml.find('<', pos)) != std::string::npos) {
     const std::size_t end = xml.find('>', pos);
-    if (end == std::string::npos) return false;
+    if (end == std::string::npos)
+      return false;
     const std::string tag = xml.substr(pos + 1, end - pos - 1);
     pos = end + 1;
-    if (tag.empty() || tag[0] == '?' || tag[0] == '!') continue;
-    if (tag.back() == '/') continue;
-    const std::string name = tag.substr(tag[0] == '/' ? 1 : 0, tag.find_first_of(" \t\n") - (tag[0] == '/' ? 1 : 0));
+    if (tag.empty() || tag[0] == '?' || tag[0] == '!')
+      continue;
+    if (tag.back() == '/')
+      continue;
+    const std::string name =
+        tag.substr(tag[0] == '/' ? 1 : 0, tag.find_first_of(" \t\n") - (tag[0] == '/' ? 1 : 0));
     if (tag[0] == '/') {
-      if (open.empty() || open.back() != name) return false;
+      if (open.empty() || open.back() != name)
+        return false;
       open.pop_back();
     } else {
       open.push_back(name);
@@ -267,29 +280,36 @@ void check_xdmf(const std::string& xmf_path, const std::string& h5_path, std::si
   ASSERT_TRUE(tags_balanced(xml)) << xml;
   EXPECT_NE(xml.find("CollectionType=\"Temporal\""), std::string::npos);
   std::size_t grids = 0;
-  for (std::size_t pos = 0; (pos = xml.find("<Grid Name=\"frame_", pos)) != std::string::npos; ++pos) ++grids;
+  for (std::size_t pos = 0; (pos = xml.find("<Grid Name=\"frame_", pos)) != std::string::npos;
+       ++pos)
+    ++grids;
   EXPECT_GE(grids, min_frames);
   EXPECT_LE(grids, max_frames);
   const std::size_t frames = grids;
   std::size_t times = 0;
-  for (std::size_t pos = 0; (pos = xml.find("<Time Value=", pos)) != std::string::npos; ++pos) ++times;
+  for (std::size_t pos = 0; (pos = xml.find("<Time Value=", pos)) != std::string::npos; ++pos)
+    ++times;
   EXPECT_EQ(times, frames);
   std::size_t geometries = 0;
   const std::string geometry = dim == 2 ? "GeometryType=\"XY\"" : "GeometryType=\"XYZ\"";
-  for (std::size_t pos = 0; (pos = xml.find(geometry, pos)) != std::string::npos; ++pos) ++geometries;
+  for (std::size_t pos = 0; (pos = xml.find(geometry, pos)) != std::string::npos; ++pos)
+    ++geometries;
   EXPECT_EQ(geometries, frames);
 
   pm::RunReader reader(h5_path);
-  const std::regex item(R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^:<]+):([^<]+)</DataItem>)re");
+  const std::regex item(
+      R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^:<]+):([^<]+)</DataItem>)re");
   std::size_t items = 0;
-  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator();
+       ++it) {
     ++items;
     const std::string dims = (*it)[1], h5 = (*it)[2], dataset = (*it)[3];
     EXPECT_EQ(h5, fs::path(h5_path).filename().string());
     ASSERT_TRUE(reader.has_dataset(dataset)) << dataset;
     std::string shape;
     for (std::size_t d : reader.dataset_shape(dataset)) {
-      if (!shape.empty()) shape += ' ';
+      if (!shape.empty())
+        shape += ' ';
       shape += std::to_string(d);
     }
     EXPECT_EQ(shape, dims) << dataset;
@@ -303,7 +323,8 @@ TEST_F(RunFile, XdmfListsExactlyTheFlushedFrames) {
   pm::RunWriter writer(path, sim, sample_meta());
   check_xdmf(file("run.xmf"), path, 0, 0, 2);
   for (int k = 0; k < 3; ++k) {
-    for (int s = 0; s < 10; ++s) sim.step();
+    for (int s = 0; s < 10; ++s)
+      sim.step();
     writer.write_frame(sim);
   }
   writer.flush();
@@ -332,7 +353,9 @@ TEST_F(RunFile, XdmfOf3DRunUsesXYZ) {
 }
 
 // Child side of the kill tests: never returns; the exit code says what went wrong.
-[[noreturn]] void child_exit(int code) { _exit(code); }
+[[noreturn]] void child_exit(int code) {
+  _exit(code);
+}
 
 void write_child_frame(pm::RunWriter& writer, pm::Simulation& sim, std::uint64_t k) {
   sim.mutable_state().step = k;
@@ -347,7 +370,8 @@ void write_child_frame(pm::RunWriter& writer, pm::Simulation& sim, std::uint64_t
   writer.append_break_events({e, e});
 }
 
-void expect_intact_child_frames(const std::string& path, const pm::Simulation& sim, std::size_t at_least) {
+void expect_intact_child_frames(const std::string& path, const pm::Simulation& sim,
+                                std::size_t at_least) {
   pm::RunReader reader(path);
   ASSERT_GE(reader.frames().size(), at_least);
   FrameCopy expected = copy_frame(sim);
@@ -358,10 +382,12 @@ void expect_intact_child_frames(const std::string& path, const pm::Simulation& s
   }
   const pm::SeriesRecord series = reader.series();
   EXPECT_GE(series.rows, at_least);
-  for (std::size_t r = 0; r < series.rows; ++r) EXPECT_EQ(series.at(r, 0), double(r));
+  for (std::size_t r = 0; r < series.rows; ++r)
+    EXPECT_EQ(series.at(r, 0), double(r));
   const auto events = reader.break_events();
   EXPECT_GE(events.size(), 2 * at_least);
-  for (std::size_t e = 0; e < events.size(); ++e) EXPECT_EQ(events[e].step, e / 2);
+  for (std::size_t e = 0; e < events.size(); ++e)
+    EXPECT_EQ(events[e].step, e / 2);
   EXPECT_EQ(reader.lattice().particle_count, sim.state().particles.size());
   // A kill inside flush(), after the HDF5 flush but before the sidecar's rename, leaves the
   // XDMF one flush behind the file; it never lists more than the file holds.
@@ -369,25 +395,30 @@ void expect_intact_child_frames(const std::string& path, const pm::Simulation& s
              reader.frames().size(), 2);
 }
 
-void raise_sigkill(int) { raise(SIGKILL); }
+void raise_sigkill(int) {
+  raise(SIGKILL);
+}
 
 TEST_F(RunFile, SigkillWhileWritingKeepsEverythingUpToTheLastFlush) {
   pm::Simulation sim = breaking_sim();
-  for (int s = 0; s < 50; ++s) sim.step(); // OpenMP only in the parent, before fork()
+  for (int s = 0; s < 50; ++s)
+    sim.step(); // OpenMP only in the parent, before fork()
   const std::string path = file("killed.h5");
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
     try {
       pm::RunWriter writer(path, sim, sample_meta());
-      for (std::uint64_t k = 0; k < 3; ++k) write_child_frame(writer, sim, k);
+      for (std::uint64_t k = 0; k < 3; ++k)
+        write_child_frame(writer, sim, k);
       writer.flush();
       // SIGKILL arrives from a timer at an arbitrary point inside the unflushed writes.
       std::signal(SIGALRM, raise_sigkill);
       itimerval timer{};
       timer.it_value.tv_usec = 50000;
       setitimer(ITIMER_REAL, &timer, nullptr);
-      for (std::uint64_t k = 3; k < 1000000; ++k) write_child_frame(writer, sim, k);
+      for (std::uint64_t k = 3; k < 1000000; ++k)
+        write_child_frame(writer, sim, k);
     } catch (...) {
       child_exit(2);
     }
@@ -418,7 +449,8 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
           if (k % 3 == 2) {
             writer.flush();
             const std::uint32_t flushed = std::uint32_t(k + 1);
-            if (write(pipe_fds[1], &flushed, sizeof flushed) != sizeof flushed) child_exit(4);
+            if (write(pipe_fds[1], &flushed, sizeof flushed) != sizeof flushed)
+              child_exit(4);
           }
         }
       } catch (...) {
@@ -467,9 +499,7 @@ TEST_F(RunFile, RefusesToOverwriteAnExistingRun) {
 
   pm::RunMetadata meta = sample_meta();
   meta.overwrite = true;
-  {
-    pm::RunWriter replaced(path, sim, meta);
-  }
+  { pm::RunWriter replaced(path, sim, meta); }
   EXPECT_EQ(pm::RunReader(path).frames().size(), 0u);
 }
 
@@ -506,7 +536,8 @@ TEST_F(RunFile, FullDiskThrowsInsteadOfCrashing) {
   if (pid == 0) {
     std::signal(SIGXFSZ, SIG_IGN);
     rlimit limit{256 * 1024, 256 * 1024};
-    if (setrlimit(RLIMIT_FSIZE, &limit) != 0) child_exit(5);
+    if (setrlimit(RLIMIT_FSIZE, &limit) != 0)
+      child_exit(5);
     try {
       pm::RunWriter writer(path, sim, sample_meta());
       for (int k = 0; k < 1000; ++k) {
@@ -555,7 +586,8 @@ protected:
     H5Ldelete(f, dataset, H5P_DEFAULT);
     const hid_t space = H5Screate_simple(int(dims.size()), dims.data(), nullptr);
     const hid_t d = H5Dcreate2(f, dataset, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (data) H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+    if (data)
+      H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
     H5Dclose(d);
     H5Sclose(space);
   }
@@ -565,7 +597,8 @@ protected:
       pm::RunReader reader(path);
       (void)reader.meta();
       (void)reader.lattice();
-      for (std::size_t k = 0; k < reader.frames().size(); ++k) (void)reader.frame(k);
+      for (std::size_t k = 0; k < reader.frames().size(); ++k)
+        (void)reader.frame(k);
       (void)reader.break_events();
       (void)reader.series();
       ADD_FAILURE() << "accepted a file with a malformed " << object;
@@ -587,50 +620,75 @@ TEST_F(MalformedRunFile, GoodFileIsAccepted) {
 
 TEST_F(MalformedRunFile, EachDefectIsReported) {
   std::vector<double> wide(n_ * 4, 0.0);
-  expect_rejected(edited("wide.h5", [&](hid_t f) {
-    replace(f, "/lattice/positions", H5T_NATIVE_DOUBLE, {hsize_t(n_), 4}, wide.data());
-  }), "positions");
+  expect_rejected(
+      edited("wide.h5",
+             [&](hid_t f) {
+               replace(f, "/lattice/positions", H5T_NATIVE_DOUBLE, {hsize_t(n_), 4}, wide.data());
+             }),
+      "positions");
   const std::uint32_t bad_bond[3] = {0, std::uint32_t(n_), 1};
-  expect_rejected(edited("bond.h5", [&](hid_t f) {
-    replace(f, "/lattice/bonds", H5T_NATIVE_UINT32, {1, 3}, bad_bond);
-  }), "bonds");
+  expect_rejected(edited("bond.h5",
+                         [&](hid_t f) {
+                           replace(f, "/lattice/bonds", H5T_NATIVE_UINT32, {1, 3}, bad_bond);
+                         }),
+                  "bonds");
   std::vector<double> short_damage(n_ - 1, 0.0);
-  expect_rejected(edited("damage.h5", [&](hid_t f) {
-    replace(f, "/frames/000000/damage", H5T_NATIVE_DOUBLE, {hsize_t(n_ - 1)}, short_damage.data());
-  }), "damage");
+  expect_rejected(edited("damage.h5",
+                         [&](hid_t f) {
+                           replace(f, "/frames/000000/damage", H5T_NATIVE_DOUBLE, {hsize_t(n_ - 1)},
+                                   short_damage.data());
+                         }),
+                  "damage");
   std::vector<double> float_phase(n_, 0.0);
-  expect_rejected(edited("phase.h5", [&](hid_t f) {
-    replace(f, "/lattice/phase", H5T_NATIVE_DOUBLE, {hsize_t(n_)}, float_phase.data());
-  }), "phase");
+  expect_rejected(edited("phase.h5",
+                         [&](hid_t f) {
+                           replace(f, "/lattice/phase", H5T_NATIVE_DOUBLE, {hsize_t(n_)},
+                                   float_phase.data());
+                         }),
+                  "phase");
   std::vector<std::uint8_t> big_phase(n_, 9);
-  expect_rejected(edited("phase_index.h5", [&](hid_t f) {
-    replace(f, "/lattice/phase", H5T_NATIVE_UINT8, {hsize_t(n_)}, big_phase.data());
-  }), "phase");
+  expect_rejected(edited("phase_index.h5",
+                         [&](hid_t f) {
+                           replace(f, "/lattice/phase", H5T_NATIVE_UINT8, {hsize_t(n_)},
+                                   big_phase.data());
+                         }),
+                  "phase");
   // Sizes are never trusted: a dataset claiming 10^12 rows is refused before allocating.
-  expect_rejected(edited("huge.h5", [&](hid_t f) {
-    replace(f, "/series/values", H5T_NATIVE_DOUBLE, {hsize_t(1e12), 4}, nullptr);
-  }), "/series/values");
+  expect_rejected(
+      edited("huge.h5",
+             [&](hid_t f) {
+               replace(f, "/series/values", H5T_NATIVE_DOUBLE, {hsize_t(1e12), 4}, nullptr);
+             }),
+      "/series/values");
   const double one = 1.0;
-  expect_rejected(edited("breaks.h5", [&](hid_t f) {
-    replace(f, "/breaks/stretch", H5T_NATIVE_DOUBLE, {1}, &one);
-  }), "stretch");
-  expect_rejected(edited("frame_name.h5", [&](hid_t f) {
-    H5Lmove(f, "/frames/000000", f, "/frames/latest", H5P_DEFAULT, H5P_DEFAULT);
-  }), "/frames");
-  expect_rejected(edited("no_lattice.h5", [&](hid_t f) { H5Ldelete(f, "/lattice/bond_classes/G", H5P_DEFAULT); }),
+  expect_rejected(
+      edited("breaks.h5",
+             [&](hid_t f) { replace(f, "/breaks/stretch", H5T_NATIVE_DOUBLE, {1}, &one); }),
+      "stretch");
+  expect_rejected(edited("frame_name.h5",
+                         [&](hid_t f) {
+                           H5Lmove(f, "/frames/000000", f, "/frames/latest", H5P_DEFAULT,
+                                   H5P_DEFAULT);
+                         }),
+                  "/frames");
+  expect_rejected(edited("no_lattice.h5",
+                         [&](hid_t f) { H5Ldelete(f, "/lattice/bond_classes/G", H5P_DEFAULT); }),
                   "G");
-  expect_rejected(edited("vlen.h5", [&](hid_t f) {
-    H5Ldelete(f, "/meta/case_toml", H5P_DEFAULT);
-    const hid_t type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(type, H5T_VARIABLE);
-    const hid_t space = H5Screate(H5S_SCALAR);
-    const hid_t d = H5Dcreate2(f, "/meta/case_toml", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    const char* text = "x";
-    H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text);
-    H5Dclose(d);
-    H5Sclose(space);
-    H5Tclose(type);
-  }), "case_toml");
+  expect_rejected(edited("vlen.h5",
+                         [&](hid_t f) {
+                           H5Ldelete(f, "/meta/case_toml", H5P_DEFAULT);
+                           const hid_t type = H5Tcopy(H5T_C_S1);
+                           H5Tset_size(type, H5T_VARIABLE);
+                           const hid_t space = H5Screate(H5S_SCALAR);
+                           const hid_t d = H5Dcreate2(f, "/meta/case_toml", type, space,
+                                                      H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+                           const char* text = "x";
+                           H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text);
+                           H5Dclose(d);
+                           H5Sclose(space);
+                           H5Tclose(type);
+                         }),
+                  "case_toml");
 }
 
 TEST_F(MalformedRunFile, NonRunFilesAreReported) {
@@ -651,7 +709,8 @@ TEST_F(RunFile, ReadableWithH5pyWhenAvailable) {
       python = candidate;
       break;
     }
-  if (python.empty()) GTEST_SKIP() << "no python3 with h5py";
+  if (python.empty())
+    GTEST_SKIP() << "no python3 with h5py";
   pm::Simulation sim = breaking_sim();
   const std::string path = file("py.h5");
   {
@@ -660,14 +719,15 @@ TEST_F(RunFile, ReadableWithH5pyWhenAvailable) {
     writer.append_series({1, 2, 3, 4});
   }
   const std::string script = file("check.py");
-  std::ofstream(script) << "import sys, h5py\n"
-                           "f = h5py.File(sys.argv[1], 'r')\n"
-                           "n = f['lattice/positions'].shape[0]\n"
-                           "assert f['frames/000000/velocities'].shape == (n, 2)\n"
-                           "assert list(f['series/columns'].asstr()[:]) == ['t', 'kinetic', 'bond', 'broken']\n"
-                           "assert f['series/values'].shape == (1, 4)\n"
-                           "assert f['meta/case_path'][()].decode() == 'cases/brazilian.toml'\n"
-                           "assert f['frames/000000'].attrs['step'] == 0\n";
+  std::ofstream(script)
+      << "import sys, h5py\n"
+         "f = h5py.File(sys.argv[1], 'r')\n"
+         "n = f['lattice/positions'].shape[0]\n"
+         "assert f['frames/000000/velocities'].shape == (n, 2)\n"
+         "assert list(f['series/columns'].asstr()[:]) == ['t', 'kinetic', 'bond', 'broken']\n"
+         "assert f['series/values'].shape == (1, 4)\n"
+         "assert f['meta/case_path'][()].decode() == 'cases/brazilian.toml'\n"
+         "assert f['frames/000000'].attrs['step'] == 0\n";
   EXPECT_EQ(std::system((python + " " + script + " " + path).c_str()), 0);
 }
 
