@@ -26,7 +26,9 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
     return 0;
   if (!text->empty())
     text->append("; ");
-  text->append(err->desc ? err->desc : "?");
+  std::string desc = err->desc ? err->desc : "?";
+  std::replace(desc.begin(), desc.end(), '\n', ' '); // HDF5 embeds ctime() output
+  text->append(desc);
   return 0;
 }
 
