@@ -9,8 +9,13 @@ add_library(pm
   fracture.cpp
   lattice.cpp
   model_builder.cpp
+  output/hdf5_support.cpp
+  output/run_reader.cpp
+  output/run_writer.cpp
+  output/xdmf.cpp
   run/probes.cpp
   run/progress.cpp
+  run/runner.cpp
   shapes.cpp
   simulation.cpp
   stable_time_step.cpp
@@ -18,7 +23,8 @@ add_library(pm
 )
 add_library(pmfrag::pm ALIAS pm)
 target_include_directories(pm PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pm PUBLIC OpenMP::OpenMP_CXX Boost::boost PkgConfig::TOMLPP PRIVATE pmfrag_options)
+target_link_libraries(pm PUBLIC OpenMP::OpenMP_CXX Boost::boost PkgConfig::TOMLPP
+                      PRIVATE pmfrag_options hdf5::hdf5)
 
 # Provenance written into every run file.
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -80,21 +80,32 @@ Contacts::Contacts(const ContactSettings& settings, const Particles& p, const Bo
   if (settings_.mode == ContactMode::Off) return;
   if (!(settings_.law.activation > 0) || !(settings_.law.stiffness > 0))
     throw std::invalid_argument("contacts need a positive activation distance and stiffness");
+  if (!(settings_.skin > 0)) throw std::invalid_argument("contacts need a positive Verlet skin");
   if (settings_.mode == ContactMode::Paper) {
     if (!(settings_.candidate_radius >= settings_.law.activation))
       throw std::invalid_argument("paper-mode contacts need candidate radius R >= activation r1");
-    build_pairs(p, slots, settings_.candidate_radius);
-  } else {
-    if (!(settings_.skin > 0)) throw std::invalid_argument("dynamic contacts need a positive skin");
-    build_pairs(p, slots, settings_.law.activation + settings_.skin);
+    candidate_start_.assign(p.size() + 1, 0);
+    for_pairs_within(p, settings_.candidate_radius, [&](std::uint32_t i, std::uint32_t j) {
+      ++candidate_start_[i + 1];
+      candidate_.push_back(j); // emitted in ascending (i, j) order
+    });
+    for (std::size_t i = 0; i < p.size(); ++i) candidate_start_[i + 1] += candidate_start_[i];
   }
+  build_pairs(p, slots);
 }
 
-void Contacts::build_pairs(const Particles& p, const BondSlots& slots, double cutoff) {
+bool Contacts::is_candidate(std::uint32_t i, std::uint32_t j) const {
+  const auto b = candidate_.begin() + candidate_start_[i], e = candidate_.begin() + candidate_start_[i + 1];
+  return std::binary_search(b, e, j);
+}
+
+void Contacts::build_pairs(const Particles& p, const BondSlots& slots) {
   pair_i_.clear();
   pair_j_.clear();
   pair_slot_.clear();
-  for_pairs_within(p, cutoff, [&](std::uint32_t i, std::uint32_t j) {
+  const bool paper = settings_.mode == ContactMode::Paper;
+  for_pairs_within(p, settings_.law.activation + settings_.skin, [&](std::uint32_t i, std::uint32_t j) {
+    if (paper && !is_candidate(i, j)) return;
     std::uint32_t slot = kNoSlot;
     for (int k = 0; k < slots.stride; ++k)
       if (slots.neighbour[slots.slot(i, k)] == j) slot = std::uint32_t(slots.slot(i, k));
@@ -125,8 +136,7 @@ bool Contacts::needs_rebuild(const Particles& p) const {
 void Contacts::add_forces(Particles& p, const BondSlots& slots) {
   active_ = 0;
   if (settings_.mode == ContactMode::Off) return;
-  if (settings_.mode == ContactMode::Dynamic && needs_rebuild(p))
-    build_pairs(p, slots, settings_.law.activation + settings_.skin);
+  if (needs_rebuild(p)) build_pairs(p, slots);
   const double ra2 = settings_.law.activation * settings_.law.activation;
   const std::size_t np = pair_i_.size();
   const int D = p.dim;

@@ -6,3 +6,4 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
 ./build/release/apps/pmfrag run cases/drop_weight_hex.toml --out out/demo --overwrite
+/usr/bin/python3 scripts/plot_frames.py out/demo/drop_weight_hex.h5 --out out/demo/pictures --colour damage

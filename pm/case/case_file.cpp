@@ -254,8 +254,7 @@ CaseFile read_case_file(const std::string& path) {
       } else if (ct->has("radius")) {
         ct->fail("radius", "only used by mode = \"paper\"");
       }
-      if (c.mode == ContactMode::Dynamic) c.skin = ct->number_or("skin", 0.3 * sp.r0, positive());
-      else if (ct->has("skin")) ct->fail("skin", "only used by mode = \"dynamic\"");
+      c.skin = ct->number_or("skin", 0.3 * sp.r0, positive());
       // Default stiffness: the stiffest bond at rest, so contacts do not shrink the step.
       double k_max = 0;
       for (const BondTypeSpec& bt : cf.model.bond_types)

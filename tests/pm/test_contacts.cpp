@@ -110,6 +110,7 @@ double crushed_min_distance(pm::ContactMode mode) {
   s.contacts.law.activation = 0.1 * r0; // the paper's r1
   s.contacts.law.stiffness = 20 * k;
   s.contacts.candidate_radius = 10 * r0;
+  s.contacts.skin = 0.3 * r0;
   pm::Simulation sim = make_sim(s, 0.3, 0.5);
   double best = 1e9;
   while (sim.state().time < 3 * r0 / 200.0) { // the punch travels 3 r0
