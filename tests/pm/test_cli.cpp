@@ -14,15 +14,20 @@ namespace {
 const std::string kData = PMFRAG_TEST_DATA_DIR;
 const std::string kOut = (std::filesystem::temp_directory_path() / "pmfrag_cli_tests").string();
 
+// ctest runs the tests of this file in parallel processes: each test logs to its own file.
+std::string log_path() {
+  return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
+}
+
 int pmfrag(const std::string& args) {
-  const std::string cmd = std::string(PMFRAG_EXE) + " " + args + " > " + kOut + "/last.log 2>&1";
+  const std::string cmd = std::string(PMFRAG_EXE) + " " + args + " > " + log_path() + " 2>&1";
   std::filesystem::create_directories(kOut);
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 std::string last_log() {
-  std::ifstream in(kOut + "/last.log");
+  std::ifstream in(log_path());
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
