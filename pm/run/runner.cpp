@@ -24,8 +24,13 @@ std::vector<std::string> series_columns(const std::vector<ResolvedProbe>& probes
   return c;
 }
 
-std::vector<double> series_row(const Simulation& sim, const std::vector<ResolvedProbe>& probes) {
-  const EnergyLedger e = sim.energy();
+// The magnitude the energy balance is judged against [J].
+double energy_scale(const EnergyLedger& e) {
+  return std::max({std::abs(e.initial), std::abs(e.work), e.kinetic + std::abs(e.bond), 1e-300});
+}
+
+std::vector<double> series_row(const Simulation& sim, const EnergyLedger& e,
+                               const std::vector<ResolvedProbe>& probes) {
   const State& s = sim.state();
   std::vector<double> row = {s.time,     double(s.step), e.kinetic,  e.bond,
                              e.contact,  e.broken,       e.work,     e.residual(),
@@ -123,10 +128,21 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     std::size_t next_frame = 0;
     double next_series = 0.0;
     const double half = 0.5 * sim.model().dt;
+    // Writes what is due; returns false if the energy balance shows a blow-up.
     auto output_due = [&](bool last) {
       const double t = sim.state().time;
+      bool balanced = true;
       if (t + half >= next_series || last) {
-        writer.append_series(series_row(sim, probes));
+        const EnergyLedger e = sim.energy();
+        writer.append_series(series_row(sim, e, probes));
+        if (std::abs(e.residual()) > 0.5 * energy_scale(e)) {
+          std::ostringstream why;
+          why << "energy blow-up at t = " << t << " s (step " << sim.state().step
+              << "): the balance residual " << e.residual() << " J exceeds half the energy scale "
+              << energy_scale(e) << " J";
+          failure = why.str();
+          balanced = false;
+        }
         if (cf.output.breaks) writer.append_break_events(sim.take_break_events());
         else sim.take_break_events();
         while (next_series <= t + half) next_series += cf.output.series_interval;
@@ -136,10 +152,11 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
         frame = true;
         ++next_frame;
       }
-      if (frame) {
+      if (frame || !balanced) {
         writer.write_frame(sim);
         writer.flush();
       }
+      return balanced;
     };
     Progress progress(log, nsteps, opt.progress);
     output_due(false);
@@ -148,7 +165,7 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
       if (sim.state().step % 100 == 0 || s + 1 == nsteps) {
         failure = sim.health_check();
         if (!failure.empty()) {
-          writer.append_series(series_row(sim, probes));
+          writer.append_series(series_row(sim, sim.energy(), probes));
           writer.append_break_events(sim.take_break_events());
           writer.write_frame(sim);
           writer.flush();
@@ -156,14 +173,17 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
           break;
         }
       }
-      output_due(s + 1 == nsteps);
+      if (!output_due(s + 1 == nsteps)) {
+        code = kExitUnstable;
+        break;
+      }
       progress.update(sim.state().step, sim.state().time, sim.state().broken_bonds);
     }
     progress.finish(sim.state().step, sim.state().time, sim.state().broken_bonds);
     writer.flush();
     const double wall = progress.elapsed();
     const EnergyLedger e = sim.energy();
-    const double scale = std::max({std::abs(e.initial), std::abs(e.work), e.kinetic + std::abs(e.bond), 1e-300});
+    const double scale = energy_scale(e);
     log << std::setprecision(4) << (code == kExitOk ? "done" : "STOPPED") << ": "
         << sim.state().step << " steps in " << wall << " s ("
         << double(p.size()) * double(sim.state().step) / std::max(wall, 1e-9) << " particle-steps/s)\n"

@@ -161,3 +161,22 @@ TEST(CaseFile, ShippedCasesReadAndBuild) {
 }
 
 } // namespace
+
+namespace {
+
+TEST(CaseFile, VelocityHistoryFromCsvRelativeToTheCase) {
+  const auto p = variant("vx = { t = [0.0, 1.0e-5], value = [0.0, 20.0] }",
+                         "vx = { csv = \"pull.csv\" }", "csv_velocity");
+  std::ofstream(std::filesystem::path(p).parent_path() / "pull.csv")
+      << "time [s], velocity [m/s]\n# a ramp\n0.0, 0.0\n1.0e-5, 20.0\n3.0e-5, 20.0\n";
+  const pm::CaseFile cf = pm::read_case_file(p);
+  const pm::TimeFunction& v = cf.model.constraints[1].velocity[0];
+  EXPECT_DOUBLE_EQ(v(0.0), 0.0);
+  EXPECT_DOUBLE_EQ(v(0.5e-5), 10.0);
+  EXPECT_DOUBLE_EQ(v(2e-5), 20.0);
+  // A malformed row names the CSV file and its line.
+  std::ofstream(std::filesystem::path(p).parent_path() / "pull.csv") << "t, v\n0.0, 0.0\n1.0e-5\n";
+  expect_error(p, line_of(p, "pull.csv"), "pull.csv:3: expected two numbers");
+}
+
+} // namespace

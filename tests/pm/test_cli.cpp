@@ -70,6 +70,23 @@ TEST(Cli, MultiPhaseImpact2DRunsEndToEnd) {
   EXPECT_EQ(again.frames().size(), r.frames().size());
 }
 
+TEST(Cli, UnstableRunStopsWithCode3AndKeepsTheLastState) {
+  // The golden case at the full stable bound without compression margin, hit at 3 km/s.
+  std::ifstream in(kData + "/cases/golden_impact.toml");
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  text.replace(text.find("end_time = 3.0e-5"), 17,
+               "end_time = 3.0e-5\n\n[time_step]\nsafety = 1.0\nmax_compression = 0.0");
+  text.replace(text.find("vy = -300.0"), 11, "vy = -3000.0");
+  std::filesystem::create_directories(kOut);
+  const std::string path = kOut + "/unstable.toml";
+  std::ofstream(path) << text;
+  EXPECT_EQ(pmfrag("run " + path + " --out " + kOut + "/unstable --overwrite --no-progress"), 3);
+  EXPECT_NE(last_log().find("run unstable"), std::string::npos) << last_log();
+  pm::RunReader r(kOut + "/unstable/golden_impact.h5");
+  ASSERT_GE(r.frames().size(), 2u);
+  EXPECT_LT(r.frames().back().time, 3.0e-5); // the stopped state, not the end time
+}
+
 TEST(Cli, BccBlock3DRunsEndToEnd) {
   ASSERT_EQ(pmfrag("run " + kData + "/cases/small_bcc.toml --out " + kOut +
                    " --threads 2 --overwrite --no-progress"), 0) << last_log();
