@@ -1,3 +1,7 @@
 pmfrag_add_test(test_pm_core
   SOURCES pm/test_force_law.cpp pm/test_lattice.cpp pm/test_dynamics.cpp
   LIBS pmfrag::pm)
+pmfrag_add_test(test_bridge
+  SOURCES bridge/test_lattice_bonds.cpp bridge/test_bond_properties.cpp bridge/test_cauchy_born.cpp
+  LIBS pmfrag::bridge)
+target_compile_options(test_bridge PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})

@@ -1,0 +1,138 @@
+#include "finite_specimen.hpp"
+
+#include <cmath>
+#include <map>
+#include <stdexcept>
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include "forward_report.hpp"
+#include "pm/bond_forces.hpp"
+#include "pm/shapes.hpp"
+
+namespace bridge {
+
+FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny,
+                                              double strain) {
+  if (m.lattice != pm::LatticeKind::Hex2D)
+    throw std::invalid_argument("finite-specimen modulus is implemented for hex2d");
+  if (nx < 3 || ny < 2) throw std::invalid_argument("finite specimen needs nx >= 3 and ny >= 2");
+  validate(m);
+  const double r0 = m.r0, h = std::sqrt(3.0) / 2.0 * r0;
+  const pm::ModelSpec spec = single_phase_model_spec(
+      m, pm::make_box(2, {0, 0, 0}, {(nx - 1) * r0 + 0.5 * r0, (ny - 1) * h, 0}));
+  pm::BuiltModel built = pm::build_model(spec);
+  built.model.classes.finalize();
+  const pm::Particles& p = built.state.particles;
+  const pm::BondSlots& slots = built.state.slots;
+  const std::size_t n = p.size();
+
+  // Grips: first and last particle of each row.
+  std::map<long, std::pair<std::size_t, std::size_t>> rows;
+  for (std::size_t i = 0; i < n; ++i) {
+    const long j = std::lround(p.x[1][i] / h);
+    auto it = rows.find(j);
+    if (it == rows.end()) {
+      rows[j] = {i, i};
+      continue;
+    }
+    if (p.x[0][i] < p.x[0][it->second.first]) it->second.first = i;
+    if (p.x[0][i] > p.x[0][it->second.second]) it->second.second = i;
+  }
+  if (int(rows.size()) != ny) throw std::logic_error("finite specimen: unexpected row count");
+
+  // Linearised stiffness K (2n x 2n).
+  std::vector<Eigen::Triplet<double>> trip;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < slots.stride; ++k) {
+      const std::size_t s = slots.slot(i, k);
+      const std::size_t j = slots.neighbour[s];
+      const int c = slots.bond_class[s];
+      if (c == 0 || j < i) continue;
+      const pm::BondClass& bc = built.model.classes.classes[c];
+      const double kb = bc.law.stiffness(bc.rest_length);
+      Eigen::Vector2d d(p.x[0][j] - p.x[0][i], p.x[1][j] - p.x[1][i]);
+      d.normalize();
+      const Eigen::Matrix2d Kb = kb * d * d.transpose();
+      for (int a = 0; a < 2; ++a)
+        for (int bb = 0; bb < 2; ++bb) {
+          trip.emplace_back(2 * i + a, 2 * i + bb, Kb(a, bb));
+          trip.emplace_back(2 * j + a, 2 * j + bb, Kb(a, bb));
+          trip.emplace_back(2 * i + a, 2 * j + bb, -Kb(a, bb));
+          trip.emplace_back(2 * j + a, 2 * i + bb, -Kb(a, bb));
+        }
+    }
+  const long ndof = long(2 * n);
+  Eigen::SparseMatrix<double> K(ndof, ndof);
+  K.setFromTriplets(trip.begin(), trip.end());
+
+  // Prescribed dofs and values.
+  std::vector<char> fixed(ndof, 0);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(ndof);
+  std::vector<std::size_t> left, right;
+  for (const auto& [j, lr] : rows) {
+    left.push_back(lr.first);
+    right.push_back(lr.second);
+  }
+  for (std::size_t i : left) {
+    fixed[2 * i] = 1;
+    u[2 * i] = strain * p.x[0][i];
+  }
+  for (std::size_t i : right) {
+    fixed[2 * i] = 1;
+    u[2 * i] = strain * p.x[0][i];
+  }
+  fixed[2 * left[left.size() / 2] + 1] = 1; // no rigid translation in y
+  std::vector<long> map(ndof, -1);
+  long nf = 0;
+  for (long d = 0; d < ndof; ++d)
+    if (!fixed[d]) map[d] = nf++;
+  std::vector<Eigen::Triplet<double>> tf;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+  for (int col = 0; col < K.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
+      const long r = it.row(), c = it.col();
+      if (map[r] < 0) continue;
+      if (map[c] >= 0)
+        tf.emplace_back(map[r], map[c], it.value());
+      else
+        rhs[map[r]] -= it.value() * u[c];
+    }
+  Eigen::SparseMatrix<double> Kff(nf, nf);
+  Kff.setFromTriplets(tf.begin(), tf.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(Kff);
+  if (solver.info() != Eigen::Success) throw std::runtime_error("finite specimen: factorisation failed");
+  const Eigen::VectorXd uf = solver.solve(rhs);
+  for (long d = 0; d < ndof; ++d)
+    if (map[d] >= 0) u[d] = uf[map[d]];
+
+  const Eigen::VectorXd f = K * u;
+  double F = 0, xl = 0, xr = 0;
+  for (std::size_t i : right) {
+    F += f[2 * i];
+    xr += p.x[0][i];
+  }
+  for (std::size_t i : left) xl += p.x[0][i];
+  const double L = (xr - xl) / double(ny);
+  const double Hn = ny * h;
+
+  FiniteSpecimenModulus out;
+  out.nx = nx;
+  out.ny = ny;
+  out.particles = n;
+  out.strain = strain;
+  out.E_eff = F / (Hn * m.thickness * strain);
+  out.U_linear = 0.5 * u.dot(f);
+  pm::Particles moved = p;
+  for (std::size_t i = 0; i < n; ++i) {
+    moved.x[0][i] += u[2 * i];
+    moved.x[1][i] += u[2 * i + 1];
+  }
+  out.U_pm = pm::bond_energy(slots, built.model.classes, moved);
+  out.E_energy = 2 * out.U_pm / (strain * strain * L * Hn * m.thickness);
+  out.E_cauchy_born = young_modulus(m);
+  return out;
+}
+
+} // namespace bridge
