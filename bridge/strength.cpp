@@ -49,8 +49,9 @@ struct Uniaxial {
       const Eigen::MatrixXd J = st.tangent.bottomRightCorner(n - 1, n - 1);
       const Eigen::VectorXd step = J.ldlt().solve(-res);
       free += step;
-      if (step.lpNorm<Eigen::Infinity>() < 1e-14 * (1e-3 + std::abs(e)) &&
-          res.lpNorm<Eigen::Infinity>() < 1e-12 * scale * (std::abs(e) + 1e-300))
+      // Round-off floors: strains ~1e-16 absolute, stresses ~1e-16 C11 (bond lengths carry
+      // a relative error ~1e-16 whatever the strain).
+      if (step.lpNorm<Eigen::Infinity>() < 1e-15 || res.lpNorm<Eigen::Infinity>() < 1e-14 * scale)
         return cauchy_born(sum, strain(e, free));
       if (!free.allFinite()) break;
     }
