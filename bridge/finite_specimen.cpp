@@ -1,5 +1,6 @@
 #include "finite_specimen.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -13,8 +14,9 @@
 
 namespace bridge {
 
-FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny,
+FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny, int axis,
                                               double strain) {
+  if (axis != 0 && axis != 1) throw std::invalid_argument("finite specimen: axis must be 0 (x) or 1 (y)");
   if (m.lattice != pm::LatticeKind::Hex2D)
     throw std::invalid_argument("finite-specimen modulus is implemented for hex2d");
   if (nx < 3 || ny < 2) throw std::invalid_argument("finite specimen needs nx >= 3 and ny >= 2");
@@ -28,20 +30,22 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
   const pm::BondSlots& slots = built.state.slots;
   const std::size_t n = p.size();
 
-  // Grips: first and last particle of each row.
-  std::map<long, std::pair<std::size_t, std::size_t>> rows;
-  for (std::size_t i = 0; i < n; ++i) {
-    const long j = std::lround(p.x[1][i] / h);
-    auto it = rows.find(j);
-    if (it == rows.end()) {
-      rows[j] = {i, i};
-      continue;
-    }
-    if (p.x[0][i] < p.x[0][it->second.first]) it->second.first = i;
-    if (p.x[0][i] > p.x[0][it->second.second]) it->second.second = i;
-  }
+  // Rows by height; grips: first and last particle of each row (axis x) or the bottom and
+  // top rows (axis y).
+  std::map<long, std::vector<std::size_t>> rows;
+  for (std::size_t i = 0; i < n; ++i) rows[std::lround(p.x[1][i] / h)].push_back(i);
   if (int(rows.size()) != ny) throw std::logic_error("finite specimen: unexpected row count");
-
+  std::vector<std::size_t> near_grip, far_grip;
+  if (axis == 0) {
+    for (const auto& [j, row] : rows) {
+      auto by_x = [&](std::size_t a, std::size_t b) { return p.x[0][a] < p.x[0][b]; };
+      near_grip.push_back(*std::min_element(row.begin(), row.end(), by_x));
+      far_grip.push_back(*std::max_element(row.begin(), row.end(), by_x));
+    }
+  } else {
+    near_grip = rows.begin()->second;
+    far_grip = rows.rbegin()->second;
+  }
   // Linearised stiffness K (2n x 2n).
   std::vector<Eigen::Triplet<double>> trip;
   for (std::size_t i = 0; i < n; ++i)
@@ -68,22 +72,15 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
   K.setFromTriplets(trip.begin(), trip.end());
 
   // Prescribed dofs and values.
+  const int lateral = 1 - axis;
   std::vector<char> fixed(ndof, 0);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(ndof);
-  std::vector<std::size_t> left, right;
-  for (const auto& [j, lr] : rows) {
-    left.push_back(lr.first);
-    right.push_back(lr.second);
-  }
-  for (std::size_t i : left) {
-    fixed[2 * i] = 1;
-    u[2 * i] = strain * p.x[0][i];
-  }
-  for (std::size_t i : right) {
-    fixed[2 * i] = 1;
-    u[2 * i] = strain * p.x[0][i];
-  }
-  fixed[2 * left[left.size() / 2] + 1] = 1; // no rigid translation in y
+  for (const auto* grip : {&near_grip, &far_grip})
+    for (std::size_t i : *grip) {
+      fixed[2 * i + axis] = 1;
+      u[2 * i + axis] = strain * p.x[axis][i];
+    }
+  fixed[2 * near_grip[near_grip.size() / 2] + lateral] = 1; // no rigid translation
   std::vector<long> map(ndof, -1);
   long nf = 0;
   for (long d = 0; d < ndof; ++d)
@@ -108,21 +105,21 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
     if (map[d] >= 0) u[d] = uf[map[d]];
 
   const Eigen::VectorXd f = K * u;
-  double F = 0, xl = 0, xr = 0;
-  for (std::size_t i : right) {
-    F += f[2 * i];
-    xr += p.x[0][i];
+  double F = 0, x_near = 0, x_far = 0;
+  for (std::size_t i : far_grip) {
+    F += f[2 * i + axis];
+    x_far += p.x[axis][i];
   }
-  for (std::size_t i : left) xl += p.x[0][i];
-  const double L = (xr - xl) / double(ny);
-  const double Hn = ny * h;
-
+  for (std::size_t i : near_grip) x_near += p.x[axis][i];
+  const double L = x_far / double(far_grip.size()) - x_near / double(near_grip.size());
+  const double B = axis == 0 ? ny * h : nx * r0;
   FiniteSpecimenModulus out;
   out.nx = nx;
   out.ny = ny;
+  out.axis = axis;
   out.particles = n;
   out.strain = strain;
-  out.E_eff = F / (Hn * m.thickness * strain);
+  out.E_eff = F / (B * m.thickness * strain);
   out.U_linear = 0.5 * u.dot(f);
   pm::Particles moved = p;
   for (std::size_t i = 0; i < n; ++i) {
@@ -130,7 +127,7 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
     moved.x[1][i] += u[2 * i + 1];
   }
   out.U_pm = pm::bond_energy(slots, built.model.classes, moved);
-  out.E_energy = 2 * out.U_pm / (strain * strain * L * Hn * m.thickness);
+  out.E_energy = 2 * out.U_pm / (strain * strain * L * B * m.thickness);
   out.E_cauchy_born = young_modulus(m);
   return out;
 }

@@ -33,8 +33,7 @@ Eigen::Matrix3d frame_along(const Eigen::Vector3d& n, int dim) {
 // by Newton from `free` (updated in place): S_I = 0 for I >= 1.
 struct Uniaxial {
   const BondSum& sum;
-  int n;         // Voigt size
-  double scale;  // C11 at rest [Pa], for tolerances
+  int n; // Voigt size
 
   Eigen::Matrix3d strain(double e, const Eigen::VectorXd& free) const {
     Eigen::VectorXd g(n);
@@ -43,17 +42,20 @@ struct Uniaxial {
     return strain_from_voigt(sum.dim, g);
   }
   CauchyBornState solve(double e, Eigen::VectorXd& free) const {
+    double previous = 1e300;
     for (int it = 0; it < 60; ++it) {
       const CauchyBornState st = cauchy_born(sum, strain(e, free));
       const Eigen::VectorXd res = st.stress.tail(n - 1);
       const Eigen::MatrixXd J = st.tangent.bottomRightCorner(n - 1, n - 1);
       const Eigen::VectorXd step = J.ldlt().solve(-res);
+      if (!step.allFinite()) break;
       free += step;
-      // Round-off floors: strains ~1e-16 absolute, stresses ~1e-16 C11 (bond lengths carry
-      // a relative error ~1e-16 whatever the strain).
-      if (step.lpNorm<Eigen::Infinity>() < 1e-15 || res.lpNorm<Eigen::Infinity>() < 1e-14 * scale)
+      // Quadratic convergence until the round-off floor (bond lengths carry a relative error
+      // ~1e-16, so strains ~1e-16 absolute): stop once the step stops shrinking there.
+      const double size = step.lpNorm<Eigen::Infinity>();
+      if (size < 1e-18 || (size < 1e-13 && size >= 0.5 * previous))
         return cauchy_born(sum, strain(e, free));
-      if (!free.allFinite()) break;
+      previous = size;
     }
     throw std::runtime_error("uniaxial strength: the transverse Newton solve did not converge");
   }
@@ -96,7 +98,7 @@ DirectionalStrength uniaxial_strength(const LatticeMaterial& m, const Eigen::Vec
   const Eigen::Matrix3d Q = frame_along(n, base.dim);
   const BondSum sum = rotated(base, Q);
   const int nv = voigt_size(base.dim);
-  const Uniaxial u{sum, nv, std::abs(C0(0, 0))};
+  const Uniaxial u{sum, nv};
 
   double min_crit = 1e300;
   for (std::size_t b = 0; b < sum.R.size(); ++b)

@@ -48,11 +48,12 @@ void write_sweep_csv(const SweepOptions& o, std::ostream& out) {
   }
   for (double r0 : o.r0_values) line("r0_fixed_k", make_hex_material(7, 14, o.k, r0, r0, o.density), nullptr);
   const LatticeMaterial base = make_hex_material(7, 14, o.k, o.r0, o.r0, o.density);
-  for (int n : o.sizes) {
-    const int ny = std::max(2, int(std::lround(n / (std::sqrt(3.0) / 2.0))));
-    const FiniteSpecimenModulus f = finite_specimen_modulus(base, n, ny);
-    line("size", base, &f);
-  }
+  for (int axis : {1, 0})
+    for (int n : o.sizes) {
+      const int ny = std::max(2, int(std::lround(n / (std::sqrt(3.0) / 2.0))));
+      const FiniteSpecimenModulus f = finite_specimen_modulus(base, n, ny, axis);
+      line(axis == 0 ? "size_x" : "size_y", base, &f);
+    }
 }
 
 } // namespace bridge

@@ -5,7 +5,9 @@
 //                         one MD epsilon): k = U0 (p-1)(q-1) / r0^2, so E ~ (p-1)(q-1)
 //   sweep = r0_fixed_G    (7, 14) at the G of the base case, t = r0: E ~ r0^-(p+2)
 //   sweep = r0_fixed_k    (7, 14) at the base k, t = r0: E ~ 1 / r0
-//   sweep = size          square specimens of nx sites per row: E_eff / E -> 1 as nx grows
+//   sweep = size_y        square specimens of nx sites per row pulled across the rows:
+//                         E_eff / E -> 1 from below as nx grows
+//   sweep = size_x        the same pulled along the rows: E_eff = E for every size
 #pragma once
 
 #include <ostream>
