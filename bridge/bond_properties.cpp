@@ -17,8 +17,9 @@ BondProperties bond_properties(const ShellLaw& s) {
   b.well_depth = law.well_depth();
   b.break_length = s.break_length;
   b.break_stretch = s.break_length / s.rest_length - 1.0;
-  b.break_energy = s.break_length >= 1e150 ? b.well_depth
-                                           : law.potential(s.break_length) - law.potential(s.rest_length);
+  b.break_energy = s.break_length >= 1e150
+                       ? b.well_depth
+                       : law.potential(s.break_length) - law.potential(s.rest_length);
   b.compression_stiffening = law.stiffness(0.9 * s.rest_length) / b.k;
   return b;
 }

@@ -28,18 +28,22 @@ public:
   Options(const std::vector<std::string>& args, std::size_t first, std::set<std::string> allowed) {
     for (std::size_t i = first; i < args.size(); ++i) {
       const std::string& a = args[i];
-      if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+      if (a.rfind("--", 0) != 0)
+        throw UsageError("unexpected argument '" + a + "'");
       std::string key = a.substr(2), value;
       const auto eq = key.find('=');
       if (eq != std::string::npos && key.substr(0, eq) != "break") {
         value = key.substr(eq + 1);
         key = key.substr(0, eq);
       } else {
-        if (i + 1 >= args.size()) throw UsageError("option --" + key + " needs a value");
+        if (i + 1 >= args.size())
+          throw UsageError("option --" + key + " needs a value");
         value = args[++i];
       }
-      if (!allowed.count(key)) throw UsageError("unknown option --" + key);
-      if (!values_.emplace(key, value).second) throw UsageError("option --" + key + " given twice");
+      if (!allowed.count(key))
+        throw UsageError("unknown option --" + key);
+      if (!values_.emplace(key, value).second)
+        throw UsageError("option --" + key + " given twice");
     }
   }
   bool has(const std::string& k) const { return values_.count(k) > 0; }
@@ -48,12 +52,14 @@ public:
     return it == values_.end() ? def : it->second;
   }
   std::string required(const std::string& k) const {
-    if (!has(k)) throw UsageError("missing required option --" + k);
+    if (!has(k))
+      throw UsageError("missing required option --" + k);
     return str(k);
   }
   double number(const std::string& k) const { return parse_number(k, required(k)); }
   std::optional<double> maybe(const std::string& k) const {
-    if (!has(k)) return std::nullopt;
+    if (!has(k))
+      return std::nullopt;
     return parse_number(k, str(k));
   }
   static double parse_number(const std::string& k, const std::string& v) {
@@ -78,10 +84,12 @@ public:
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || used != s.size()) throw UsageError("option --" + k + ": expected P,Q, got '" + v + "'");
+      if (used == 0 || used != s.size())
+        throw UsageError("option --" + k + ": expected P,Q, got '" + v + "'");
       return x;
     };
-    if (comma == std::string::npos) throw UsageError("option --" + k + ": expected P,Q, got '" + v + "'");
+    if (comma == std::string::npos)
+      throw UsageError("option --" + k + ": expected P,Q, got '" + v + "'");
     return {to_int(v.substr(0, comma)), to_int(v.substr(comma + 1))};
   }
 
@@ -108,7 +116,8 @@ void apply_break(const Options& o, pm::BondTypeSpec& b) {
   } else if (r.rfind("stretch=", 0) == 0) {
     b.rule = pm::BreakRule::CriticalStretch;
     b.critical_stretch = Options::parse_number("break", r.substr(8));
-    if (!(b.critical_stretch > 0)) throw UsageError("--break stretch=S needs S > 0");
+    if (!(b.critical_stretch > 0))
+      throw UsageError("--break stretch=S needs S > 0");
   } else {
     throw UsageError("--break must be peak, stretch=S or never, got '" + r + "'");
   }
@@ -122,24 +131,29 @@ pm::ShellLawSpec shell_law(const Options& o, const std::string& pq_key, const st
   s.q = q;
   if (o.has(k_key) == o.has(G_key))
     throw UsageError("give exactly one of --" + k_key + " and --" + G_key);
-  if (o.has(k_key)) s.k = o.number(k_key);
-  else s.G = o.number(G_key);
+  if (o.has(k_key))
+    s.k = o.number(k_key);
+  else
+    s.G = o.number(G_key);
   return s;
 }
 
 int forward(const std::vector<std::string>& args, std::ostream& out) {
   if (args.size() == 2 && args[1].rfind("--", 0) != 0)
-    throw UsageError("the case-file form 'forward CASE.toml' is not available yet; use the option form");
+    throw UsageError(
+        "the case-file form 'forward CASE.toml' is not available yet; use the option form");
   const Options o(args, 1,
-                  {"lattice", "pq", "k", "G", "r0", "rho", "t", "next-pq", "next-k", "next-G", "break",
-                   "compression", "safety", "name", "phase"});
+                  {"lattice", "pq", "k", "G", "r0", "rho", "t", "next-pq", "next-k", "next-G",
+                   "break", "compression", "safety", "name", "phase"});
   LatticeMaterial m;
   m.lattice = lattice_of(o);
   m.r0 = o.number("r0");
   m.density = o.number("rho");
   const bool two_d = pm::lattice_dim(m.lattice) == 2;
-  if (two_d) m.thickness = o.maybe("t").value_or(m.r0);
-  else if (o.has("t")) throw UsageError("--t (plate thickness) applies to hex2d only");
+  if (two_d)
+    m.thickness = o.maybe("t").value_or(m.r0);
+  else if (o.has("t"))
+    throw UsageError("--t (plate thickness) applies to hex2d only");
   m.bond.name = o.str("name", "rock-rock");
   m.bond.phase_a = m.bond.phase_b = o.str("phase", "rock");
   m.bond.nearest = shell_law(o, "pq", "k", "G", {7, 14});
@@ -147,7 +161,8 @@ int forward(const std::vector<std::string>& args, std::ostream& out) {
   std::vector<std::string> notes;
   if (m.lattice == pm::LatticeKind::Bcc3D) {
     if (o.has("next-k") || o.has("next-G")) {
-      m.bond.next = shell_law(o, "next-pq", "next-k", "next-G", {m.bond.nearest.p, m.bond.nearest.q});
+      m.bond.next =
+          shell_law(o, "next-pq", "next-k", "next-G", {m.bond.nearest.p, m.bond.nearest.q});
     } else {
       // Default: k2 = (2/3) k1, the ratio that makes the cubic lattice isotropic.
       pm::ShellLawSpec next;
@@ -163,7 +178,8 @@ int forward(const std::vector<std::string>& args, std::ostream& out) {
   } else if (o.has("next-pq") || o.has("next-k") || o.has("next-G")) {
     throw UsageError("--next-* options apply to bcc3d only");
   }
-  ForwardReport r = forward_report(m, o.maybe("compression").value_or(0.1), o.maybe("safety").value_or(0.5));
+  ForwardReport r =
+      forward_report(m, o.maybe("compression").value_or(0.1), o.maybe("safety").value_or(0.5));
   r.notes.insert(r.notes.begin(), notes.begin(), notes.end());
   print_forward_report(r, out);
   out << "\n# TOML fragment for the case file\n";
@@ -173,21 +189,24 @@ int forward(const std::vector<std::string>& args, std::ostream& out) {
 
 int inverse(const std::vector<std::string>& args, std::ostream& out) {
   const Options o(args, 1,
-                  {"E", "sigma-t", "rho", "r0", "lattice", "pq", "p", "t", "nu", "next-ratio", "next-pq",
-                   "name", "phase", "compression", "safety"});
+                  {"E", "sigma-t", "rho", "r0", "lattice", "pq", "p", "t", "nu", "next-ratio",
+                   "next-pq", "name", "phase", "compression", "safety"});
   CalibrationTarget t;
   t.lattice = lattice_of(o);
   t.E = o.number("E");
   t.sigma_t = o.number("sigma-t");
   t.density = o.number("rho");
   t.r0 = o.number("r0");
-  if (o.has("t")) t.thickness = o.number("t");
-  if (o.has("pq") && o.has("p")) throw UsageError("give either --pq P,Q or --p P (closure q = 2p)");
+  if (o.has("t"))
+    t.thickness = o.number("t");
+  if (o.has("pq") && o.has("p"))
+    throw UsageError("give either --pq P,Q or --p P (closure q = 2p)");
   if (o.has("pq")) {
     std::tie(t.p, t.q) = Options::parse_pq("pq", o.str("pq"));
   } else if (o.has("p")) {
     const double p = o.number("p");
-    if (p != std::floor(p)) throw UsageError("--p must be an integer");
+    if (p != std::floor(p))
+      throw UsageError("--p must be an integer");
     t.p = int(p);
     t.q = 2 * t.p;
   }
@@ -203,14 +222,16 @@ int inverse(const std::vector<std::string>& args, std::ostream& out) {
   const Calibration c = calibrate(t);
   out << "pmfrag bridge inverse: four-condition calibration\n"
       << "  (1) equilibrium H = G r0^(q-p); (2) stiffness from E; (3) break rule from sigma_t;"
-      << " (4) (p, q) = (" << t.p << ", " << t.q << ")" << (o.has("p") ? " by the closure q = 2p" : "")
-      << "\n";
-  for (const std::string& n : c.notes) out << "  - " << n << "\n";
+      << " (4) (p, q) = (" << t.p << ", " << t.q << ")"
+      << (o.has("p") ? " by the closure q = 2p" : "") << "\n";
+  for (const std::string& n : c.notes)
+    out << "  - " << n << "\n";
   const ForwardReport r = forward_report(c.material, o.maybe("compression").value_or(0.1),
                                          o.maybe("safety").value_or(0.5));
   out << std::setprecision(12) << "\nCheck (forward of the result)\n"
       << "  E:       target " << t.E << " Pa, achieved " << young_modulus(c.material) << " Pa\n"
-      << "  sigma_t: target " << t.sigma_t << " Pa, achieved " << r.strength->tensile_strength << " Pa\n"
+      << "  sigma_t: target " << t.sigma_t << " Pa, achieved " << r.strength->tensile_strength
+      << " Pa\n"
       << "  density: " << c.material.density << " kg/m^3\n\n";
   print_forward_report(r, out);
   out << "\n# TOML fragment for the case file\n";
@@ -225,15 +246,18 @@ int md_map(const std::vector<std::string>& args, std::ostream& out) {
   md.sigma = o.number("sigma");
   md.mass = o.number("mass");
   const pm::LatticeKind lattice = lattice_of(o);
-  const MdMapping map = map_lj_to_pm(md, lattice, o.number("r0"), o.maybe("next-ratio").value_or(2.0 / 3.0));
+  const MdMapping map =
+      map_lj_to_pm(md, lattice, o.number("r0"), o.maybe("next-ratio").value_or(2.0 / 3.0));
   LatticeMaterial pm_m = map.pm;
   out << std::setprecision(6) << "pmfrag bridge md-map: LJ 12-6 (eps = " << md.epsilon
       << " J, sigma = " << md.sigma << " m, mass = " << md.mass << " kg) -> (p, q) = (7, 13)\n"
-      << "  MD spacing r_eq = 2^(1/6) sigma = " << map.md_spacing << " m; length scale s = r0/r_eq = "
-      << map.scale << "\n  held fixed: density, strains, stresses (E, nu, sigma_t/E, wave speeds);"
+      << "  MD spacing r_eq = 2^(1/6) sigma = " << map.md_spacing
+      << " m; length scale s = r0/r_eq = " << map.scale
+      << "\n  held fixed: density, strains, stresses (E, nu, sigma_t/E, wave speeds);"
       << " k x s, mass x s^3, energies x s^3, times x s\n";
-  out << "  MD lattice: k = " << map.md_law.stiffness(map.md_spacing) << " N/m, E = "
-      << young_modulus(map.md) << " Pa, density = " << map.md.density << " kg/m^3\n";
+  out << "  MD lattice: k = " << map.md_law.stiffness(map.md_spacing)
+      << " N/m, E = " << young_modulus(map.md) << " Pa, density = " << map.md.density
+      << " kg/m^3\n";
   if (o.has("sigma-t")) {
     const double s = critical_stretch_for_strength(pm_m, o.number("sigma-t"));
     pm_m.bond.rule = pm::BreakRule::CriticalStretch;
@@ -249,17 +273,21 @@ int md_map(const std::vector<std::string>& args, std::ostream& out) {
 
 int sweep(const std::vector<std::string>& args, std::ostream& out) {
   const Options o(args, 1, {"lattice", "out", "k", "r0", "rho"});
-  if (lattice_of(o) != pm::LatticeKind::Hex2D) throw UsageError("sweep supports --lattice hex2d only");
+  if (lattice_of(o) != pm::LatticeKind::Hex2D)
+    throw UsageError("sweep supports --lattice hex2d only");
   SweepOptions s;
   s.k = o.maybe("k").value_or(s.k);
   s.r0 = o.maybe("r0").value_or(s.r0);
   s.density = o.maybe("rho").value_or(s.density);
-  if (!(s.k > 0 && s.r0 > 0 && s.density > 0)) throw UsageError("--k, --r0 and --rho must be positive");
+  if (!(s.k > 0 && s.r0 > 0 && s.density > 0))
+    throw UsageError("--k, --r0 and --rho must be positive");
   if (o.has("out")) {
     std::ofstream f(o.str("out"));
-    if (!f) throw std::runtime_error("cannot write " + o.str("out"));
+    if (!f)
+      throw std::runtime_error("cannot write " + o.str("out"));
     write_sweep_csv(s, f);
-    if (!f) throw std::runtime_error("error writing " + o.str("out"));
+    if (!f)
+      throw std::runtime_error("error writing " + o.str("out"));
     out << "wrote " << o.str("out") << "\n";
   } else {
     write_sweep_csv(s, out);
@@ -272,12 +300,16 @@ int sweep(const std::vector<std::string>& args, std::ostream& out) {
 std::string bridge_usage() {
   return "usage: pmfrag bridge <command> [options]   (SI units: m, kg/m^3, N/m, Pa)\n"
          "  forward --lattice hex2d|bcc3d|bcc3d_nearest --r0 R0 --rho RHO (--k K | --G G)\n"
-         "          [--pq 7,14] [--t T (hex2d, default r0)] [--next-pq P,Q] [--next-k K2 | --next-G G2]\n"
+         "          [--pq 7,14] [--t T (hex2d, default r0)] [--next-pq P,Q] [--next-k K2 | "
+         "--next-G G2]\n"
          "          [--break peak|stretch=S|never] [--compression C (0.1)] [--safety S (0.5)]\n"
          "          [--name rock-rock] [--phase rock]\n"
-         "  inverse --lattice hex2d|bcc3d --E E --sigma-t S --rho RHO --r0 R0 [--pq 7,14 | --p P (q = 2p)]\n"
-         "          [--t T] [--nu NU | --next-ratio K2/K1 (bcc3d, default nu = 1/4)] [--next-pq P,Q]\n"
-         "  md-map  --lattice hex2d|bcc3d --epsilon EPS --sigma SIGMA --mass M --r0 R0 [--next-ratio R]\n"
+         "  inverse --lattice hex2d|bcc3d --E E --sigma-t S --rho RHO --r0 R0 [--pq 7,14 | --p P "
+         "(q = 2p)]\n"
+         "          [--t T] [--nu NU | --next-ratio K2/K1 (bcc3d, default nu = 1/4)] [--next-pq "
+         "P,Q]\n"
+         "  md-map  --lattice hex2d|bcc3d --epsilon EPS --sigma SIGMA --mass M --r0 R0 "
+         "[--next-ratio R]\n"
          "          [--sigma-t S]\n"
          "  sweep   --lattice hex2d [--out FILE.csv] [--k K] [--r0 R0] [--rho RHO]\n";
 }
@@ -289,10 +321,14 @@ int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, 
   }
   const std::string& cmd = args[0];
   try {
-    if (cmd == "forward") return forward(args, out);
-    if (cmd == "inverse") return inverse(args, out);
-    if (cmd == "md-map") return md_map(args, out);
-    if (cmd == "sweep") return sweep(args, out);
+    if (cmd == "forward")
+      return forward(args, out);
+    if (cmd == "inverse")
+      return inverse(args, out);
+    if (cmd == "md-map")
+      return md_map(args, out);
+    if (cmd == "sweep")
+      return sweep(args, out);
     if (cmd == "help" || cmd == "--help" || cmd == "-h") {
       out << bridge_usage();
       return 0;

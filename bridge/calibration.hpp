@@ -6,7 +6,8 @@
 //         bcc3d:  with rho2 = k2 / k1 and c1 = k1 / (sqrt(3) r0),
 //                 C11 = c1 (1 + 3 rho2), C12 = C44 = c1,
 //                 E100 = 9 rho2 (1 + rho2) c1 / (2 + 3 rho2),  nu100 = 1 / (2 + 3 rho2)
-//                 =>  rho2 = (1/nu100 - 2)/3,  k1 = sqrt(3) r0 E (2 + 3 rho2) / (9 rho2 (1 + rho2));
+//                 =>  rho2 = (1/nu100 - 2)/3,  k1 = sqrt(3) r0 E (2 + 3 rho2) / (9 rho2 (1 +
+//                 rho2));
 //   (3) strength: the target tensile strength (weakest direction of the Cauchy-Born estimate,
 //       strength.hpp) fixes the critical stretch s by a bracketed root find; a target equal to
 //       the ideal strength gives the peak-force rule; one above it cannot be met;
@@ -23,11 +24,11 @@ namespace bridge {
 
 struct CalibrationTarget {
   pm::LatticeKind lattice = pm::LatticeKind::Hex2D;
-  double E = 0;          // [Pa] hex2d: plane-stress E; bcc3d: E along [100]
-  double sigma_t = 0;    // [Pa] tensile strength (weakest lattice direction)
-  double density = 0;    // [kg/m^3]
-  double r0 = 0;         // [m]
-  double thickness = 0;  // [m] hex2d plate thickness; 0 means t = r0
+  double E = 0;         // [Pa] hex2d: plane-stress E; bcc3d: E along [100]
+  double sigma_t = 0;   // [Pa] tensile strength (weakest lattice direction)
+  double density = 0;   // [kg/m^3]
+  double r0 = 0;        // [m]
+  double thickness = 0; // [m] hex2d plate thickness; 0 means t = r0
   int p = 7, q = 14;
   std::optional<double> nu;          // hex2d: only 1/3 is possible; bcc3d: nu along [100]
   std::optional<double> next_ratio;  // bcc3d: k2 / k1 instead of nu (default: nu = 1/4, isotropic)

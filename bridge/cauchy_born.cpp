@@ -19,14 +19,16 @@ BondSum make_bond_sum(const LatticeMaterial& m) {
     s.rest.push_back(shells[b.shell].rest_length);
     s.critical.push_back(shells[b.shell].critical_length);
     s.shell.push_back(b.shell);
-    s.critical_is_peak.push_back(shells[b.shell].break_length >= shells[b.shell].law.peak_distance());
+    s.critical_is_peak.push_back(shells[b.shell].break_length >=
+                                 shells[b.shell].law.peak_distance());
   }
   return s;
 }
 
 BondSum rotated(const BondSum& s, const Eigen::Matrix3d& Q) {
   BondSum out = s;
-  for (Eigen::Vector3d& R : out.R) R = Q * R;
+  for (Eigen::Vector3d& R : out.R)
+    R = Q * R;
   return out;
 }
 
@@ -45,7 +47,8 @@ CauchyBornState cauchy_born(const BondSum& s, const Eigen::Matrix3d& E) {
   for (std::size_t b = 0; b < s.R.size(); ++b) {
     const Eigen::Vector3d& R = s.R[b];
     const double r2 = R.dot(metric * R);
-    if (!(r2 > 0)) throw std::domain_error("Cauchy-Born: strain collapses a bond");
+    if (!(r2 > 0))
+      throw std::domain_error("Cauchy-Born: strain collapses a bond");
     const double r = std::sqrt(r2);
     const pm::PowerLaw& law = s.law[b];
     const double F = law.force(r);

@@ -10,7 +10,8 @@
 namespace bridge {
 
 PlateConstants plate_constants(const Eigen::MatrixXd& C) {
-  if (C.rows() != 3 || C.cols() != 3) throw std::invalid_argument("plate constants need a 3x3 C");
+  if (C.rows() != 3 || C.cols() != 3)
+    throw std::invalid_argument("plate constants need a 3x3 C");
   PlateConstants c;
   c.lambda = C(0, 1);
   c.mu = C(2, 2);
@@ -27,7 +28,8 @@ PlateConstants plate_constants(const Eigen::MatrixXd& C) {
 }
 
 CubicConstants cubic_constants(const Eigen::MatrixXd& C) {
-  if (C.rows() != 6 || C.cols() != 6) throw std::invalid_argument("cubic constants need a 6x6 C");
+  if (C.rows() != 6 || C.cols() != 6)
+    throw std::invalid_argument("cubic constants need a 6x6 C");
   CubicConstants c;
   c.C11 = C(0, 0);
   c.C12 = C(0, 1);
@@ -45,7 +47,8 @@ CubicConstants cubic_constants(const Eigen::MatrixXd& C) {
   std::ostringstream why;
   if (!(d > tol))
     why << "unstable: C11 - C12 = " << d << " Pa is not positive (C' = (C11 - C12)/2 = 0: no "
-        << "stiffness against the tetragonal shear; a nearest-neighbour-only BCC lattice of central "
+        << "stiffness against the tetragonal shear; a nearest-neighbour-only BCC lattice of "
+           "central "
         << "forces has C11 = C12 = C44)";
   else if (!(c.C11 + 2 * c.C12 > tol))
     why << "unstable: C11 + 2 C12 = " << c.C11 + 2 * c.C12 << " Pa is not positive";
@@ -66,7 +69,8 @@ CubicConstants cubic_constants(const Eigen::MatrixXd& C) {
 double directional_young(const Eigen::MatrixXd& C, const Eigen::Vector3d& n) {
   const int dim = C.rows() == 3 ? 2 : 3;
   Eigen::FullPivLU<Eigen::MatrixXd> lu(C);
-  if (!lu.isInvertible()) return 0.0;
+  if (!lu.isInvertible())
+    return 0.0;
   const Eigen::MatrixXd S = lu.inverse();
   // Unit uniaxial stress n n in Voigt form (tensor components); the strain's nn component.
   Eigen::VectorXd s(C.rows());

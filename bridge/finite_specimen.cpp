@@ -16,10 +16,12 @@ namespace bridge {
 
 FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny, int axis,
                                               double strain) {
-  if (axis != 0 && axis != 1) throw std::invalid_argument("finite specimen: axis must be 0 (x) or 1 (y)");
+  if (axis != 0 && axis != 1)
+    throw std::invalid_argument("finite specimen: axis must be 0 (x) or 1 (y)");
   if (m.lattice != pm::LatticeKind::Hex2D)
     throw std::invalid_argument("finite-specimen modulus is implemented for hex2d");
-  if (nx < 3 || ny < 2) throw std::invalid_argument("finite specimen needs nx >= 3 and ny >= 2");
+  if (nx < 3 || ny < 2)
+    throw std::invalid_argument("finite specimen needs nx >= 3 and ny >= 2");
   validate(m);
   const double r0 = m.r0, h = std::sqrt(3.0) / 2.0 * r0;
   const pm::ModelSpec spec = single_phase_model_spec(
@@ -33,8 +35,10 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
   // Rows by height; grips: first and last particle of each row (axis x) or the bottom and
   // top rows (axis y).
   std::map<long, std::vector<std::size_t>> rows;
-  for (std::size_t i = 0; i < n; ++i) rows[std::lround(p.x[1][i] / h)].push_back(i);
-  if (int(rows.size()) != ny) throw std::logic_error("finite specimen: unexpected row count");
+  for (std::size_t i = 0; i < n; ++i)
+    rows[std::lround(p.x[1][i] / h)].push_back(i);
+  if (int(rows.size()) != ny)
+    throw std::logic_error("finite specimen: unexpected row count");
   std::vector<std::size_t> near_grip, far_grip;
   if (axis == 0) {
     for (const auto& [j, row] : rows) {
@@ -53,7 +57,8 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
       const std::size_t s = slots.slot(i, k);
       const std::size_t j = slots.neighbour[s];
       const int c = slots.bond_class[s];
-      if (c == 0 || j < i) continue;
+      if (c == 0 || j < i)
+        continue;
       const pm::BondClass& bc = built.model.classes.classes[c];
       const double kb = bc.law.stiffness(bc.rest_length);
       Eigen::Vector2d d(p.x[0][j] - p.x[0][i], p.x[1][j] - p.x[1][i]);
@@ -84,13 +89,15 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
   std::vector<long> map(ndof, -1);
   long nf = 0;
   for (long d = 0; d < ndof; ++d)
-    if (!fixed[d]) map[d] = nf++;
+    if (!fixed[d])
+      map[d] = nf++;
   std::vector<Eigen::Triplet<double>> tf;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
   for (int col = 0; col < K.outerSize(); ++col)
     for (Eigen::SparseMatrix<double>::InnerIterator it(K, col); it; ++it) {
       const long r = it.row(), c = it.col();
-      if (map[r] < 0) continue;
+      if (map[r] < 0)
+        continue;
       if (map[c] >= 0)
         tf.emplace_back(map[r], map[c], it.value());
       else
@@ -99,10 +106,12 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
   Eigen::SparseMatrix<double> Kff(nf, nf);
   Kff.setFromTriplets(tf.begin(), tf.end());
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(Kff);
-  if (solver.info() != Eigen::Success) throw std::runtime_error("finite specimen: factorisation failed");
+  if (solver.info() != Eigen::Success)
+    throw std::runtime_error("finite specimen: factorisation failed");
   const Eigen::VectorXd uf = solver.solve(rhs);
   for (long d = 0; d < ndof; ++d)
-    if (map[d] >= 0) u[d] = uf[map[d]];
+    if (map[d] >= 0)
+      u[d] = uf[map[d]];
 
   const Eigen::VectorXd f = K * u;
   double F = 0, x_near = 0, x_far = 0;
@@ -110,7 +119,8 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
     F += f[2 * i + axis];
     x_far += p.x[axis][i];
   }
-  for (std::size_t i : near_grip) x_near += p.x[axis][i];
+  for (std::size_t i : near_grip)
+    x_near += p.x[axis][i];
   const double L = x_far / double(far_grip.size()) - x_near / double(near_grip.size());
   const double B = axis == 0 ? ny * h : nx * r0;
   FiniteSpecimenModulus out;

@@ -34,7 +34,7 @@ struct FiniteSpecimenModulus {
   double E_cauchy_born = 0; // the infinite-lattice value [Pa]
 };
 
-FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny, int axis = 1,
-                                              double strain = 1e-5);
+FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, int ny,
+                                              int axis = 1, double strain = 1e-5);
 
 } // namespace bridge

@@ -12,7 +12,8 @@ namespace bridge {
 ForwardReport forward_report(const LatticeMaterial& m, double max_compression, double safety) {
   ForwardReport r;
   r.material = m;
-  for (const ShellLaw& s : resolve_shells(m)) r.shells.push_back(bond_properties(s));
+  for (const ShellLaw& s : resolve_shells(m))
+    r.shells.push_back(bond_properties(s));
   r.C = elastic_stiffness(m);
   const double rho = m.density;
   bool stable = true;
@@ -27,7 +28,7 @@ ForwardReport forward_report(const LatticeMaterial& m, double max_compression, d
     r.waves.push_back(wave_speeds(r.C, rho, {1, 1, 0}));
     r.waves.push_back(wave_speeds(r.C, rho, {1, 1, 1}));
     if (!stable)
-      r.notes.push_back("UNSTABLE lattice: " + r.cubic->stability +
+      r.notes.push_back("UNSTABLE lattice (Born criteria), " + r.cubic->stability +
                         ". Use bcc3d (nearest + next-nearest shells) for any real run.");
   }
   if (stable) {
@@ -42,7 +43,8 @@ ForwardReport forward_report(const LatticeMaterial& m, double max_compression, d
            "strain (use inverse --sigma-t to find it)";
     } else if (m.bond.rule == pm::BreakRule::CriticalStretch) {
       bool beyond = false;
-      for (const BondProperties& b : r.shells) beyond = beyond || m.bond.critical_stretch >= b.peak_strain;
+      for (const BondProperties& b : r.shells)
+        beyond = beyond || m.bond.critical_stretch >= b.peak_strain;
       if (beyond)
         s << "; the critical stretch is at or beyond a shell's peak strain, so that shell "
              "softens (peak force) before it breaks and the peak limits the strength";
@@ -56,17 +58,21 @@ ForwardReport forward_report(const LatticeMaterial& m, double max_compression, d
 
 double young_modulus(const LatticeMaterial& m) {
   const Eigen::MatrixXd C = elastic_stiffness(m);
-  if (pm::lattice_dim(m.lattice) == 2) return plate_constants(C).E;
+  if (pm::lattice_dim(m.lattice) == 2)
+    return plate_constants(C).E;
   const CubicConstants c = cubic_constants(C);
-  if (!c.stable) throw std::invalid_argument("Young's modulus of an unstable lattice: " + c.stability);
+  if (!c.stable)
+    throw std::invalid_argument("Young's modulus of an unstable lattice: " + c.stability);
   return c.E100;
 }
 
 double poisson_ratio(const LatticeMaterial& m) {
   const Eigen::MatrixXd C = elastic_stiffness(m);
-  if (pm::lattice_dim(m.lattice) == 2) return plate_constants(C).nu;
+  if (pm::lattice_dim(m.lattice) == 2)
+    return plate_constants(C).nu;
   const CubicConstants c = cubic_constants(C);
-  if (!c.stable) throw std::invalid_argument("Poisson's ratio of an unstable lattice: " + c.stability);
+  if (!c.stable)
+    throw std::invalid_argument("Poisson's ratio of an unstable lattice: " + c.stability);
   return c.nu100;
 }
 
@@ -79,9 +85,12 @@ void row(std::ostream& out, const std::string& name, double value, const std::st
 
 const char* rule_name(pm::BreakRule r) {
   switch (r) {
-  case pm::BreakRule::PeakForce: return "peak";
-  case pm::BreakRule::CriticalStretch: return "stretch";
-  case pm::BreakRule::Never: return "never";
+  case pm::BreakRule::PeakForce:
+    return "peak";
+  case pm::BreakRule::CriticalStretch:
+    return "stretch";
+  case pm::BreakRule::Never:
+    return "never";
   }
   return "?";
 }
@@ -93,9 +102,11 @@ void print_forward_report(const ForwardReport& r, std::ostream& out) {
   const bool two_d = pm::lattice_dim(m.lattice) == 2;
   out << "pmfrag bridge forward: lattice " << pm::to_string(m.lattice) << ", r0 = " << m.r0
       << " m, density = " << m.density << " kg/m^3";
-  if (two_d) out << ", thickness t = " << m.thickness << " m";
+  if (two_d)
+    out << ", thickness t = " << m.thickness << " m";
   out << ", break rule " << rule_name(m.bond.rule);
-  if (m.bond.rule == pm::BreakRule::CriticalStretch) out << " (s = " << m.bond.critical_stretch << ")";
+  if (m.bond.rule == pm::BreakRule::CriticalStretch)
+    out << " (s = " << m.bond.critical_stretch << ")";
   out << "\n\nBonds\n";
   for (std::size_t s = 0; s < r.shells.size(); ++s) {
     const BondProperties& b = r.shells[s];
@@ -152,25 +163,28 @@ void print_forward_report(const ForwardReport& r, std::ostream& out) {
   for (const WaveSpeeds& w : r.waves) {
     std::ostringstream d;
     d << "(" << w.direction[0] << ", " << w.direction[1] << ", " << w.direction[2] << ")";
-    out << "  along " << std::left << std::setw(26) << d.str() << std::right << " c_L = "
-        << std::setprecision(6) << w.longitudinal << " m/s, c_T = " << w.transverse_fast;
-    if (!two_d) out << " / " << w.transverse_slow;
+    out << "  along " << std::left << std::setw(26) << d.str() << std::right
+        << " c_L = " << std::setprecision(6) << w.longitudinal
+        << " m/s, c_T = " << w.transverse_fast;
+    if (!two_d)
+      out << " / " << w.transverse_slow;
     out << " m/s\n";
   }
   if (r.strength) {
     out << "\nTensile strength (Cauchy-Born, uniaxial stress, first bond at min(break, r_m))\n";
     for (const DirectionalStrength& d : r.strength->directions) {
-      out << "  " << d.label << ": sigma = " << std::setprecision(6) << d.stress
-          << " Pa (true " << d.true_stress << " Pa) at strain " << d.strain << ", lateral "
-          << d.lateral_strain << "; limited by shell " << d.limiting_shell
-          << (d.limited_by_peak ? " reaching the force peak" : " reaching its break length") << "\n";
+      out << "  " << d.label << ": sigma = " << std::setprecision(6) << d.stress << " Pa (true "
+          << d.true_stress << " Pa) at strain " << d.strain << ", lateral " << d.lateral_strain
+          << "; limited by shell " << d.limiting_shell
+          << (d.limited_by_peak ? " reaching the force peak" : " reaching its break length")
+          << "\n";
     }
     row(out, "tensile strength (weakest direction)", r.strength->tensile_strength, "Pa");
   }
   out << "\nFracture energy (straight crack, bonds separated to their break length)\n";
   for (const FractureEnergy& f : r.fracture)
-    out << "  " << std::left << std::setw(30) << f.label << std::right << " Gamma = "
-        << std::setprecision(6) << f.energy << " J/m^2 (" << f.bond_density
+    out << "  " << std::left << std::setw(30) << f.label << std::right
+        << " Gamma = " << std::setprecision(6) << f.energy << " J/m^2 (" << f.bond_density
         << (two_d ? " bonds/m)" : " bonds/m^2)") << "\n";
   out << "\nStable time step (velocity Verlet)\n";
   row(out, "particle mass", r.step.mass, "kg");
@@ -184,7 +198,8 @@ void print_forward_report(const ForwardReport& r, std::ostream& out) {
   row(out, "margin: exact bound / dt", r.step.exact_bound / r.step.dt, "-");
   if (!r.notes.empty()) {
     out << "\nNotes\n";
-    for (const std::string& n : r.notes) out << "  - " << n << "\n";
+    for (const std::string& n : r.notes)
+      out << "  - " << n << "\n";
   }
 }
 
@@ -196,8 +211,8 @@ void write_bond_toml(const LatticeMaterial& m, std::ostream& out) {
     out << "p = " << s.p << "\nq = " << s.q << "\n";
     out << "k = " << sl.law.stiffness(sl.rest_length) << "          # N/m\n";
   };
-  out << "[[bond]]\nname = \"" << b.name << "\"\nphases = [\"" << b.phase_a << "\", \""
-      << b.phase_b << "\"]\n";
+  out << "[[bond]]\nname = \"" << b.name << "\"\nphases = [\"" << b.phase_a << "\", \"" << b.phase_b
+      << "\"]\n";
   law(b.nearest, shells[0]);
   out << "break = \"" << rule_name(b.rule) << "\"";
   if (b.rule == pm::BreakRule::CriticalStretch)

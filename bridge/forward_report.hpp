@@ -22,14 +22,14 @@ namespace bridge {
 struct ForwardReport {
   LatticeMaterial material;
   std::vector<BondProperties> shells;
-  Eigen::MatrixXd C;                    // Voigt stiffness [Pa] (2-D: 3-D reading, C_2D / t)
-  std::optional<PlateConstants> plate;  // hex2d
-  std::optional<CubicConstants> cubic;  // bcc3d, bcc3d_nearest
-  std::vector<WaveSpeeds> waves;        // hex2d: x, y; bcc: [100], [110], [111]
+  Eigen::MatrixXd C;                        // Voigt stiffness [Pa] (2-D: 3-D reading, C_2D / t)
+  std::optional<PlateConstants> plate;      // hex2d
+  std::optional<CubicConstants> cubic;      // bcc3d, bcc3d_nearest
+  std::vector<WaveSpeeds> waves;            // hex2d: x, y; bcc: [100], [110], [111]
   std::optional<StrengthEstimate> strength; // absent for an unstable lattice
   std::vector<FractureEnergy> fracture;
   StableStepEstimate step;
-  std::vector<std::string> notes;       // warnings and explanations
+  std::vector<std::string> notes; // warnings and explanations
 };
 
 // max_compression and safety feed the stable step (see stable_step.hpp).

@@ -6,7 +6,8 @@
 namespace bridge {
 
 SiteGeometry site_geometry(pm::LatticeKind kind, double r0) {
-  if (!(r0 > 0)) throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (!(r0 > 0))
+    throw std::invalid_argument("lattice spacing r0 must be positive");
   SiteGeometry g;
   g.kind = kind;
   g.dim = pm::lattice_dim(kind);
@@ -25,7 +26,8 @@ SiteGeometry site_geometry(pm::LatticeKind kind, double r0) {
   const double a = pm::shell_distance(pm::LatticeKind::Bcc3D, r0, 1); // 2 r0 / sqrt(3)
   for (int sz : {-1, 1})
     for (int sy : {-1, 1})
-      for (int sx : {-1, 1}) g.bonds.push_back({0.5 * a * Eigen::Vector3d(sx, sy, sz), 0});
+      for (int sx : {-1, 1})
+        g.bonds.push_back({0.5 * a * Eigen::Vector3d(sx, sy, sz), 0});
   if (pm::lattice_shells(kind) == 2)
     for (int d = 0; d < 3; ++d)
       for (int s : {1, -1}) {

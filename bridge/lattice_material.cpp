@@ -6,8 +6,10 @@
 namespace bridge {
 
 void validate(const LatticeMaterial& m) {
-  if (!(m.r0 > 0)) throw std::invalid_argument("lattice spacing r0 must be positive");
-  if (!(m.density > 0)) throw std::invalid_argument("density must be positive");
+  if (!(m.r0 > 0))
+    throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (!(m.density > 0))
+    throw std::invalid_argument("density must be positive");
   if (pm::lattice_dim(m.lattice) == 2 && !(m.thickness > 0))
     throw std::invalid_argument("the hex2d lattice needs a positive plate thickness t");
   if (pm::lattice_shells(m.lattice) == 2 && !m.bond.next)
@@ -33,7 +35,9 @@ double site_volume(const LatticeMaterial& m) {
   return pm::lattice_dim(m.lattice) == 2 ? s * m.thickness : s;
 }
 
-double particle_mass(const LatticeMaterial& m) { return m.density * site_volume(m); }
+double particle_mass(const LatticeMaterial& m) {
+  return m.density * site_volume(m);
+}
 
 pm::BondTypeSpec make_bond_type(const std::string& name, const std::string& phase_a,
                                 const std::string& phase_b, int p, int q, double k,

@@ -14,9 +14,9 @@ namespace bridge {
 
 struct LatticeMaterial {
   pm::LatticeKind lattice = pm::LatticeKind::Hex2D;
-  double r0 = 0;        // nearest spacing [m]
-  double thickness = 0; // plate thickness [m], 2-D only (0 in 3-D)
-  double density = 0;   // [kg/m^3]
+  double r0 = 0;         // nearest spacing [m]
+  double thickness = 0;  // plate thickness [m], 2-D only (0 in 3-D)
+  double density = 0;    // [kg/m^3]
   pm::BondTypeSpec bond; // laws per shell and break rule, exactly as pm reads them
 };
 

@@ -8,7 +8,8 @@ namespace bridge {
 MdMapping map_lj_to_pm(const LjModel& md, pm::LatticeKind lattice, double r0, double next_ratio) {
   if (!(md.epsilon > 0 && md.sigma > 0 && md.mass > 0))
     throw std::invalid_argument("LJ model needs positive epsilon, sigma and mass");
-  if (!(r0 > 0)) throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (!(r0 > 0))
+    throw std::invalid_argument("lattice spacing r0 must be positive");
   if (lattice == pm::LatticeKind::Bcc3DNearest)
     throw std::invalid_argument("cannot map to bcc3d_nearest: the lattice is unstable (C11 = C12)");
   if (lattice == pm::LatticeKind::Bcc3D && !(next_ratio > 0))

@@ -24,13 +24,13 @@ struct LjModel {
 };
 
 struct MdMapping {
-  pm::PowerLaw md_law;          // (7, 13) with G, H from eps, sigma
-  double md_spacing = 0;        // r_eq [m]
-  double scale = 0;             // s = r0 / r_eq [-]
-  LatticeMaterial md;           // the MD lattice as a lattice material
-  LatticeMaterial pm;           // the scaled PM lattice
-  double time_scale = 0;        // s: PM times per MD time
-  double energy_scale = 0;      // s^3
+  pm::PowerLaw md_law;     // (7, 13) with G, H from eps, sigma
+  double md_spacing = 0;   // r_eq [m]
+  double scale = 0;        // s = r0 / r_eq [-]
+  LatticeMaterial md;      // the MD lattice as a lattice material
+  LatticeMaterial pm;      // the scaled PM lattice
+  double time_scale = 0;   // s: PM times per MD time
+  double energy_scale = 0; // s^3
 };
 
 // next_ratio: bcc3d next-shell k2/k1 (default 2/3: isotropic). Break rule: peak force.

@@ -10,7 +10,8 @@ namespace {
 
 const pm::PhaseSpec& phase(const MultiPhaseMaterial& mp, const std::string& name) {
   for (const pm::PhaseSpec& p : mp.phases)
-    if (p.name == name) return p;
+    if (p.name == name)
+      return p;
   throw std::invalid_argument("unknown phase '" + name + "'");
 }
 
@@ -46,16 +47,19 @@ MixtureBounds voigt_reuss(const std::vector<Eigen::MatrixXd>& C, const std::vect
     throw std::invalid_argument("mixture: one stiffness, fraction and density per phase");
   double sum = 0;
   for (double x : f) {
-    if (!(x >= 0)) throw std::invalid_argument("mixture: volume fractions must be non-negative");
+    if (!(x >= 0))
+      throw std::invalid_argument("mixture: volume fractions must be non-negative");
     sum += x;
   }
-  if (std::abs(sum - 1.0) > 1e-9) throw std::invalid_argument("mixture: volume fractions must sum to 1");
+  if (std::abs(sum - 1.0) > 1e-9)
+    throw std::invalid_argument("mixture: volume fractions must sum to 1");
   const long n = C[0].rows();
   MixtureBounds b;
   b.voigt = Eigen::MatrixXd::Zero(n, n);
   Eigen::MatrixXd S = Eigen::MatrixXd::Zero(n, n);
   for (std::size_t a = 0; a < C.size(); ++a) {
-    if (f[a] == 0) continue;
+    if (f[a] == 0)
+      continue;
     b.voigt += f[a] * C[a];
     Eigen::FullPivLU<Eigen::MatrixXd> lu(C[a]);
     if (!lu.isInvertible())
@@ -82,8 +86,10 @@ MixtureBounds phase_mixture_bounds(const MultiPhaseMaterial& mp, const std::vect
   for (const pm::PhaseSpec& p : mp.phases) {
     const pm::BondTypeSpec* own = nullptr;
     for (const pm::BondTypeSpec& b : mp.bond_types)
-      if (b.phase_a == p.name && b.phase_b == p.name) own = &b;
-    if (!own) throw std::invalid_argument("phase '" + p.name + "' has no bond type of its own");
+      if (b.phase_a == p.name && b.phase_b == p.name)
+        own = &b;
+    if (!own)
+      throw std::invalid_argument("phase '" + p.name + "' has no bond type of its own");
     C.push_back(elastic_stiffness(bond_type_material(mp, *own)));
     rho.push_back(p.density);
   }

@@ -26,9 +26,9 @@ struct MultiPhaseMaterial {
 
 struct BondTypeConstants {
   std::string name, phase_a, phase_b;
-  bool interface = false;   // phase_a != phase_b
-  ForwardReport report;     // as a homogeneous lattice of this bond type; density = mean of the
-                            // two phases' densities (an interface bond's own "material")
+  bool interface = false; // phase_a != phase_b
+  ForwardReport report;   // as a homogeneous lattice of this bond type; density = mean of the
+                          // two phases' densities (an interface bond's own "material")
 };
 
 // Each bond type as its own lattice material.
@@ -36,16 +36,17 @@ LatticeMaterial bond_type_material(const MultiPhaseMaterial& mp, const pm::BondT
 std::vector<BondTypeConstants> bond_type_constants(const MultiPhaseMaterial& mp);
 
 struct MixtureBounds {
-  Eigen::MatrixXd voigt, reuss; // [Pa]
-  double density = 0;           // sum f rho [kg/m^3]
+  Eigen::MatrixXd voigt, reuss;      // [Pa]
+  double density = 0;                // sum f rho [kg/m^3]
   double E_voigt = 0, E_reuss = 0;   // along x (plane stress in 2-D) [Pa]
   double nu_voigt = 0, nu_reuss = 0; // nu_xy [-]
 };
 
-MixtureBounds voigt_reuss(const std::vector<Eigen::MatrixXd>& C, const std::vector<double>& fraction,
-                          const std::vector<double>& density);
+MixtureBounds voigt_reuss(const std::vector<Eigen::MatrixXd>& C,
+                          const std::vector<double>& fraction, const std::vector<double>& density);
 // Bounds of the phases (each with its own phase-phase bond type) at the given volume fractions,
 // in the order of mp.phases; fractions must be non-negative and sum to 1.
-MixtureBounds phase_mixture_bounds(const MultiPhaseMaterial& mp, const std::vector<double>& fraction);
+MixtureBounds phase_mixture_bounds(const MultiPhaseMaterial& mp,
+                                   const std::vector<double>& fraction);
 
 } // namespace bridge

@@ -12,7 +12,8 @@ namespace bridge {
 StableStepEstimate stable_step(const LatticeMaterial& m, double max_compression, double safety) {
   if (!(max_compression >= 0 && max_compression < 1))
     throw std::invalid_argument("max_compression must lie in [0, 1)");
-  if (!(safety > 0)) throw std::invalid_argument("safety factor must be positive");
+  if (!(safety > 0))
+    throw std::invalid_argument("safety factor must be positive");
   const std::vector<ShellLaw> shells = resolve_shells(m);
   const SiteGeometry g = site_geometry(m.lattice, m.r0);
   StableStepEstimate s;

@@ -48,7 +48,8 @@ struct Uniaxial {
       const Eigen::VectorXd res = st.stress.tail(n - 1);
       const Eigen::MatrixXd J = st.tangent.bottomRightCorner(n - 1, n - 1);
       const Eigen::VectorXd step = J.ldlt().solve(-res);
-      if (!step.allFinite()) break;
+      if (!step.allFinite())
+        break;
       free += step;
       // Quadratic convergence until the round-off floor (bond lengths carry a relative error
       // ~1e-16, so strains ~1e-16 absolute): stop once the step stops shrinking there.
@@ -68,7 +69,8 @@ struct Uniaxial {
       const double g = r / sum.critical[b] - 1.0;
       if (g > worst) {
         worst = g;
-        if (limiting) *limiting = b;
+        if (limiting)
+          *limiting = b;
       }
     }
     return worst;
@@ -84,7 +86,8 @@ void require_stable(const LatticeMaterial& m, const Eigen::MatrixXd& C) {
   }
   if (Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(C).eigenvalues().minCoeff() <=
       1e-12 * C.norm())
-    throw std::invalid_argument("no tensile strength: the lattice stiffness is not positive definite");
+    throw std::invalid_argument(
+        "no tensile strength: the lattice stiffness is not positive definite");
 }
 
 } // namespace
@@ -111,10 +114,12 @@ DirectionalStrength uniaxial_strength(const LatticeMaterial& m, const Eigen::Vec
   double lo = 0.0, hi = 0.0;
   for (int k = 1;; ++k) {
     hi = k * h;
-    if (hi > 2.0) throw std::runtime_error("uniaxial strength: no bond reaches its critical length");
+    if (hi > 2.0)
+      throw std::runtime_error("uniaxial strength: no bond reaches its critical length");
     Eigen::VectorXd trial = free_lo;
     u.solve(hi, trial);
-    if (u.margin(u.strain(hi, trial)) >= 0.0) break;
+    if (u.margin(u.strain(hi, trial)) >= 0.0)
+      break;
     lo = hi;
     free_lo = trial;
   }
@@ -161,7 +166,8 @@ StrengthEstimate tensile_strength(const LatticeMaterial& m) {
   }
   s.weakest = 0;
   for (std::size_t k = 1; k < s.directions.size(); ++k)
-    if (s.directions[k].stress < s.directions[s.weakest].stress) s.weakest = k;
+    if (s.directions[k].stress < s.directions[s.weakest].stress)
+      s.weakest = k;
   s.tensile_strength = s.directions[s.weakest].stress;
   return s;
 }

@@ -34,9 +34,10 @@ struct DirectionalStrength {
 };
 
 struct StrengthEstimate {
-  std::vector<DirectionalStrength> directions; // hex2d: x (along a row), y; bcc3d: [100], [110], [111]
-  double tensile_strength = 0;                 // the smallest of them [Pa]
-  std::size_t weakest = 0;                     // its index
+  std::vector<DirectionalStrength>
+      directions;              // hex2d: x (along a row), y; bcc3d: [100], [110], [111]
+  double tensile_strength = 0; // the smallest of them [Pa]
+  std::size_t weakest = 0;     // its index
 };
 
 DirectionalStrength uniaxial_strength(const LatticeMaterial& m, const Eigen::Vector3d& n,

@@ -14,7 +14,8 @@ void write_sweep_csv(const SweepOptions& o, std::ostream& out) {
   out << "sweep,p,q,r0_m,t_m,nx,ny,particles,k_N_per_m,G,E_Pa,nu,c_L_m_per_s,c_T_m_per_s,"
          "sigma_t_x_Pa,sigma_t_y_Pa,peak_strain,E_eff_Pa,E_eff_over_E\n";
   out << std::setprecision(10);
-  auto line = [&](const std::string& name, const LatticeMaterial& m, const FiniteSpecimenModulus* f) {
+  auto line = [&](const std::string& name, const LatticeMaterial& m,
+                  const FiniteSpecimenModulus* f) {
     const ForwardReport r = forward_report(m);
     out << name << "," << m.bond.nearest.p << "," << m.bond.nearest.q << "," << m.r0 << ","
         << m.thickness << ",";
@@ -32,7 +33,8 @@ void write_sweep_csv(const SweepOptions& o, std::ostream& out) {
       out << ",";
     out << "\n";
   };
-  for (const auto& [p, q] : o.pq) line("pq_fixed_k", make_hex_material(p, q, o.k, o.r0, o.r0, o.density), nullptr);
+  for (const auto& [p, q] : o.pq)
+    line("pq_fixed_k", make_hex_material(p, q, o.k, o.r0, o.r0, o.density), nullptr);
   // Well depth of the base (7, 14) bond: U0 = k r0^2 / ((p-1)(q-1)).
   const double U0 = o.k * o.r0 * o.r0 / (6.0 * 13.0);
   for (const auto& [p, q] : o.pq) {
@@ -46,7 +48,8 @@ void write_sweep_csv(const SweepOptions& o, std::ostream& out) {
     m.bond.nearest.G = G;
     line("r0_fixed_G", m, nullptr);
   }
-  for (double r0 : o.r0_values) line("r0_fixed_k", make_hex_material(7, 14, o.k, r0, r0, o.density), nullptr);
+  for (double r0 : o.r0_values)
+    line("r0_fixed_k", make_hex_material(7, 14, o.k, r0, r0, o.density), nullptr);
   const LatticeMaterial base = make_hex_material(7, 14, o.k, o.r0, o.r0, o.density);
   for (int axis : {1, 0})
     for (int n : o.sizes) {

@@ -7,7 +7,9 @@
 
 namespace bridge {
 
-inline int voigt_size(int dim) { return dim == 2 ? 3 : 6; }
+inline int voigt_size(int dim) {
+  return dim == 2 ? 3 : 6;
+}
 
 // (i, j) of Voigt index I.
 inline std::pair<int, int> voigt_pair(int dim, int I) {

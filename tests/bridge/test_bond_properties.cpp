@@ -37,14 +37,14 @@ TEST(BondProperties, ClosedForms) {
   EXPECT_NEAR(b.H / (b.G * std::pow(bt::r0, q - p)), 1.0, 1e-14);
   EXPECT_NEAR(b.peak_distance / (bt::r0 * std::pow(double(q) / p, 1.0 / (q - p))), 1.0, 1e-14);
   EXPECT_NEAR(b.peak_force / (b.G / std::pow(b.peak_distance, p) * (q - p) / q), 1.0, 1e-14);
-  EXPECT_NEAR(b.well_depth / (b.G * (q - p) / ((p - 1.0) * (q - 1.0) * std::pow(bt::r0, p - 1))), 1.0,
-              1e-13);
+  EXPECT_NEAR(b.well_depth / (b.G * (q - p) / ((p - 1.0) * (q - 1.0) * std::pow(bt::r0, p - 1))),
+              1.0, 1e-13);
   // Well depth = k r0^2 / ((p-1)(q-1)).
   EXPECT_NEAR(b.well_depth / (bt::k * bt::r0 * bt::r0 / 78.0), 1.0, 1e-13);
   // Peak rule: break at r_m, energy U(r_m) - U(r0).
   EXPECT_DOUBLE_EQ(b.break_length, b.peak_distance);
-  EXPECT_NEAR(b.break_energy, shells[0].law.potential(b.peak_distance) - shells[0].law.potential(bt::r0),
-              1e-20);
+  EXPECT_NEAR(b.break_energy,
+              shells[0].law.potential(b.peak_distance) - shells[0].law.potential(bt::r0), 1e-20);
 }
 
 TEST(BondProperties, CriticalStretchBreakEnergyIsHarmonicForSmallStretch) {

@@ -5,11 +5,11 @@
 
 #include "bridge/bond_properties.hpp"
 #include "bridge/calibration.hpp"
+#include "bridge/cauchy_born.hpp"
 #include "bridge/forward_report.hpp"
 #include "bridge/md_mapping.hpp"
 #include "bridge/strength.hpp"
 #include "bridge/wave_speeds.hpp"
-#include "bridge/cauchy_born.hpp"
 #include "bridge_test_support.hpp"
 
 namespace {
@@ -143,7 +143,8 @@ TEST(Calibration, NoteExplainsStretchBelowPeak) {
   t.r0 = 0.002;
   const auto c = bridge::calibrate(t);
   bool found = false;
-  for (const auto& n : c.notes) found = found || n.find("well below the peak") != std::string::npos;
+  for (const auto& n : c.notes)
+    found = found || n.find("well below the peak") != std::string::npos;
   EXPECT_TRUE(found);
 }
 
@@ -157,7 +158,8 @@ TEST(MdMapping, LennardJonesLawAndScaling) {
     EXPECT_NEAR(map.md_spacing / (std::pow(2.0, 1.0 / 6) * md.sigma), 1.0, 1e-14);
     // U at r_eq is -eps (U(inf) = 0).
     EXPECT_NEAR(map.md_law.potential(map.md_spacing) / -md.epsilon, 1.0, 1e-13);
-    EXPECT_NEAR(map.md_law.stiffness(map.md_spacing) / (72 * md.epsilon / (std::pow(2.0, 1.0 / 3) * md.sigma * md.sigma)),
+    EXPECT_NEAR(map.md_law.stiffness(map.md_spacing) /
+                    (72 * md.epsilon / (std::pow(2.0, 1.0 / 3) * md.sigma * md.sigma)),
                 1.0, 1e-13);
     // The MD lattice's nearest law is the LJ law itself.
     const auto md_law = bridge::resolve_shells(map.md)[0].law;
@@ -168,14 +170,18 @@ TEST(MdMapping, LennardJonesLawAndScaling) {
     EXPECT_NEAR(bridge::poisson_ratio(map.pm) / bridge::poisson_ratio(map.md), 1.0, 1e-12);
     EXPECT_DOUBLE_EQ(map.pm.density, map.md.density);
     EXPECT_NEAR(bridge::tensile_strength(map.pm).tensile_strength /
-                    bridge::tensile_strength(map.md).tensile_strength, 1.0, 1e-10);
-    const auto c_md = bridge::wave_speeds(bridge::elastic_stiffness(map.md), map.md.density, {1, 0, 0});
-    const auto c_pm = bridge::wave_speeds(bridge::elastic_stiffness(map.pm), map.pm.density, {1, 0, 0});
+                    bridge::tensile_strength(map.md).tensile_strength,
+                1.0, 1e-10);
+    const auto c_md =
+        bridge::wave_speeds(bridge::elastic_stiffness(map.md), map.md.density, {1, 0, 0});
+    const auto c_pm =
+        bridge::wave_speeds(bridge::elastic_stiffness(map.pm), map.pm.density, {1, 0, 0});
     EXPECT_NEAR(c_pm.longitudinal / c_md.longitudinal, 1.0, 1e-12);
     // Mass x s^3, well depth x s^3.
     EXPECT_NEAR(bridge::particle_mass(map.pm) / (md.mass * std::pow(map.scale, 3)), 1.0, 1e-12);
-    EXPECT_NEAR(bridge::resolve_shells(map.pm)[0].law.well_depth() / (md.epsilon * map.energy_scale), 1.0,
-                1e-12);
+    EXPECT_NEAR(bridge::resolve_shells(map.pm)[0].law.well_depth() /
+                    (md.epsilon * map.energy_scale),
+                1.0, 1e-12);
   }
 }
 

@@ -64,8 +64,10 @@ TEST(CauchyBorn, BccClosedForms) {
   for (int I = 0; I < 6; ++I)
     for (int J = 0; J < 6; ++J) {
       double expect = 0;
-      if (I < 3 && J < 3) expect = I == J ? c.C11 : c.C12;
-      if (I >= 3 && I == J) expect = c.C44;
+      if (I < 3 && J < 3)
+        expect = I == J ? c.C11 : c.C12;
+      if (I >= 3 && I == J)
+        expect = c.C44;
       EXPECT_NEAR(C(I, J), expect, 1e-12 * c.C11) << I << "," << J;
     }
   // k2 = 2/3 k1 is isotropic.
@@ -115,7 +117,8 @@ TEST(CauchyBorn, StressAndTangentAreDerivativesAtFiniteStrain) {
     const auto sum = bridge::make_bond_sum(m);
     const int dim = sum.dim, n = voigt_size(dim);
     Eigen::VectorXd g0(n);
-    for (int I = 0; I < n; ++I) g0[I] = 0.01 * (I + 1) * (I % 2 ? -1 : 1);
+    for (int I = 0; I < n; ++I)
+      g0[I] = 0.01 * (I + 1) * (I % 2 ? -1 : 1);
     const auto st = bridge::cauchy_born(sum, bridge::strain_from_voigt(dim, g0));
     EXPECT_GT(st.stress.norm(), 1e6);
     const double h = 1e-6;
@@ -153,7 +156,8 @@ struct StrainedSpecimen {
     interior.assign(p.size(), 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       bool in = true;
-      for (int d = 0; d < dim; ++d) in = in && p.x[d][i] > margin && p.x[d][i] < edge - margin;
+      for (int d = 0; d < dim; ++d)
+        in = in && p.x[d][i] > margin && p.x[d][i] < edge - margin;
       interior[i] = in;
       n_interior += in;
     }
@@ -162,8 +166,10 @@ struct StrainedSpecimen {
       for (int k = 0; k < slots_a.stride; ++k) {
         const std::size_t s = slots_a.slot(i, k);
         const std::size_t j = slots_a.neighbour[s];
-        if (!(interior[i] || interior[j])) slots_a.bond_class[s] = 0;
-        if (!(interior[i] && interior[j])) slots_b.bond_class[s] = 0;
+        if (!(interior[i] || interior[j]))
+          slots_a.bond_class[s] = 0;
+        if (!(interior[i] && interior[j]))
+          slots_b.bond_class[s] = 0;
       }
   }
   double energy_per_site(const Eigen::Matrix3d& eps) const {
@@ -172,7 +178,8 @@ struct StrainedSpecimen {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const Eigen::Vector3d X(p.x[0][i], p.x[1][i], p.dim == 3 ? p.x[2][i] : 0.0);
       const Eigen::Vector3d x = X + eps * X;
-      for (int d = 0; d < p.dim; ++d) moved.x[d][i] = x[d];
+      for (int d = 0; d < p.dim; ++d)
+        moved.x[d][i] = x[d];
     }
     const double ea = pm::bond_energy(slots_a, built.model.classes, moved);
     const double eb = pm::bond_energy(slots_b, built.model.classes, moved);

@@ -17,15 +17,19 @@ struct CliRun {
 CliRun run(std::vector<std::string> args) {
   std::ostringstream out, err;
   const int code = bridge::run_bridge_command(args, out, err);
-  if (std::getenv("PMFRAG_SHOW_CLI")) std::printf("%s%s", out.str().c_str(), err.str().c_str());
+  if (std::getenv("PMFRAG_SHOW_CLI"))
+    std::printf("%s%s", out.str().c_str(), err.str().c_str());
   return {code, out.str(), err.str()};
 }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 TEST(BridgeCli, ForwardHex) {
-  const CliRun r = run({"forward", "--lattice", "hex2d", "--pq", "7,14", "--k", "8.660254037844386e7", "--r0",
-                     "0.002", "--rho", "2700", "--break", "stretch=0.002"});
+  const CliRun r =
+      run({"forward", "--lattice", "hex2d", "--pq", "7,14", "--k", "8.660254037844386e7", "--r0",
+           "0.002", "--rho", "2700", "--break", "stretch=0.002"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "E (plane stress)"));
   EXPECT_TRUE(has(r.out, "5e+10")) << r.out;
@@ -37,13 +41,14 @@ TEST(BridgeCli, ForwardHex) {
 }
 
 TEST(BridgeCli, ForwardBccAndNearestOnly) {
-  CliRun r = run({"forward", "--lattice", "bcc3d", "--k", "1e8", "--next-k", "5e7", "--r0", "0.002", "--rho",
-               "2700"});
+  CliRun r = run({"forward", "--lattice", "bcc3d", "--k", "1e8", "--next-k", "5e7", "--r0", "0.002",
+                  "--rho", "2700"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "Zener"));
   EXPECT_TRUE(has(r.out, "[bond.next]"));
   EXPECT_TRUE(has(r.out, "Born stability: stable"));
-  r = run({"forward", "--lattice", "bcc3d_nearest", "--k", "1e8", "--r0", "0.002", "--rho", "2700"});
+  r = run(
+      {"forward", "--lattice", "bcc3d_nearest", "--k", "1e8", "--r0", "0.002", "--rho", "2700"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "UNSTABLE")) << r.out;
   EXPECT_TRUE(has(r.out, "C' = (C11 - C12)/2 = 0"));
@@ -51,31 +56,31 @@ TEST(BridgeCli, ForwardBccAndNearestOnly) {
 }
 
 TEST(BridgeCli, InverseRoundTripsThroughTheReport) {
-  const CliRun r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e7", "--rho", "2650",
-                     "--r0", "0.002"});
+  const CliRun r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e7", "--rho",
+                        "2650", "--r0", "0.002"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "break = \"stretch\""));
   EXPECT_TRUE(has(r.out, "critical_stretch = 0.000334"));
   EXPECT_TRUE(has(r.out, "well below the peak"));
   EXPECT_TRUE(has(r.out, "achieved 30000000000"));
-  const CliRun b = run({"inverse", "--lattice", "bcc3d", "--E", "6e10", "--sigma-t", "3e7", "--rho", "3000",
-                     "--r0", "0.002", "--nu", "0.2", "--p", "6"});
+  const CliRun b = run({"inverse", "--lattice", "bcc3d", "--E", "6e10", "--sigma-t", "3e7", "--rho",
+                        "3000", "--r0", "0.002", "--nu", "0.2", "--p", "6"});
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_TRUE(has(b.out, "q = 12"));
   EXPECT_TRUE(has(b.out, "closure q = 2p"));
 }
 
 TEST(BridgeCli, TargetsThatCannotBeMetExitWith2) {
-  CliRun r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e7", "--rho", "2650", "--r0",
-               "0.002", "--nu", "0.25"});
+  CliRun r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e7", "--rho",
+                  "2650", "--r0", "0.002", "--nu", "0.25"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "nu = 1/3"));
-  r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e10", "--rho", "2650", "--r0",
-           "0.002"});
+  r = run({"inverse", "--lattice", "hex2d", "--E", "3e10", "--sigma-t", "1e10", "--rho", "2650",
+           "--r0", "0.002"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "exceeds the ideal strength"));
-  r = run({"inverse", "--lattice", "bcc3d", "--E", "3e10", "--sigma-t", "1e7", "--rho", "2650", "--r0",
-           "0.002", "--nu", "0.6"});
+  r = run({"inverse", "--lattice", "bcc3d", "--E", "3e10", "--sigma-t", "1e7", "--rho", "2650",
+           "--r0", "0.002", "--nu", "0.6"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "(0, 1/2)"));
 }
@@ -86,7 +91,8 @@ TEST(BridgeCli, BadArgumentsExitWith2) {
   CliRun r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "--rho"));
-  r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--G", "1", "--r0", "0.002", "--rho", "1"});
+  r = run(
+      {"forward", "--lattice", "hex2d", "--k", "1e8", "--G", "1", "--r0", "0.002", "--rho", "1"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "exactly one"));
   r = run({"forward", "--lattice", "hex2d", "--k", "abc", "--r0", "0.002", "--rho", "1"});
@@ -94,10 +100,12 @@ TEST(BridgeCli, BadArgumentsExitWith2) {
   EXPECT_TRUE(has(r.err, "not a number"));
   r = run({"forward", "--lattice", "square", "--k", "1", "--r0", "0.002", "--rho", "1"});
   EXPECT_EQ(r.code, 2);
-  r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--pq", "14,7"});
+  r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--pq",
+           "14,7"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "exponents"));
-  r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--bogus", "1"});
+  r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--bogus",
+           "1"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "unknown option --bogus"));
   r = run({"forward", "case.toml"});
@@ -107,8 +115,8 @@ TEST(BridgeCli, BadArgumentsExitWith2) {
 }
 
 TEST(BridgeCli, MdMap) {
-  const CliRun r = run({"md-map", "--lattice", "hex2d", "--epsilon", "1.65e-21", "--sigma", "3.4e-10", "--mass",
-                     "6.63e-26", "--r0", "0.002", "--sigma-t", "1e6"});
+  const CliRun r = run({"md-map", "--lattice", "hex2d", "--epsilon", "1.65e-21", "--sigma",
+                        "3.4e-10", "--mass", "6.63e-26", "--r0", "0.002", "--sigma-t", "1e6"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(has(r.out, "(p, q) = (7, 13)"));
   EXPECT_TRUE(has(r.out, "q = 13"));

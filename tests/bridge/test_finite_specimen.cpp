@@ -9,7 +9,9 @@
 
 namespace {
 
-int square_rows(int nx) { return int(std::lround(nx / (std::sqrt(3.0) / 2))); }
+int square_rows(int nx) {
+  return int(std::lround(nx / (std::sqrt(3.0) / 2)));
+}
 
 TEST(FiniteSpecimen, AlongRowsIsExactForAnySize) {
   // Uniaxial stress along x leaves the diagonals unloaded: the affine state is an exact

@@ -20,8 +20,10 @@ void expect_matches_pm(pm::LatticeKind kind) {
   // Find a site with all bonds and compare its bond vectors (as a set) with the geometry's.
   for (std::size_t i = 0; i < s.size(); ++i) {
     int full = 0;
-    for (int k = 0; k < s.stride; ++k) full += s.shell[i * s.stride + k] != 0;
-    if (full != s.stride) continue;
+    for (int k = 0; k < s.stride; ++k)
+      full += s.shell[i * s.stride + k] != 0;
+    if (full != s.stride)
+      continue;
     for (int k = 0; k < s.stride; ++k) {
       const std::size_t at = i * s.stride + k;
       const pm::Vec3 d = s.position[s.neighbour[at]] - s.position[i];

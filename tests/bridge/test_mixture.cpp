@@ -20,9 +20,12 @@ bridge::MultiPhaseMaterial composite() {
   auto bt_ = [](const char* n, const char* a, const char* b, int p, int q, double k) {
     return bridge::make_bond_type(n, a, b, p, q, k, pm::BreakRule::PeakForce);
   };
-  mp.bond_types = {bt_("m-m", "matrix", "matrix", 7, 14, bt::k), bt_("I-I", "I", "I", 3, 5, 0.5 * bt::k),
-                   bt_("II-II", "II", "II", 5, 10, 0.8 * bt::k), bt_("m-I", "matrix", "I", 2, 10, 0.3 * bt::k),
-                   bt_("m-II", "matrix", "II", 2, 10, 0.3 * bt::k), bt_("I-II", "I", "II", 2, 10, 0.3 * bt::k)};
+  mp.bond_types = {bt_("m-m", "matrix", "matrix", 7, 14, bt::k),
+                   bt_("I-I", "I", "I", 3, 5, 0.5 * bt::k),
+                   bt_("II-II", "II", "II", 5, 10, 0.8 * bt::k),
+                   bt_("m-I", "matrix", "I", 2, 10, 0.3 * bt::k),
+                   bt_("m-II", "matrix", "II", 2, 10, 0.3 * bt::k),
+                   bt_("I-II", "I", "II", 2, 10, 0.3 * bt::k)};
   return mp;
 }
 

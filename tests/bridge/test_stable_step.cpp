@@ -46,7 +46,8 @@ TEST(StableStep, BccExactMaximumAtZoneBoundary) {
     const auto m = bt::bcc(ratio);
     const auto s = bridge::stable_step(m, 0.0, 1.0);
     const double mass = bridge::particle_mass(m);
-    EXPECT_NEAR(s.omega_exact * s.omega_exact / ((16.0 / 3 + 4 * ratio) * bt::k / mass), 1.0, 1e-12);
+    EXPECT_NEAR(s.omega_exact * s.omega_exact / ((16.0 / 3 + 4 * ratio) * bt::k / mass), 1.0,
+                1e-12);
     EXPECT_LE(s.omega_exact, s.omega_gershgorin);
   }
   const auto m = bt::bcc(0.1);

@@ -24,7 +24,7 @@ TEST(Strength, HexSmallStretchIsLinearElastic) {
   const auto& y = est.directions[1];
   EXPECT_NEAR(x.stress / (E * s), 1.0, 30 * s);
   EXPECT_NEAR(y.stress / (1.5 * E * s), 1.0, 30 * s);
-  EXPECT_NEAR(x.strain, s, 1e-12);      // the x bond is the limiting one: its stretch = strain
+  EXPECT_NEAR(x.strain, s, 1e-12); // the x bond is the limiting one: its stretch = strain
   EXPECT_NEAR(x.bond_stretch, s, 1e-12);
   EXPECT_NEAR(y.bond_stretch, s, 1e-12);
   EXPECT_NEAR(-x.lateral_strain / x.strain, 1.0 / 3.0, 30 * s); // Poisson contraction
@@ -70,18 +70,22 @@ TEST(Strength, IdealStrengthRatiosMatchPhysicsNotes) {
 
 TEST(Strength, TransverseStressVanishesAtTheEvent) {
   const auto m = bt::bcc(0.5, 7, 14, 5, 10);
-  for (Eigen::Vector3d n : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(1, 1, 1)}) {
+  for (Eigen::Vector3d n :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(1, 1, 1)}) {
     const auto d = bridge::uniaxial_strength(m, n, "n");
     EXPECT_GT(d.stress, 0);
     EXPECT_GT(d.strain, 0);
-    EXPECT_NEAR(d.bond_stretch, bridge::resolve_shells(m)[d.limiting_shell].critical_length /
-                                        bridge::resolve_shells(m)[d.limiting_shell].rest_length - 1,
+    EXPECT_NEAR(d.bond_stretch,
+                bridge::resolve_shells(m)[d.limiting_shell].critical_length /
+                        bridge::resolve_shells(m)[d.limiting_shell].rest_length -
+                    1,
                 1e-12);
   }
   // [100]: the next-shell bond along x is the most stretched one.
   const auto d100 = bridge::uniaxial_strength(m, {1, 0, 0}, "[100]");
   EXPECT_EQ(d100.limiting_shell, 1);
-  EXPECT_NEAR(d100.strain, bridge::bond_properties(bridge::resolve_shells(m)[1]).peak_strain, 1e-12);
+  EXPECT_NEAR(d100.strain, bridge::bond_properties(bridge::resolve_shells(m)[1]).peak_strain,
+              1e-12);
 }
 
 TEST(Strength, BccSmallStretchMatchesLinearEstimate) {

@@ -26,7 +26,8 @@ struct PulseResult {
 PulseResult run_pulse(double L, double W, double ell, double x1, double x2) {
   const double r0 = bt::r0;
   const bridge::LatticeMaterial m = bt::hex(7, 14, pm::BreakRule::Never);
-  const double c = bridge::wave_speeds(bridge::elastic_stiffness(m), m.density, {1, 0, 0}).longitudinal;
+  const double c =
+      bridge::wave_speeds(bridge::elastic_stiffness(m), m.density, {1, 0, 0}).longitudinal;
   const double v0 = 0.02; // [m/s]: strain v0 / c ~ 5e-6, linear regime
   const double tau = ell * r0 / c;
   std::vector<double> tt, vv;
@@ -35,7 +36,8 @@ PulseResult run_pulse(double L, double W, double ell, double x1, double x2) {
     tt.push_back(t);
     vv.push_back(v0 * 0.5 * (1 - std::cos(M_PI * t / tau)));
   }
-  pm::ModelSpec spec = bridge::single_phase_model_spec(m, pm::make_box(2, {0, 0, 0}, {L * r0, W * r0, 0}));
+  pm::ModelSpec spec =
+      bridge::single_phase_model_spec(m, pm::make_box(2, {0, 0, 0}, {L * r0, W * r0, 0}));
   spec.groups.push_back({"left", pm::make_box(2, {-r0, -r0, 0}, {0.6 * r0, (W + 1) * r0, 0})});
   pm::ConstraintSpec push;
   push.name = "ramp";
@@ -56,7 +58,8 @@ PulseResult run_pulse(double L, double W, double ell, double x1, double x2) {
       std::size_t best = 0;
       double dbest = 1e300;
       for (std::size_t i = 0; i < p0.size(); ++i) {
-        if (std::lround(p0.x[1][i] / h) != row) continue;
+        if (std::lround(p0.x[1][i] / h) != row)
+          continue;
         const double d = std::abs(p0.x[0][i] - (s == 0 ? x1 : x2) * r0);
         if (d < dbest) {
           dbest = d;
@@ -67,7 +70,8 @@ PulseResult run_pulse(double L, double W, double ell, double x1, double x2) {
     }
   double xs[2] = {0, 0};
   for (int s = 0; s < 2; ++s) {
-    for (std::size_t i : st[s]) xs[s] += p0.x[0][i];
+    for (std::size_t i : st[s])
+      xs[s] += p0.x[0][i];
     xs[s] /= double(st[s].size());
   }
   pm::Simulation sim(std::move(b.model), std::move(b.state));
@@ -75,9 +79,11 @@ PulseResult run_pulse(double L, double W, double ell, double x1, double x2) {
   const double levels[3] = {0.1, 0.5, 0.9};
   std::vector<double> cross[2][3];
   for (int s = 0; s < 2; ++s)
-    for (int l = 0; l < 3; ++l) cross[s][l].assign(st[s].size(), -1);
+    for (int l = 0; l < 3; ++l)
+      cross[s][l].assign(st[s].size(), -1);
   std::vector<double> prev[2];
-  for (int s = 0; s < 2; ++s) prev[s].assign(st[s].size(), 0.0);
+  for (int s = 0; s < 2; ++s)
+    prev[s].assign(st[s].size(), 0.0);
   const double t_end = ((x2 + ell) * r0 + 0.0) / c * 1.3;
   while (sim.state().time < t_end) {
     const double t0 = sim.state().time;
@@ -116,7 +122,8 @@ TEST(WavePulse, LongitudinalSpeedMatchesCauchyBorn) {
   const PulseResult r = run_pulse(240, 140, 12, 60, 180);
   EXPECT_NEAR(r.measured / r.predicted, 1.0, 0.01);
   if (std::getenv("PMFRAG_WAVE_SCAN"))
-    for (double ell : {4.0, 8.0, 24.0}) run_pulse(240, 140, ell, 60, 180);
+    for (double ell : {4.0, 8.0, 24.0})
+      run_pulse(240, 140, ell, 60, 180);
 }
 
 } // namespace
