@@ -236,3 +236,24 @@ TEST(CauchyBorn, MatchesEngineEnergyBcc) {
 }
 
 } // namespace
+
+namespace {
+
+// The trends the sweep reports: at fixed G, E ~ r0^-(p+2) (k ~ G / r0^(p+1), t = r0); at a
+// fixed well depth U0, k = U0 (p-1)(q-1) / r0^2.
+TEST(CauchyBorn, SweepTrends) {
+  const double G = bt::k * std::pow(bt::r0, 8) / 7.0;
+  auto E_at = [&](double r0) {
+    bridge::LatticeMaterial m = bridge::make_hex_material(7, 14, 1.0, r0, r0, bt::rho);
+    m.bond.nearest.k.reset();
+    m.bond.nearest.G = G;
+    return bridge::plate_constants(bridge::elastic_stiffness(m)).E;
+  };
+  EXPECT_NEAR(E_at(2 * bt::r0) / E_at(bt::r0), std::pow(2.0, -9), 1e-15);
+  EXPECT_NEAR(E_at(bt::r0) / 50e9, 1.0, 1e-13);
+  const auto m = bt::hex(3, 5);
+  const double U0 = bridge::resolve_shells(m)[0].law.well_depth();
+  EXPECT_NEAR(U0 / (bt::k * bt::r0 * bt::r0 / (2.0 * 4.0)), 1.0, 1e-13);
+}
+
+} // namespace
