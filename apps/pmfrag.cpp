@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "bridge/bridge_cli.hpp"
+#include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/case/toml_reader.hpp"
@@ -19,6 +21,9 @@ Usage:
       XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv.
   pmfrag check CASE.toml
       Read and validate a case file, print the resolved case, run nothing.
+  pmfrag bridge forward|inverse|md-map|sweep ...
+      Lattice parameters <-> continuum properties and the four-condition calibration
+      (doc/bridge.md; `pmfrag bridge help` lists the options).
   pmfrag --help | --version
 
 Exit codes:
@@ -61,6 +66,7 @@ int cmd_run(const std::vector<std::string>& args, bool check_only) {
   pm::CaseFile cf;
   try {
     cf = pm::read_case_file(case_path);
+    bridge::resolve_bond_targets(cf); // bond types given by E and sigma_t
   } catch (const pm::CaseError& e) {
     std::cerr << "pmfrag: " << e.what() << "\n";
     return pm::kExitCase;
@@ -89,5 +95,9 @@ int main(int argc, char** argv) {
   }
   if (cmd == "run") return cmd_run(args, false);
   if (cmd == "check") return cmd_run(args, true);
+  if (cmd == "bridge") {
+    const int code = bridge::run_bridge_command(args, std::cout, std::cerr);
+    return code == 0 ? pm::kExitOk : (code == 2 ? pm::kExitUsage : pm::kExitCase);
+  }
   return usage_error("unknown command '" + cmd + "'");
 }

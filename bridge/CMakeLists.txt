@@ -4,6 +4,7 @@ add_library(bridge
   bond_properties.cpp
   bridge_cli.cpp
   calibration.cpp
+  case_targets.cpp
   cauchy_born.cpp
   elastic_constants.cpp
   finite_specimen.cpp

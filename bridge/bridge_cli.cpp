@@ -1,5 +1,7 @@
 #include "bridge_cli.hpp"
 
+#include "case_targets.hpp"
+
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -138,10 +140,8 @@ pm::ShellLawSpec shell_law(const Options& o, const std::string& pq_key, const st
   return s;
 }
 
-int forward(const std::vector<std::string>& args, std::ostream& out) {
-  if (args.size() == 2 && args[1].rfind("--", 0) != 0)
-    throw UsageError(
-        "the case-file form 'forward CASE.toml' is not available yet; use the option form");
+int forward(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  if (args.size() == 2 && args[1].rfind("--", 0) != 0) return forward_case(args[1], out, err);
   const Options o(args, 1,
                   {"lattice", "pq", "k", "G", "r0", "rho", "t", "next-pq", "next-k", "next-G",
                    "break", "compression", "safety", "name", "phase"});
@@ -304,6 +304,7 @@ std::string bridge_usage() {
          "--next-G G2]\n"
          "          [--break peak|stretch=S|never] [--compression C (0.1)] [--safety S (0.5)]\n"
          "          [--name rock-rock] [--phase rock]\n"
+         "  forward CASE.toml   (every bond type of a case file)\n"
          "  inverse --lattice hex2d|bcc3d --E E --sigma-t S --rho RHO --r0 R0 [--pq 7,14 | --p P "
          "(q = 2p)]\n"
          "          [--t T] [--nu NU | --next-ratio K2/K1 (bcc3d, default nu = 1/4)] [--next-pq "
@@ -322,7 +323,7 @@ int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, 
   const std::string& cmd = args[0];
   try {
     if (cmd == "forward")
-      return forward(args, out);
+      return forward(args, out, err);
     if (cmd == "inverse")
       return inverse(args, out);
     if (cmd == "md-map")

@@ -97,6 +97,10 @@ BuiltModel build_model(const ModelSpec& spec) {
                                     "' have two bond types");
       type_of_pair[pair] = int(t);
     }
+    if (bt.target)
+      throw std::invalid_argument("bond type '" + bt.name +
+                                  "' is given by target properties (E, sigma_t): resolve it "
+                                  "through the bridge (bridge::resolve_bond_targets) first");
     if (lattice_shells(sp.lattice) == 2 && !bt.next)
       throw std::invalid_argument("bond type '" + bt.name +
                                   "': the bcc3d lattice needs a next-nearest law ([bond.next])");
@@ -214,6 +218,14 @@ BuiltModel build_model(const ModelSpec& spec) {
         if (c.mask >> d & 1) p.v[d][i] = c.velocity[d](0.0);
 
   model.contacts = spec.contacts;
+  if (model.contacts.mode != ContactMode::Off && model.contacts.law.stiffness == 0.0) {
+    // Default: the stiffest bond at rest, so that contacts do not shrink the time step.
+    for (std::size_t c = 1; c < model.classes.size(); ++c) {
+      const BondClass& b = model.classes.classes[c];
+      model.contacts.law.stiffness =
+          std::max(model.contacts.law.stiffness, b.law.stiffness(b.rest_length));
+    }
+  }
   model.classes.finalize();
   return out;
 }

@@ -29,6 +29,16 @@ struct ShellLawSpec {
   std::optional<double> G;  // [N m^p]
 };
 
+// A bond type given by the continuum properties it should produce instead of k (or G) and a
+// break rule; the bridge (bridge/case_targets.hpp) turns it into k, the next-shell k and the
+// critical stretch before the model is built.
+struct BondTargetSpec {
+  double E = 0;                      // Young's modulus [Pa] (bcc3d: along [100])
+  double sigma_t = 0;                // tensile strength [Pa]
+  std::optional<double> nu;          // bcc3d: Poisson's ratio along [100]
+  std::optional<double> next_ratio;  // bcc3d: k_next / k instead of nu
+};
+
 struct BondTypeSpec {
   std::string name;
   std::string phase_a, phase_b;   // unordered pair
@@ -36,6 +46,7 @@ struct BondTypeSpec {
   std::optional<ShellLawSpec> next; // BCC next-nearest shell (required for bcc3d)
   BreakRule rule = BreakRule::PeakForce;
   double critical_stretch = 0;      // (r_b - r_rest) / r_rest, for CriticalStretch
+  std::optional<BondTargetSpec> target; // set: k, next and the break rule are still to resolve
 };
 
 struct PhaseRegionSpec {
@@ -79,7 +90,7 @@ struct ModelSpec {
   std::vector<GroupSpec> groups;
   std::vector<ConstraintSpec> constraints;
   std::vector<InitialVelocitySpec> initial_velocities;
-  ContactSettings contacts; // activation and stiffness already in SI units
+  ContactSettings contacts; // SI units; stiffness 0: the stiffest bond's k at rest
 };
 
 struct BuiltModel {

@@ -13,7 +13,7 @@ pmfrag_add_test(test_bridge
   SOURCES bridge/test_lattice_bonds.cpp bridge/test_bond_properties.cpp bridge/test_cauchy_born.cpp
           bridge/test_wave_speeds.cpp bridge/test_strength.cpp bridge/test_fracture_energy.cpp
           bridge/test_stable_step.cpp bridge/test_calibration.cpp bridge/test_mixture.cpp
-          bridge/test_finite_specimen.cpp bridge/test_cli.cpp
+          bridge/test_finite_specimen.cpp bridge/test_cli.cpp bridge/test_case_targets.cpp
   LIBS pmfrag::bridge)
 target_compile_options(test_bridge PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 pmfrag_add_test(test_bridge_dynamics

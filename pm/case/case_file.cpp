@@ -30,12 +30,39 @@ ShellLawSpec read_shell_law(TomlReader& t, const ShellLawSpec* fallback) {
   return s;
 }
 
+// [[bond]] with E and sigma_t: the stiffnesses and the break rule come from the bridge.
+void read_bond_target(TomlReader& t, int dim, BondTypeSpec& b) {
+  BondTargetSpec target;
+  target.E = t.number("E", positive());
+  target.sigma_t = t.number("sigma_t", positive());
+  b.nearest.p = int(t.integer("p", 2, 29));
+  b.nearest.q = int(t.integer("q", 3, 30));
+  if (b.nearest.q <= b.nearest.p) t.fail("q", "expected q > p");
+  for (const char* key : {"k", "G", "break", "critical_stretch"})
+    if (t.has(key))
+      t.fail(key, "not allowed with E and sigma_t: the bridge derives the stiffness and the "
+                  "break rule from them");
+  target.nu = t.optional_number("nu", in_range(0.0, 0.5));
+  target.next_ratio = t.optional_number("next_ratio", positive());
+  if (dim == 2 && (target.nu || target.next_ratio))
+    t.fail(target.nu ? "nu" : "next_ratio",
+           "the hexagonal lattice's Poisson ratio is fixed at 1/3; nu and next_ratio are bcc3d keys");
+  if (target.nu && target.next_ratio) t.fail("next_ratio", "give nu or next_ratio, not both");
+  if (t.has("next")) t.fail("next", "not allowed with E and sigma_t (use nu or next_ratio)");
+  b.target = target;
+}
+
 BondTypeSpec read_bond(TomlReader& t, int dim) {
   BondTypeSpec b;
   const auto phases = t.strings("phases", 2);
   b.phase_a = phases[0];
   b.phase_b = phases[1];
   b.name = t.string_or("name", phases[0] + "-" + phases[1]);
+  if (t.has("E") || t.has("sigma_t")) {
+    read_bond_target(t, dim, b);
+    t.finish();
+    return b;
+  }
   b.nearest = read_shell_law(t, nullptr);
   const std::string rule = t.string_or("break", "peak", {"peak", "stretch", "never"});
   if (rule == "peak") b.rule = BreakRule::PeakForce;
@@ -178,7 +205,7 @@ CaseFile read_case_file(const std::string& path) {
     BondTypeSpec bt = read_bond(b, dim);
     check_phase(b, "phases", bt.phase_a);
     check_phase(b, "phases", bt.phase_b);
-    if (lattice_shells(sp.lattice) == 2 && !bt.next)
+    if (lattice_shells(sp.lattice) == 2 && !bt.next && !bt.target)
       b.fail_here("the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
     cf.model.bond_types.push_back(bt);
   }
@@ -255,11 +282,8 @@ CaseFile read_case_file(const std::string& path) {
         ct->fail("radius", "only used by mode = \"paper\"");
       }
       c.skin = ct->number_or("skin", 0.3 * sp.r0, positive());
-      // Default stiffness: the stiffest bond at rest, so contacts do not shrink the step.
-      double k_max = 0;
-      for (const BondTypeSpec& bt : cf.model.bond_types)
-        k_max = std::max(k_max, resolve_shell_law(bt.nearest, sp.r0).stiffness(sp.r0));
-      c.law.stiffness = ct->number_or("stiffness", k_max, positive());
+      // Absent: the stiffest bond at rest, resolved by build_model (0 marks the default).
+      c.law.stiffness = ct->optional_number("stiffness", positive()).value_or(0.0);
       ct->finish();
     }
   }
@@ -298,7 +322,9 @@ CaseFile read_case_file(const std::string& path) {
     cf.output.breaks = o.boolean_or("break_events", true);
     o.finish();
   }
+  top.mark_used("resolved"); // derived values pmfrag writes into stored cases; ignored here
   top.finish();
+  root.erase("resolved");
 
   std::ostringstream resolved;
   resolved << toml::toml_formatter(root);

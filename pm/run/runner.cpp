@@ -64,7 +64,7 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     return kExitCase;
   }
   Model& model = built.model;
-  const double k_contact = cf.model.contacts.mode == ContactMode::Off ? 0.0 : cf.model.contacts.law.stiffness;
+  const double k_contact = model.contacts.mode == ContactMode::Off ? 0.0 : model.contacts.law.stiffness;
   const StableStep st = stable_time_step(built.state.slots, model.classes, built.state.particles,
                                          model.motion, cf.time_step.max_compression, k_contact);
   model.dt = cf.time_step.dt ? *cf.time_step.dt : cf.time_step.safety * st.bound;
@@ -112,6 +112,7 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
   resolved << cf.resolved_toml << "\n\n# Derived at run time\n[resolved]\n"
            << std::setprecision(17) << "dt = " << sim.model().dt << "\nstable_bound = " << st.bound
            << "\nsteps = " << nsteps << "\nparticles = " << p.size() << "\nbonds = " << bonds
+           << "\ncontact_stiffness = " << sim.model().contacts.law.stiffness
            << "\nkernel = \"" << sim.kernel_name() << "\"\nthreads = " << omp_get_max_threads() << "\n";
   RunMetadata meta;
   meta.case_toml = resolved.str();

@@ -26,7 +26,7 @@ Summary run_case() {
   pm::BuiltModel b = pm::build_model(cf.model);
   const auto st = pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles,
                                        b.model.motion, cf.time_step.max_compression,
-                                       cf.model.contacts.law.stiffness);
+                                       b.model.contacts.law.stiffness);
   b.model.dt = cf.time_step.safety * st.bound;
   pm::Simulation sim(std::move(b.model), std::move(b.state));
   Summary s;

@@ -58,9 +58,9 @@ inline pm::Simulation make_sim(const pm::ModelSpec& spec, double safety = 0.3,
   pm::BuiltModel b = pm::build_model(spec);
   const pm::StableStep st = pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles,
                                                  b.model.motion, compression,
-                                                 spec.contacts.mode == pm::ContactMode::Off
+                                                 b.model.contacts.mode == pm::ContactMode::Off
                                                      ? 0.0
-                                                     : spec.contacts.law.stiffness);
+                                                     : b.model.contacts.law.stiffness);
   b.model.dt = safety * st.bound;
   if (init) init(b.state);
   return pm::Simulation(std::move(b.model), std::move(b.state));
