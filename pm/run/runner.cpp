@@ -99,6 +99,9 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
       << (k_contact > 0 ? ", contacts included" : "") << "); margin bound/dt = "
       << st.bound / sim.model().dt << "\n"
       << "  " << nsteps << " steps to t = " << cf.end_time << " s\n";
+  if (cf.model.specimen.lattice == LatticeKind::Bcc3DNearest)
+    log << "  warning: bcc3d_nearest has C11 = C12 (no stiffness against tetragonal shear) and "
+           "is mechanically unstable; use bcc3d for real runs (doc/model.md)\n";
 
   std::error_code ec;
   std::filesystem::create_directories(opt.out_dir, ec);
