@@ -1,0 +1,262 @@
+// Throughput of the real Simulation::step() on intact lattices with thermal motion: 2-D hex
+// at N ~ 1e4, 1e5, 1e6 and 3-D BCC at N ~ 1e5, with 1 and 2 OpenMP threads.
+//
+// Physics as the LAMMPS peers (shared/bench/peers/README.md): (7,14) law, k = 8.660254e7 N/m,
+// r0 = 2 mm, rho = 2700 kg/m^3, plate thickness t = r0, v_rms = 1 m/s (zero net momentum),
+// dt = 0.05 * 2 pi / omega with omega = sqrt(k/m). Bonds break at peak force, as in
+// production runs, but the thermal motion is far too small to break any (checked).
+// The peers are periodic; these specimens have free edges (same N, same interior).
+//
+// Usage: bench_lattice [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5]
+//                      [--threads 1,2]
+// Prints a table and one "RESULT key=value ..." line per (case, threads).
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pm/model_builder.hpp"
+#include "pm/shapes.hpp"
+#include "pm/simulation.hpp"
+#include "pm/stable_time_step.hpp"
+
+namespace {
+
+constexpr double kR0 = 0.002;       // [m]
+constexpr double kK = 8.660254e7;   // [N/m]
+constexpr double kRho = 2700;       // [kg/m^3]
+constexpr double kVrms = 1.0;       // [m/s], per component
+constexpr unsigned kSeed = 20240611; // velocity seed (recorded in the RESULT lines)
+
+struct Case {
+  std::string name;    // hex1e4, ...
+  std::string lattice; // hex2d | bcc3d
+  double n_target;
+};
+
+pm::BondTypeSpec bond_type(bool bcc) {
+  pm::BondTypeSpec b;
+  b.name = "rock-rock";
+  b.phase_a = b.phase_b = "rock";
+  b.nearest.p = 7;
+  b.nearest.q = 14;
+  b.nearest.k = kK;
+  if (bcc) b.next = pm::ShellLawSpec{7, 14, 0.5 * kK, std::nullopt};
+  b.rule = pm::BreakRule::PeakForce;
+  return b;
+}
+
+// Hex: C columns x R rows with C r0 ~ R (sqrt(3)/2) r0 and C R ~ N. Box width (C - 1/2) r0
+// holds C sites in even and odd rows alike; this reproduces the peers' N exactly
+// (10044, 99960, 999894). BCC: a cube of m^3 cells, 2 m^3 sites.
+pm::ModelSpec make_spec(const Case& c) {
+  pm::ModelSpec s;
+  s.specimen.r0 = kR0;
+  s.specimen.base_phase = "rock";
+  s.phases = {{"rock", kRho}};
+  if (c.lattice == "hex2d") {
+    const double h = std::sqrt(3.0) / 2.0 * kR0;
+    const long cols = std::lround(std::sqrt(c.n_target * h / kR0));
+    const long rows = std::lround(c.n_target / double(cols));
+    s.specimen.lattice = pm::LatticeKind::Hex2D;
+    s.specimen.thickness = kR0;
+    s.specimen.shape = pm::make_box(2, {0, 0, 0}, {(double(cols) - 0.5) * kR0, (double(rows) - 0.75) * h, 0});
+    s.bond_types = {bond_type(false)};
+  } else {
+    const double a = 2.0 * kR0 / std::sqrt(3.0);
+    const long m = std::lround(std::cbrt(c.n_target / 2.0));
+    const double edge = (double(m) - 0.5) * a;
+    s.specimen.lattice = pm::LatticeKind::Bcc3D;
+    s.specimen.shape = pm::make_box(3, {0, 0, 0}, {edge, edge, edge});
+    s.bond_types = {bond_type(true)};
+  }
+  return s;
+}
+
+void thermal_velocities(pm::State& s) {
+  std::mt19937_64 rng(kSeed);
+  std::normal_distribution<double> g(0.0, kVrms);
+  auto& p = s.particles;
+  for (int d = 0; d < p.dim; ++d) {
+    double mean = 0;
+    for (auto& v : p.v[d]) mean += (v = g(rng));
+    mean /= double(p.size());
+    for (auto& v : p.v[d]) v -= mean; // zero net momentum (equal masses)
+  }
+}
+
+template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+
+// Memory held per particle by the State and the Model's per-particle data [B].
+struct Footprint {
+  std::size_t x = 0, v = 0, f = 0, tags = 0, neighbour = 0, bond_class = 0, initial = 0, groups = 0;
+  std::size_t total() const { return x + v + f + tags + neighbour + bond_class + initial + groups; }
+};
+Footprint footprint(const pm::Simulation& sim) {
+  const pm::State& s = sim.state();
+  Footprint b;
+  for (int d = 0; d < 3; ++d) {
+    b.x += bytes(s.particles.x[d]);
+    b.v += bytes(s.particles.v[d]);
+    b.f += bytes(s.particles.f[d]);
+  }
+  b.tags = bytes(s.particles.phase) + bytes(s.particles.motion);
+  b.neighbour = bytes(s.slots.neighbour);
+  b.bond_class = bytes(s.slots.bond_class);
+  b.initial = bytes(s.slots.initial_count);
+  for (const pm::Group& grp : sim.model().groups) b.groups += bytes(grp.particles);
+  return b;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double run_steps(pm::Simulation& sim, long steps) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (long s = 0; s < steps; ++s) sim.step();
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(t1 - t0).count();
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  return out;
+}
+
+struct Row {
+  std::string name;
+  std::size_t n;
+  int threads;
+  long steps;
+  int reps;
+  double med, lo, hi;
+  double bpp;
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+  int reps = 5;
+  double seconds = 1.0;
+  std::vector<std::string> case_names = {"hex1e4", "hex1e5", "hex1e6", "bcc1e5"};
+  std::vector<int> thread_counts = {1, 2};
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    auto next = [&]() -> std::string {
+      if (a + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", arg.c_str());
+        std::exit(2);
+      }
+      return argv[++a];
+    };
+    if (arg == "--reps") reps = std::stoi(next());
+    else if (arg == "--seconds") seconds = std::stod(next());
+    else if (arg == "--cases") case_names = split(next());
+    else if (arg == "--threads") {
+      thread_counts.clear();
+      for (const auto& t : split(next())) thread_counts.push_back(std::stoi(t));
+    } else {
+      std::fprintf(stderr, "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] [--threads 1,2]\n", argv[0]);
+      return 2;
+    }
+  }
+  const std::vector<Case> all = {{"hex1e4", "hex2d", 1e4}, {"hex1e5", "hex2d", 1e5},
+                                 {"hex1e6", "hex2d", 1e6}, {"bcc1e5", "bcc3d", 1e5}};
+
+  std::vector<Row> rows;
+  int failures = 0;
+  for (const std::string& want : case_names) {
+    auto it = std::find_if(all.begin(), all.end(), [&](const Case& c) { return c.name == want; });
+    if (it == all.end()) {
+      std::fprintf(stderr, "unknown case %s\n", want.c_str());
+      return 2;
+    }
+    const Case& c = *it;
+    pm::BuiltModel b = pm::build_model(make_spec(c));
+    const double m = b.model.motion[0].mass;
+    const double omega = std::sqrt(kK / m);
+    b.model.dt = 0.05 * 2.0 * M_PI / omega;
+    const pm::StableStep st =
+        pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles, b.model.motion, 0.0, 0.0);
+    thermal_velocities(b.state);
+    pm::Simulation sim(std::move(b.model), std::move(b.state));
+    const std::size_t n = sim.state().particles.size();
+    const Footprint fp = footprint(sim);
+    const double bpp = double(fp.total()) / double(n);
+    auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
+    std::printf("# %s: N = %zu, lattice %s, kernel %s, dt = %.6e s (%.3f of the Gershgorin bound %.4e s), "
+                "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial %.1f groups %.1f)\n",
+                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), sim.model().dt, sim.model().dt / st.bound,
+                st.bound, bpp, per(fp.x), per(fp.v), per(fp.f), per(fp.tags), per(fp.neighbour),
+                per(fp.bond_class), per(fp.initial), per(fp.groups));
+
+    // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
+    omp_set_num_threads(1);
+    long probe = std::max(2L, long(2e6 / double(n)));
+    double t = run_steps(sim, probe);
+    while (t < 0.2) {
+      probe *= 2;
+      t = run_steps(sim, probe);
+    }
+    for (int th : thread_counts) { // warm the thread pool at each count
+      omp_set_num_threads(th);
+      run_steps(sim, std::max(1L, probe / 4));
+    }
+    const long steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
+
+    // Repetitions interleaved over thread counts, so background load hits all alike.
+    std::vector<std::vector<double>> rate(thread_counts.size());
+    for (int r = 0; r < reps; ++r)
+      for (std::size_t k = 0; k < thread_counts.size(); ++k) {
+        omp_set_num_threads(thread_counts[k]);
+        rate[k].push_back(double(n) * double(steps) / run_steps(sim, steps));
+      }
+    const std::string health = sim.health_check();
+    const std::uint64_t broken = sim.state().broken_bonds;
+    if (!health.empty() || broken != 0) {
+      std::fprintf(stderr, "%s: unhealthy run (%s), %llu broken bonds\n", c.name.c_str(), health.c_str(),
+                   (unsigned long long)broken);
+      ++failures;
+    }
+    for (std::size_t k = 0; k < thread_counts.size(); ++k) {
+      const auto [lo, hi] = std::minmax_element(rate[k].begin(), rate[k].end());
+      rows.push_back({c.name, n, thread_counts[k], steps, reps, median(rate[k]), *lo, *hi, bpp});
+    }
+    std::fflush(stdout);
+  }
+
+  auto one_thread = [&](const Row& r) {
+    for (const Row& o : rows)
+      if (o.name == r.name && o.threads == 1) return o.med;
+    return 0.0;
+  };
+  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | B/particle | speed-up vs 1 thread |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows) {
+    const double base = one_thread(r);
+    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s |\n", r.name.c_str(), r.n, r.threads,
+                r.steps, r.med, r.lo, r.hi, r.bpp,
+                base > 0 ? (std::to_string(r.med / base).substr(0, 4) + "x").c_str() : "-");
+  }
+  std::printf("\n");
+  for (const Row& r : rows) {
+    const double base = one_thread(r);
+    std::printf("RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
+                "bytes_per_particle=%.2f speedup=%.4f seed=%u\n",
+                r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
+                base > 0 ? r.med / base : 0.0, kSeed);
+  }
+  return failures == 0 ? 0 : 1;
+}
