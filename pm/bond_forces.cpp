@@ -1,65 +1,259 @@
 #include "bond_forces.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+
+// The fixed-exponent law (the production case) has an explicit 8-lane AVX-512 path. GCC's
+// auto-vectoriser handles the generic loop below poorly: the uint8 class loads make it pick
+// 64 lanes per iteration (8 zmm per variable, heavy spilling), and it needs three gathers
+// per bond for the class parameters. See doc/benchmarks.md for the measurements.
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+#define PM_BOND_KERNEL_AVX512 1
+#include <immintrin.h>
+// GCC 12 flags the _mm512_undefined_*() placeholders inside its own intrinsic headers.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 namespace pm {
 namespace {
 
+// The second half-kick for one block, v += h f / m: the expression of Simulation::kick.
+template <int D>
+void kick_block(Particles& p, std::size_t i0, std::size_t m, const MotionClass* mc, double h) {
+  const std::uint8_t* mo = p.motion.data();
+  for (int d = 0; d < D; ++d) {
+    double* v = p.v[d].data();
+    const double* f = p.f[d].data();
+#pragma omp simd
+    for (std::size_t i = i0; i < i0 + m; ++i) v[i] += h * f[i] * mc[mo[i]].inv_mass[d];
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Generic kernel: any exponents, any instruction set.
+
+// The class of slot row cn[0..m): c if every entry is 0 or c (c = 0: all empty), or -1 if
+// the row mixes classes. Intact lattices and BCC's shell-ordered slots give uniform rows, so
+// the law's parameters become loop constants instead of three gathers per bond.
+inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
+  std::uint8_t c = 0;
+  for (std::size_t l = 0; l < m; ++l) c = std::max(c, cn[l]);
+  bool mixed = false;
+  for (std::size_t l = 0; l < m; ++l) mixed |= (cn[l] != 0) & (cn[l] != c);
+  return mixed ? -1 : c;
+}
+
+// Adds the forces of slot row k of one block to f[.][i0 + l], l < m. Returns 1 if a bond of
+// the row is longer than its break length. Uniform: every bond of the row has class c_row
+// (or none), whose parameters are passed as scalars; otherwise they are looked up per bond.
+template <int D, class Exponents, bool Uniform>
+int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, std::size_t m,
+               const BondClassTable& t, int c_row, const double* const x[3], double* const f[3]) {
+  const double* x0 = x[0];
+  const double* x1 = x[1];
+  const double* x2 = x[2];
+  double* f0 = f[0] + i0;
+  double* f1 = f[1] + i0;
+  double* f2 = f[2] + i0;
+  const int cu = c_row < 0 ? 0 : c_row;
+  const double Gu = t.G[cu], Hu = t.H[cu], b2u = t.break2[cu];
+  const int pu = t.p[cu], qu = t.q[cu];
+  const double* G = t.G.data();
+  const double* H = t.H.data();
+  const double* b2 = t.break2.data();
+  const int* pe = t.p.data();
+  const int* qe = t.q.data();
+  int over = 0;
+#pragma omp simd reduction(| : over)
+  for (std::size_t l = 0; l < m; ++l) {
+    const std::size_t i = i0 + l;
+    const std::uint32_t j = jn[l];
+    const int c = cn[l];
+    const double dx = x0[i] - x0[j];
+    const double dy = x1[i] - x1[j];
+    const double dz = D == 3 ? x2[i] - x2[j] : 0.0;
+    double r2 = dx * dx + dy * dy + dz * dz;
+    r2 = c == 0 ? 1.0 : r2; // an empty slot points at i itself (r = 0)
+    const double inv_r = 1.0 / std::sqrt(r2);
+    double fr;
+    if constexpr (Uniform) {
+      // Class 0 (no bond) has G = H = 0; as multiplications, not branches, so the loop
+      // if-converts and vectorises (a branch around sqrt and division would not).
+      const double on = c != 0;
+      fr = Exponents::force_over_r(inv_r, on * Gu, on * Hu, pu, qu);
+      over |= (c != 0) & (r2 > b2u);
+    } else {
+      fr = Exponents::force_over_r(inv_r, G[c], H[c], pe[c], qe[c]); // class 0: G = H = 0
+      over |= r2 > b2[c];
+    }
+    f0[l] += fr * dx;
+    f1[l] += fr * dy;
+    if constexpr (D == 3) f2[l] += fr * dz;
+  }
+  return over;
+}
+
 template <int D, class Exponents>
-void kernel(const BondSlots& slots, const BondClassTable& t, Particles& p,
-            std::vector<std::uint8_t>& over_break) {
+void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
+                    std::vector<std::uint8_t>& over_break, const MotionClass* kick_motion,
+                    double half_dt) {
   const std::size_t n = p.size();
   const int S = slots.stride;
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-  over_break.assign(nblocks, 0);
+  over_break.resize(nblocks); // every entry is written below
   const std::uint32_t* nbr = slots.neighbour.data();
   const std::uint8_t* cls = slots.bond_class.data();
-  const double* G = t.G.data();
-  const double* H = t.H.data();
-  const int* pe = t.p.data();
-  const int* qe = t.q.data();
-  const double* b2 = t.break2.data();
-  const double* x0 = p.x[0].data();
-  const double* x1 = p.x[1].data();
-  const double* x2 = D == 3 ? p.x[2].data() : nullptr;
-  double* f0 = p.f[0].data();
-  double* f1 = p.f[1].data();
-  double* f2 = D == 3 ? p.f[2].data() : nullptr;
+  const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
+  double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
 
 #pragma omp parallel for schedule(static)
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     const std::size_t i0 = blk * kBlock;
     const std::size_t m = std::min(kBlock, n - i0);
-    alignas(64) double a0[kBlock] = {}, a1[kBlock] = {}, a2[kBlock] = {};
+    for (int d = 0; d < D; ++d)
+      for (std::size_t l = 0; l < m; ++l) f[d][i0 + l] = 0.0;
     int over = 0;
+    // Slot by slot: each row's neighbour and class entries are contiguous (bond_slots.hpp),
+    // and f[.][i0 .. i0+m) (2 or 3 x 2 KiB) stays in L1 across the rows. The sum over slots
+    // runs in slot order for every particle: independent of the thread count.
     for (int k = 0; k < S; ++k) {
-#pragma omp simd reduction(| : over)
-      for (std::size_t l = 0; l < m; ++l) {
-        const std::size_t i = i0 + l;
-        const std::size_t s = i * S + k;
-        const std::uint32_t j = nbr[s];
-        const int c = cls[s];
-        const double dx = x0[i] - x0[j];
-        const double dy = x1[i] - x1[j];
-        const double dz = D == 3 ? x2[i] - x2[j] : 0.0;
-        double r2 = dx * dx + dy * dy + dz * dz;
-        r2 = c == 0 ? 1.0 : r2; // empty slot points at i itself; G = H = 0 there
-        const double inv_r = 1.0 / std::sqrt(r2);
-        const double fr = Exponents::force_over_r(inv_r, G[c], H[c], pe[c], qe[c]);
-        a0[l] += fr * dx;
-        a1[l] += fr * dy;
-        if constexpr (D == 3) a2[l] += fr * dz;
-        over |= r2 > b2[c];
-      }
-    }
-    for (std::size_t l = 0; l < m; ++l) {
-      f0[i0 + l] = a0[l];
-      f1[i0 + l] = a1[l];
-      if constexpr (D == 3) f2[i0 + l] = a2[l];
+      const std::size_t r = slots.row(blk, k);
+      const int c_row = uniform_class(cls + r, m);
+      if (c_row == 0) continue; // no bond in this row
+      over |= c_row > 0 ? row_forces<D, Exponents, true>(nbr + r, cls + r, i0, m, t, c_row, x, f)
+                        : row_forces<D, Exponents, false>(nbr + r, cls + r, i0, m, t, c_row, x, f);
     }
     over_break[blk] = std::uint8_t(over);
+    if (kick_motion) kick_block<D>(p, i0, m, kick_motion, half_dt);
   }
 }
+
+// ---------------------------------------------------------------------------------------
+// AVX-512 kernel for compile-time exponents.
+//
+// Eight particles (one zmm) at a time, all S slots accumulated in registers, so f is
+// written once per particle and never re-read; the optional half-kick follows while the
+// forces are still in registers. Per (8 particles, slot k):
+//   - neighbour and class entries are one contiguous 32 B / 8 B load (slot-major rows);
+//   - the law's G, H and break length come from a permute of an 8-entry table held in a
+//     register (at most 8 classes; otherwise a gather from the L1-resident table);
+//   - the partners' coordinates are one contiguous load when the 8 partners are 8
+//     consecutive particles (every slot of a row-major hex lattice interior, BCC's
+//     next-nearest slots), otherwise a gather.
+// The arithmetic per bond is the generic kernel's: same formula (force_law.hpp, on vector
+// types), same slot order, so results do not depend on the thread count.
+#ifdef PM_BOND_KERNEL_AVX512
+
+// Per-class (or per-motion-class) values, lane c = class c: in a register when there are at
+// most 8 entries (one permute per lookup), else gathered from the table (L1-resident).
+struct LaneTable {
+  __m512d reg;
+  const double* mem;
+  bool in_register;
+};
+LaneTable lane_table(const double* values, std::size_t count) {
+  alignas(64) double lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c) lanes[c] = values[c];
+  return {_mm512_load_pd(lanes), values, count <= 8};
+}
+inline __m512d lookup(const LaneTable& t, __m512i c) {
+  return t.in_register ? _mm512_permutexvar_pd(c, t.reg) : _mm512_i64gather_pd(c, t.mem, 8);
+}
+
+template <int D, class Exponents>
+void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p,
+                   std::vector<std::uint8_t>& over_break, const MotionClass* kick_motion,
+                   std::size_t n_motion, double half_dt) {
+  const std::size_t n = p.size();
+  const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+  over_break.resize(nblocks); // every entry is written below
+  std::vector<double> inv_mass[3]; // [component][motion class]
+  for (int d = 0; d < D && kick_motion; ++d)
+    for (std::size_t c = 0; c < n_motion; ++c) inv_mass[d].push_back(kick_motion[c].inv_mass[d]);
+
+#pragma omp parallel
+  {
+    // Everything the loop reads is copied into locals of the thread: the intrinsics' vector
+    // stores may alias anything, so shared variables would be reloaded after every store.
+    const int S = slots.stride;
+    const std::size_t block_slots = kBlock * std::size_t(S);
+    const std::uint32_t* const nbr = slots.neighbour.data();
+    const std::uint8_t* const cls = slots.bond_class.data();
+    const std::uint8_t* const mo = p.motion.data();
+    std::uint8_t* const over_flags = over_break.data();
+    const double* x[D];
+    double* f[D];
+    double* v[D];
+    LaneTable im[D];
+    for (int d = 0; d < D; ++d) {
+      x[d] = p.x[d].data();
+      f[d] = p.f[d].data();
+      v[d] = p.v[d].data();
+      im[d] = lane_table(inv_mass[d].data(), inv_mass[d].size());
+    }
+    const LaneTable G = lane_table(t.G.data(), t.size()), H = lane_table(t.H.data(), t.size()),
+                    B2 = lane_table(t.break2.data(), t.size());
+    const bool kick = kick_motion != nullptr;
+    const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
+    const __m512d h = _mm512_set1_pd(half_dt);
+    const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+
+#pragma omp for schedule(static)
+    for (std::size_t blk = 0; blk < nblocks; ++blk) {
+      const std::size_t i0 = blk * kBlock;
+      const std::size_t m = std::min(kBlock, n - i0);
+      const std::uint32_t* const nbr_b = nbr + blk * block_slots;
+      const std::uint8_t* const cls_b = cls + blk * block_slots;
+      unsigned over = 0;
+      for (std::size_t l0 = 0; l0 < m; l0 += 8) {
+        const std::size_t i = i0 + l0;
+        // Lanes past the last particle are masked out of every load and store of particle
+        // data. Slot rows are padded to 256 entries, so the slot loads need no mask.
+        const __mmask8 live = m - l0 >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l0)) - 1);
+        __m512d xi[D], acc[D];
+        for (int d = 0; d < D; ++d) {
+          xi[d] = _mm512_maskz_loadu_pd(live, x[d] + i);
+          acc[d] = zero;
+        }
+        for (int k = 0; k < S; ++k) {
+          const std::size_t s = std::size_t(k) * kBlock + l0; // slots.row(blk, k) + l0
+          const __m512i c =
+              _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cls_b + s)));
+          const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
+          if (!bonded) continue; // an all-empty row segment adds nothing
+          const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
+          const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
+          const __mmask8 consecutive =
+              _mm256_mask_cmpeq_epi32_mask(live, j, _mm256_add_epi32(_mm256_set1_epi32(j0), iota));
+          __m512d dx[D];
+          for (int d = 0; d < D; ++d) {
+            const __m512d xj = consecutive == live ? _mm512_maskz_loadu_pd(live, x[d] + j0)
+                                                   : _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
+            dx[d] = xi[d] - xj;
+          }
+          __m512d r2 = dx[0] * dx[0] + dx[1] * dx[1];
+          if constexpr (D == 3) r2 = r2 + dx[2] * dx[2];
+          r2 = _mm512_mask_blend_pd(bonded, one, r2); // an empty slot points at i itself (r = 0)
+          const __m512d inv_r = one / _mm512_sqrt_pd(r2);
+          const __m512d fr = Exponents::force_over_r(inv_r, lookup(G, c), lookup(H, c), 0, 0);
+          over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
+          for (int d = 0; d < D; ++d) acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
+        }
+        for (int d = 0; d < D; ++d) _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
+        if (kick) {
+          const __m512i mc = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(live, mo + i));
+          for (int d = 0; d < D; ++d) {
+            const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
+            _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * lookup(im[d], mc));
+          }
+        }
+      }
+      over_flags[blk] = std::uint8_t(over != 0);
+    }
+  }
+}
+#endif
 
 // The (p, q) pairs with a compile-time kernel: the paper's, LJ 12-6 and its 2-D cousin.
 template <int D, class Fn> void dispatch(const BondClassTable& t, Fn&& fn) {
@@ -74,14 +268,35 @@ template <int D, class Fn> void dispatch(const BondClassTable& t, Fn&& fn) {
   return fn(RuntimeExponents{});
 }
 
+template <int D>
+void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
+         std::vector<std::uint8_t>& over_break, const std::vector<MotionClass>* motion, double half_dt) {
+  const MotionClass* mc = motion ? motion->data() : nullptr;
+  dispatch<D>(classes, [&](auto e) {
+    using E = decltype(e);
+#ifdef PM_BOND_KERNEL_AVX512
+    // The gathers take signed 32-bit indices.
+    if constexpr (E::fixed)
+      if (p.size() < (std::size_t(1) << 31))
+        return kernel_avx512<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
+#endif
+    kernel_generic<D, E>(slots, classes, p, over_break, mc, half_dt);
+  });
+}
+
 } // namespace
 
 void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, Particles& p,
                          std::vector<std::uint8_t>& over_break) {
-  if (p.dim == 2)
-    dispatch<2>(classes, [&](auto e) { kernel<2, decltype(e)>(slots, classes, p, over_break); });
-  else
-    dispatch<3>(classes, [&](auto e) { kernel<3, decltype(e)>(slots, classes, p, over_break); });
+  if (p.dim == 2) run<2>(slots, classes, p, over_break, nullptr, 0.0);
+  else run<3>(slots, classes, p, over_break, nullptr, 0.0);
+}
+
+void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
+                                  Particles& p, std::vector<std::uint8_t>& over_break,
+                                  const std::vector<MotionClass>& motion, double half_dt) {
+  if (p.dim == 2) run<2>(slots, classes, p, over_break, &motion, half_dt);
+  else run<3>(slots, classes, p, over_break, &motion, half_dt);
 }
 
 const char* bond_kernel_name(const BondClassTable& classes) {
@@ -90,6 +305,14 @@ const char* bond_kernel_name(const BondClassTable& classes) {
     if constexpr (decltype(e)::fixed) name = "fixed";
   });
   return name;
+}
+
+const char* bond_kernel_isa() {
+#ifdef PM_BOND_KERNEL_AVX512
+  return "avx512";
+#else
+  return "generic";
+#endif
 }
 
 double bond_energy(const BondSlots& slots, const BondClassTable& t, const Particles& p) {

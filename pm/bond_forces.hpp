@@ -12,15 +12,26 @@ namespace pm {
 
 // Particles per kernel block. Force sums and break flags are formed per block, in a fixed
 // order, so results do not depend on the thread count.
-inline constexpr std::size_t kBlock = 256;
+inline constexpr std::size_t kBlock = kSlotBlock;
 
 // Overwrites f with the bond forces. over_break[b] is set to 1 for every block b that holds
 // a bond longer than its break length (checked for i < j only after the call).
 void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, Particles& p,
                          std::vector<std::uint8_t>& over_break);
 
-// Which kernel compute_bond_forces uses for this table: "fixed(7,14)" or "runtime".
+// The same, and then the second half-kick of velocity Verlet, v += half_dt f / m, applied to
+// each block while its forces are still in registers or L1 (one pass over memory fewer).
+// Only valid when no other force is added after the bonds' (contacts off). The result does
+// not depend on the thread count.
+void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
+                                  Particles& p, std::vector<std::uint8_t>& over_break,
+                                  const std::vector<MotionClass>& motion, double half_dt);
+
+// Which kernel compute_bond_forces uses for this table: "fixed" or "runtime".
 const char* bond_kernel_name(const BondClassTable& classes);
+// The instruction set of the fixed-exponent kernel in this build: "avx512" (explicit SIMD,
+// needs AVX-512F/BW/VL at compile time, e.g. -march=native on Zen 4/5) or "generic".
+const char* bond_kernel_isa();
 
 // Potential energy of all intact bonds, each relative to its rest state: sum U(r) - U(r_rest) [J].
 double bond_energy(const BondSlots& slots, const BondClassTable& classes, const Particles& p);

@@ -1,6 +1,14 @@
-// Bond topology as fixed-width neighbour slots (ELL layout): particle i owns slots
-// [i*stride, (i+1)*stride). Every bond appears in the slots of both its particles, so a
-// particle's force is a gather over its own slots: deterministic for any thread count.
+// Bond topology as fixed-width neighbour slots (ELL layout): particle i owns `stride` slots.
+// Every bond appears in the slots of both its particles, so a particle's force is a gather
+// over its own slots: deterministic for any thread count.
+//
+// Storage is blocked slot-major ("SELL-256"): particles are grouped in blocks of
+// kSlotBlock = 256, and within a block the slots are stored slot by slot,
+//     slot(i, k) = (i / 256) * 256 * stride + k * 256 + i % 256,
+// so the force kernel, which runs over the 256 particles of a block for one slot k at a
+// time, reads neighbour and bond_class with contiguous vector loads instead of strided
+// gathers. The arrays are padded to whole blocks (padding: neighbour 0, class 0). Always
+// address slots through slot(i, k); never assume i * stride + k.
 #pragma once
 
 #include <cstddef>
@@ -9,13 +17,32 @@
 
 namespace pm {
 
+// Particles per slot block; the bond kernel's block (kBlock in bond_forces.hpp) is the same.
+inline constexpr std::size_t kSlotBlock = 256;
+
 struct BondSlots {
   int stride = 0;                        // 6 (hex2d), 8 (bcc nearest only), 14 (bcc)
   std::vector<std::uint32_t> neighbour;  // partner particle; the particle itself if empty
   std::vector<std::uint8_t> bond_class;  // 0: no bond (empty or broken); else class id
   std::vector<std::uint8_t> initial_count; // bonds each particle had at t = 0
 
-  std::size_t slot(std::size_t i, int k) const { return i * stride + k; }
+  std::size_t slot(std::size_t i, int k) const {
+    return (i / kSlotBlock) * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock + i % kSlotBlock;
+  }
+  // First slot of row k of block b: the slots of particles b*256 .. b*256+255 for slot k.
+  std::size_t row(std::size_t b, int k) const {
+    return b * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock;
+  }
+  // n particles with `slots_per_particle` empty slots each (neighbour = the particle itself).
+  void resize(std::size_t n, int slots_per_particle) {
+    stride = slots_per_particle;
+    const std::size_t blocks = (n + kSlotBlock - 1) / kSlotBlock;
+    neighbour.assign(blocks * kSlotBlock * stride, 0);
+    bond_class.assign(blocks * kSlotBlock * stride, 0);
+    initial_count.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < stride; ++k) neighbour[slot(i, k)] = std::uint32_t(i);
+  }
   bool intact(std::size_t s) const { return bond_class[s] != 0; }
 
   // The slot of particle j that holds the bond to i (stride is small, linear search).

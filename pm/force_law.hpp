@@ -7,15 +7,16 @@
 
 namespace pm {
 
-// r^-n for a compile-time n, by repeated multiplication (no std::pow in kernels).
-template <int N> inline double inv_pow(double inv_r) {
+// r^-n for a compile-time n, by repeated multiplication (no std::pow in kernels). T is double
+// or a SIMD vector of doubles (the bond kernel's AVX-512 path), so the formula exists once.
+template <int N, class T> inline T inv_pow(T inv_r) {
   static_assert(N >= 0);
   if constexpr (N == 0) {
     return 1.0;
   } else if constexpr (N == 1) {
     return inv_r;
   } else if constexpr (N % 2 == 0) {
-    const double h = inv_pow<N / 2>(inv_r);
+    const T h = inv_pow<N / 2>(inv_r);
     return h * h;
   } else {
     return inv_r * inv_pow<N - 1>(inv_r);
@@ -95,7 +96,7 @@ struct PowerLaw {
 // F(r)/r for compile-time exponents, from 1/r: -G r^-(p+1) + H r^-(q+1) [N/m].
 template <int P, int Q> struct FixedExponents {
   static constexpr bool fixed = true;
-  static double force_over_r(double inv_r, double G, double H, int /*p*/, int /*q*/) {
+  template <class T> static T force_over_r(T inv_r, T G, T H, int /*p*/, int /*q*/) {
     return -G * inv_pow<P + 1>(inv_r) + H * inv_pow<Q + 1>(inv_r);
   }
   static double potential(double inv_r, double G, double H, int, int) {

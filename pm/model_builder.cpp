@@ -120,18 +120,14 @@ BuiltModel build_model(const ModelSpec& spec) {
   };
 
   BondSlots& slots = state.slots;
-  slots.stride = sites.stride;
-  slots.neighbour.assign(n * sites.stride, 0);
-  slots.bond_class.assign(n * sites.stride, 0);
-  slots.initial_count.assign(n, 0);
+  slots.resize(n, sites.stride);
   for (std::size_t i = 0; i < n_all; ++i) {
     if (new_id[i] < 0) continue;
     const std::size_t me = std::size_t(new_id[i]);
     int count = 0;
     for (int k = 0; k < sites.stride; ++k) {
       const std::size_t s = i * sites.stride + k;
-      const std::size_t out_s = me * sites.stride + k;
-      slots.neighbour[out_s] = std::uint32_t(me);
+      const std::size_t out_s = slots.slot(me, k);
       const std::uint32_t j = sites.neighbour[s];
       if (sites.shell[s] == 0 || new_id[j] < 0) continue;
       const int type = type_of_pair[phase[i] * nphase + phase[j]];

@@ -24,9 +24,8 @@ void Simulation::step() {
   kick_and_drift();                                     // v += dt/2 f/m; x += dt v
   state_.time += dt;
   ++state_.step;
-  compute_forces();                                     // bonds, then contacts
-  break_bonds();                                        // after the force evaluation
-  kick();                                               // v += dt/2 f/m
+  compute_forces_and_kick();                            // bonds, contacts; v += dt/2 f/m
+  break_bonds();                                        // flagged by the force evaluation
   account_boundary_work();                              // work of the prescribed motion
 }
 
@@ -44,22 +43,36 @@ void Simulation::apply_prescribed_velocities(double t) {
       }
 }
 
-void Simulation::kick_and_drift() {
-  Particles& p = state_.particles;
-  const double dt = model_.dt, h = 0.5 * model_.dt;
+namespace {
+
+// v += h f/m; x += dt v for all components in one sweep (one parallel region, the motion
+// tags read once): this pass is memory-bound on large lattices.
+template <int D>
+void kick_and_drift_loop(Particles& p, const MotionClass* mc, double h, double dt) {
   const std::size_t n = p.size();
-  const MotionClass* mc = model_.motion.data();
-  for (int d = 0; d < p.dim; ++d) {
-    double* x = p.x[d].data();
-    double* v = p.v[d].data();
-    const double* f = p.f[d].data();
-    const std::uint8_t* m = p.motion.data();
-#pragma omp parallel for simd schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      v[i] += h * f[i] * mc[m[i]].inv_mass[d];
-      x[i] += dt * v[i];
-    }
+  const std::uint8_t* m = p.motion.data();
+  double* x[D];
+  double* v[D];
+  const double* f[D];
+  for (int d = 0; d < D; ++d) {
+    x[d] = p.x[d].data();
+    v[d] = p.v[d].data();
+    f[d] = p.f[d].data();
   }
+#pragma omp parallel for simd schedule(static)
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < D; ++d) {
+      v[d][i] += h * f[d][i] * mc[m[i]].inv_mass[d];
+      x[d][i] += dt * v[d][i];
+    }
+}
+
+} // namespace
+
+void Simulation::kick_and_drift() {
+  const MotionClass* mc = model_.motion.data();
+  if (state_.particles.dim == 2) kick_and_drift_loop<2>(state_.particles, mc, 0.5 * model_.dt, model_.dt);
+  else kick_and_drift_loop<3>(state_.particles, mc, 0.5 * model_.dt, model_.dt);
 }
 
 void Simulation::kick() {
@@ -74,6 +87,18 @@ void Simulation::kick() {
 #pragma omp parallel for simd schedule(static)
     for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * mc[m[i]].inv_mass[d];
   }
+}
+
+// With contacts off the bond forces are final as soon as the bond kernel has them, so the
+// kernel applies the half-kick per block while f is in registers (saves a pass over f, v).
+void Simulation::compute_forces_and_kick() {
+  if (contacts_.settings().mode == ContactMode::Off) {
+    compute_bond_forces_and_kick(state_.slots, model_.classes, state_.particles, over_break_,
+                                 model_.motion, 0.5 * model_.dt);
+    return;
+  }
+  compute_forces();
+  kick();
 }
 
 void Simulation::compute_forces() {

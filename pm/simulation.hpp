@@ -78,6 +78,7 @@ private:
   void apply_prescribed_velocities(double t);
   void kick_and_drift();
   void compute_forces();
+  void compute_forces_and_kick();
   void break_bonds();
   void kick();
   void record_constraint_forces(std::vector<double>& out) const;
