@@ -11,6 +11,8 @@
 //                      [--threads 1,2]
 // Prints a table and one "RESULT key=value ..." line per (case, threads).
 #include <omp.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "pm/bond_forces.hpp"
 #include "pm/model_builder.hpp"
 #include "pm/shapes.hpp"
 #include "pm/simulation.hpp"
@@ -121,11 +124,40 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-double run_steps(pm::Simulation& sim, long steps) {
+// Busy CPU time of the whole machine [s], from /proc/stat (user + nice + system + irq +
+// softirq + steal), and of this process (all threads) [s].
+double machine_busy_seconds() {
+  std::FILE* fp = std::fopen("/proc/stat", "r");
+  if (!fp) return 0.0;
+  unsigned long long u = 0, ni = 0, sy = 0, id = 0, io = 0, irq = 0, sirq = 0, st = 0;
+  const int got = std::fscanf(fp, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &u, &ni, &sy, &id, &io,
+                              &irq, &sirq, &st);
+  std::fclose(fp);
+  if (got != 8) return 0.0;
+  return double(u + ni + sy + irq + sirq + st) / double(sysconf(_SC_CLK_TCK));
+}
+double process_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+struct Timing {
+  double wall = 0;   // [s]
+  double bg_pct = 0; // CPU used by other processes during the run, % of all cores
+};
+
+Timing run_steps(pm::Simulation& sim, long steps) {
+  const double busy0 = machine_busy_seconds(), cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   for (long s = 0; s < steps; ++s) sim.step();
   const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(t1 - t0).count();
+  const double busy1 = machine_busy_seconds(), cpu1 = process_cpu_seconds();
+  Timing t;
+  t.wall = std::chrono::duration<double>(t1 - t0).count();
+  const double ncpu = double(sysconf(_SC_NPROCESSORS_ONLN));
+  t.bg_pct = std::max(0.0, 100.0 * ((busy1 - busy0) - (cpu1 - cpu0)) / (t.wall * ncpu));
+  return t;
 }
 
 std::vector<std::string> split(const std::string& s) {
@@ -143,6 +175,7 @@ struct Row {
   int reps;
   double med, lo, hi;
   double bpp;
+  double bg_max; // max over the repetitions of the background CPU % (noise flag)
 };
 
 } // namespace
@@ -196,19 +229,19 @@ int main(int argc, char** argv) {
     const Footprint fp = footprint(sim);
     const double bpp = double(fp.total()) / double(n);
     auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
-    std::printf("# %s: N = %zu, lattice %s, kernel %s, dt = %.6e s (%.3f of the Gershgorin bound %.4e s), "
+    std::printf("# %s: N = %zu, lattice %s, kernel %s/%s, dt = %.6e s (%.3f of the Gershgorin bound %.4e s), "
                 "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial %.1f groups %.1f)\n",
-                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), sim.model().dt, sim.model().dt / st.bound,
+                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), pm::bond_kernel_isa(), sim.model().dt, sim.model().dt / st.bound,
                 st.bound, bpp, per(fp.x), per(fp.v), per(fp.f), per(fp.tags), per(fp.neighbour),
                 per(fp.bond_class), per(fp.initial), per(fp.groups));
 
     // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
     omp_set_num_threads(1);
     long probe = std::max(2L, long(2e6 / double(n)));
-    double t = run_steps(sim, probe);
+    double t = run_steps(sim, probe).wall;
     while (t < 0.2) {
       probe *= 2;
-      t = run_steps(sim, probe);
+      t = run_steps(sim, probe).wall;
     }
     for (int th : thread_counts) { // warm the thread pool at each count
       omp_set_num_threads(th);
@@ -217,11 +250,13 @@ int main(int argc, char** argv) {
     const long steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
 
     // Repetitions interleaved over thread counts, so background load hits all alike.
-    std::vector<std::vector<double>> rate(thread_counts.size());
+    std::vector<std::vector<double>> rate(thread_counts.size()), bg(thread_counts.size());
     for (int r = 0; r < reps; ++r)
       for (std::size_t k = 0; k < thread_counts.size(); ++k) {
         omp_set_num_threads(thread_counts[k]);
-        rate[k].push_back(double(n) * double(steps) / run_steps(sim, steps));
+        const Timing tm = run_steps(sim, steps);
+        rate[k].push_back(double(n) * double(steps) / tm.wall);
+        bg[k].push_back(tm.bg_pct);
       }
     const std::string health = sim.health_check();
     const std::uint64_t broken = sim.state().broken_bonds;
@@ -232,7 +267,8 @@ int main(int argc, char** argv) {
     }
     for (std::size_t k = 0; k < thread_counts.size(); ++k) {
       const auto [lo, hi] = std::minmax_element(rate[k].begin(), rate[k].end());
-      rows.push_back({c.name, n, thread_counts[k], steps, reps, median(rate[k]), *lo, *hi, bpp});
+      rows.push_back({c.name, n, thread_counts[k], steps, reps, median(rate[k]), *lo, *hi, bpp,
+                      *std::max_element(bg[k].begin(), bg[k].end())});
     }
     std::fflush(stdout);
   }
@@ -242,21 +278,22 @@ int main(int argc, char** argv) {
       if (o.name == r.name && o.threads == 1) return o.med;
     return 0.0;
   };
-  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | B/particle | speed-up vs 1 thread |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | B/particle | speed-up vs 1 thread | bg CPU %% (max) |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
-    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s |\n", r.name.c_str(), r.n, r.threads,
-                r.steps, r.med, r.lo, r.hi, r.bpp,
-                base > 0 ? (std::to_string(r.med / base).substr(0, 4) + "x").c_str() : "-");
+    char speedup[32] = "-";
+    if (base > 0) std::snprintf(speedup, sizeof speedup, "%.2fx", r.med / base);
+    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f |\n", r.name.c_str(), r.n,
+                r.threads, r.steps, r.med, r.lo, r.hi, r.bpp, speedup, r.bg_max);
   }
   std::printf("\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
     std::printf("RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
-                "bytes_per_particle=%.2f speedup=%.4f seed=%u\n",
+                "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f seed=%u\n",
                 r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
-                base > 0 ? r.med / base : 0.0, kSeed);
+                base > 0 ? r.med / base : 0.0, r.bg_max, kSeed);
   }
   return failures == 0 ? 0 : 1;
 }
