@@ -18,15 +18,26 @@
 namespace pm {
 namespace {
 
+// 1/m per component and motion class, as flat tables: the vectoriser gathers from a double
+// array but not from the MotionClass structs.
+struct InvMass {
+  std::vector<double> table[3]; // [component][motion class]; empty: no kick
+  InvMass(const MotionClass* mc, std::size_t count, int dim) {
+    for (int d = 0; d < dim && mc; ++d)
+      for (std::size_t c = 0; c < count; ++c) table[d].push_back(mc[c].inv_mass[d]);
+  }
+};
+
 // The second half-kick for one block, v += h f / m: the expression of Simulation::kick.
 template <int D>
-void kick_block(Particles& p, std::size_t i0, std::size_t m, const MotionClass* mc, double h) {
+void kick_block(Particles& p, std::size_t i0, std::size_t m, const InvMass& im, double h) {
   const std::uint8_t* mo = p.motion.data();
   for (int d = 0; d < D; ++d) {
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
+    const double* w = im.table[d].data();
 #pragma omp simd
-    for (std::size_t i = i0; i < i0 + m; ++i) v[i] += h * f[i] * mc[mo[i]].inv_mass[d];
+    for (std::size_t i = i0; i < i0 + m; ++i) v[i] += h * f[i] * w[mo[i]];
   }
 }
 
@@ -97,7 +108,7 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
 template <int D, class Exponents>
 void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
                     std::vector<std::uint8_t>& over_break, const MotionClass* kick_motion,
-                    double half_dt) {
+                    std::size_t n_motion, double half_dt) {
   const std::size_t n = p.size();
   const int S = slots.stride;
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
@@ -106,6 +117,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const std::uint8_t* cls = slots.bond_class.data();
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
   double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
+  const bool kick = kick_motion != nullptr;
+  const InvMass im(kick_motion, n_motion, D);
 
 #pragma omp parallel for schedule(static)
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
@@ -125,7 +138,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
                         : row_forces<D, Exponents, false>(nbr + r, cls + r, i0, m, t, c_row, x, f);
     }
     over_break[blk] = std::uint8_t(over);
-    if (kick_motion) kick_block<D>(p, i0, m, kick_motion, half_dt);
+    if (kick) kick_block<D>(p, i0, m, im, half_dt);
   }
 }
 
@@ -168,9 +181,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
   const std::size_t n = p.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   over_break.resize(nblocks); // every entry is written below
-  std::vector<double> inv_mass[3]; // [component][motion class]
-  for (int d = 0; d < D && kick_motion; ++d)
-    for (std::size_t c = 0; c < n_motion; ++c) inv_mass[d].push_back(kick_motion[c].inv_mass[d]);
+  const InvMass inv_mass(kick_motion, n_motion, D);
 
 #pragma omp parallel
   {
@@ -190,7 +201,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       x[d] = p.x[d].data();
       f[d] = p.f[d].data();
       v[d] = p.v[d].data();
-      im[d] = lane_table(inv_mass[d].data(), inv_mass[d].size());
+      im[d] = lane_table(inv_mass.table[d].data(), inv_mass.table[d].size());
     }
     const LaneTable G = lane_table(t.G.data(), t.size()), H = lane_table(t.H.data(), t.size()),
                     B2 = lane_table(t.break2.data(), t.size());
@@ -280,7 +291,7 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
       if (p.size() < (std::size_t(1) << 31))
         return kernel_avx512<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
 #endif
-    kernel_generic<D, E>(slots, classes, p, over_break, mc, half_dt);
+    kernel_generic<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
   });
 }
 

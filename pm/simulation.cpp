@@ -45,47 +45,51 @@ void Simulation::apply_prescribed_velocities(double t) {
 
 namespace {
 
-// v += h f/m; x += dt v for all components in one sweep (one parallel region, the motion
-// tags read once): this pass is memory-bound on large lattices.
-template <int D>
-void kick_and_drift_loop(Particles& p, const MotionClass* mc, double h, double dt) {
-  const std::size_t n = p.size();
-  const std::uint8_t* m = p.motion.data();
-  double* x[D];
-  double* v[D];
-  const double* f[D];
-  for (int d = 0; d < D; ++d) {
-    x[d] = p.x[d].data();
-    v[d] = p.v[d].data();
-    f[d] = p.f[d].data();
+// 1/m of component d per motion class, as a flat table: the vectoriser cannot gather from
+// the MotionClass structs (mc[m[i]].inv_mass[d]) but can from a double array. The builder
+// allows at most 255 motion classes.
+struct InvMassTable {
+  double value[256];
+  InvMassTable(const std::vector<MotionClass>& mc, int d) {
+    for (std::size_t c = 0; c < mc.size() && c < 256; ++c) value[c] = mc[c].inv_mass[d];
   }
-#pragma omp parallel for simd schedule(static)
-  for (std::size_t i = 0; i < n; ++i)
-    for (int d = 0; d < D; ++d) {
-      v[d][i] += h * f[d][i] * mc[m[i]].inv_mass[d];
-      x[d][i] += dt * v[d][i];
-    }
-}
+};
 
 } // namespace
 
 void Simulation::kick_and_drift() {
-  const MotionClass* mc = model_.motion.data();
-  if (state_.particles.dim == 2) kick_and_drift_loop<2>(state_.particles, mc, 0.5 * model_.dt, model_.dt);
-  else kick_and_drift_loop<3>(state_.particles, mc, 0.5 * model_.dt, model_.dt);
+  Particles& p = state_.particles;
+  const double dt = model_.dt, h = 0.5 * model_.dt;
+  const std::size_t n = p.size();
+  const std::uint8_t* m = p.motion.data();
+  // One parallel region for all components; the static schedule gives every thread the same
+  // particles in each component's loop, so no barrier is needed between them.
+#pragma omp parallel
+  for (int d = 0; d < p.dim; ++d) {
+    const InvMassTable im(model_.motion, d);
+    double* x = p.x[d].data();
+    double* v = p.v[d].data();
+    const double* f = p.f[d].data();
+#pragma omp for simd schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] += h * f[i] * im.value[m[i]];
+      x[i] += dt * v[i];
+    }
+  }
 }
 
 void Simulation::kick() {
   Particles& p = state_.particles;
   const double h = 0.5 * model_.dt;
   const std::size_t n = p.size();
-  const MotionClass* mc = model_.motion.data();
+  const std::uint8_t* m = p.motion.data();
+#pragma omp parallel
   for (int d = 0; d < p.dim; ++d) {
+    const InvMassTable im(model_.motion, d);
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
-    const std::uint8_t* m = p.motion.data();
-#pragma omp parallel for simd schedule(static)
-    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * mc[m[i]].inv_mass[d];
+#pragma omp for simd schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * im.value[m[i]];
   }
 }
 
