@@ -144,6 +144,7 @@ double process_cpu_seconds() {
 
 struct Timing {
   double wall = 0;   // [s]
+  double cpu = 0;    // CPU time of this process (all threads, spinning included) [s]
   double bg_pct = 0; // CPU used by other processes during the run, % of all cores
 };
 
@@ -155,6 +156,7 @@ Timing run_steps(pm::Simulation& sim, long steps) {
   const double busy1 = machine_busy_seconds(), cpu1 = process_cpu_seconds();
   Timing t;
   t.wall = std::chrono::duration<double>(t1 - t0).count();
+  t.cpu = cpu1 - cpu0;
   const double ncpu = double(sysconf(_SC_NPROCESSORS_ONLN));
   t.bg_pct = std::max(0.0, 100.0 * ((busy1 - busy0) - (cpu1 - cpu0)) / (t.wall * ncpu));
   return t;
@@ -175,7 +177,8 @@ struct Row {
   int reps;
   double med, lo, hi;
   double bpp;
-  double bg_max; // max over the repetitions of the background CPU % (noise flag)
+  double bg_max;   // max over the repetitions of the background CPU % (noise flag)
+  double cpu_rate; // median particle-steps per CPU-second per thread x threads
 };
 
 } // namespace
@@ -250,13 +253,17 @@ int main(int argc, char** argv) {
     const long steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
 
     // Repetitions interleaved over thread counts, so background load hits all alike.
-    std::vector<std::vector<double>> rate(thread_counts.size()), bg(thread_counts.size());
+    // Rate per CPU-second of our threads: a check of how much descheduling (background load)
+    // cost; equal to the wall-clock rate on a quiet machine.
+    std::vector<std::vector<double>> rate(thread_counts.size()), bg(thread_counts.size()),
+        cpu_rate(thread_counts.size());
     for (int r = 0; r < reps; ++r)
       for (std::size_t k = 0; k < thread_counts.size(); ++k) {
         omp_set_num_threads(thread_counts[k]);
         const Timing tm = run_steps(sim, steps);
         rate[k].push_back(double(n) * double(steps) / tm.wall);
         bg[k].push_back(tm.bg_pct);
+        cpu_rate[k].push_back(double(n) * double(steps) * thread_counts[k] / tm.cpu);
       }
     const std::string health = sim.health_check();
     const std::uint64_t broken = sim.state().broken_bonds;
@@ -268,7 +275,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < thread_counts.size(); ++k) {
       const auto [lo, hi] = std::minmax_element(rate[k].begin(), rate[k].end());
       rows.push_back({c.name, n, thread_counts[k], steps, reps, median(rate[k]), *lo, *hi, bpp,
-                      *std::max_element(bg[k].begin(), bg[k].end())});
+                      *std::max_element(bg[k].begin(), bg[k].end()), median(cpu_rate[k])});
     }
     std::fflush(stdout);
   }
@@ -291,9 +298,9 @@ int main(int argc, char** argv) {
   for (const Row& r : rows) {
     const double base = one_thread(r);
     std::printf("RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
-                "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f seed=%u\n",
+                "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f per_cpu_time=%.6e seed=%u\n",
                 r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
-                base > 0 ? r.med / base : 0.0, r.bg_max, kSeed);
+                base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, kSeed);
   }
   return failures == 0 ? 0 : 1;
 }
