@@ -153,7 +153,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 //     register (at most 8 classes; otherwise a gather from the L1-resident table);
 //   - the partners' coordinates are one contiguous load when the 8 partners are 8
 //     consecutive particles (every slot of a row-major hex lattice interior, BCC's
-//     next-nearest slots), otherwise a gather.
+//     next-nearest slots), two loads and a blend when they are two interleaved runs (BCC's
+//     nearest slots), otherwise a gather.
 // The arithmetic per bond is the generic kernel's: same formula (force_law.hpp, on vector
 // types), same slot order, so results do not depend on the thread count.
 #ifdef PM_BOND_KERNEL_AVX512
@@ -249,12 +250,28 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           if (!bonded) continue; // an all-empty row segment adds nothing
           const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
           const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
-          const __mmask8 consecutive =
-              _mm256_mask_cmpeq_epi32_mask(live, j, _mm256_add_epi32(_mm256_set1_epi32(j0), iota));
+          // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
+          // interleaved runs (even lanes j0 + u, odd lanes j1 - 1 + u: BCC's nearest
+          // neighbours, whose two sublattices alternate in particle order; two loads and a
+          // blend), or anything else (gather).
+          const __m256i run0 = _mm256_add_epi32(_mm256_set1_epi32(j0), iota);
+          const __mmask8 consecutive = _mm256_mask_cmpeq_epi32_mask(live, j, run0);
+          int how = consecutive == live ? 0 : 2;
+          int j1m = 0;
+          if (how == 2 && live == 0xFF) {
+            j1m = _mm256_extract_epi32(j, 1) - 1;
+            const __m256i run1 = _mm256_add_epi32(_mm256_set1_epi32(j1m), iota);
+            const __mmask8 two = (_mm256_cmpeq_epi32_mask(j, run0) & 0x55) | (_mm256_cmpeq_epi32_mask(j, run1) & 0xAA);
+            if (two == 0xFF) how = 1;
+          }
           __m512d dx[D];
           for (int d = 0; d < D; ++d) {
-            const __m512d xj = consecutive == live ? _mm512_maskz_loadu_pd(live, x[d] + j0)
-                                                   : _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
+            __m512d xj;
+            if (how == 0) xj = _mm512_maskz_loadu_pd(live, x[d] + j0);
+            else if (how == 1)
+              xj = _mm512_mask_blend_pd(0xAA, _mm512_maskz_loadu_pd(0x55, x[d] + j0),
+                                        _mm512_maskz_loadu_pd(0xAA, x[d] + j1m));
+            else xj = _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
             dx[d] = xi[d] - xj;
           }
           __m512d r2 = dx[0] * dx[0] + dx[1] * dx[1];
