@@ -38,12 +38,12 @@ def main(pm_path, lmp_path):
         return f"{m:.3e} ({lo:.2e} - {hi:.2e})"
 
     print("## pmfrag bench_lattice (Simulation::step, particle-steps/s: median (min - max))\n")
-    print("| case | N | threads | median (min - max) | speed-up 2/1 | B/particle | bg CPU % max |")
-    print("|---|---|---|---|---|---|---|")
+    print("| case | N | threads | median (min - max) | speed-up 2/1 | B/particle | bg CPU % max | per CPU-second of our threads |")
+    print("|---|---|---|---|---|---|---|---|")
     for (case, th), r in sorted(pm.items(), key=lambda kv_: (int(kv_[1]["N"]) if "bcc" not in kv_[0][0] else 1e12, kv_[0][1])):
         sp = f"{float(r['speedup']):.2f}x" if th != 1 else "-"
         print(f"| {case} | {r['N']} | {th} | {fmt(float(r['median']), float(r['min']), float(r['max']))} | {sp} "
-              f"| {float(r['bytes_per_particle']):.1f} | {r.get('bg_cpu_pct_max', '?')} |")
+              f"| {float(r['bytes_per_particle']):.1f} | {r.get('bg_cpu_pct_max', '?')} | {float(r.get('per_cpu_time', 'nan')):.3e} |")
 
     print("\n## pmfrag vs LAMMPS, same lattice, same run (atom-steps/s: median (min - max))\n")
     print("| N | pmfrag threads / LAMMPS ranks | pmfrag | LAMMPS bond/table | ratio | LAMMPS mie/cut | ratio | LAMMPS bg CPU % max |")
