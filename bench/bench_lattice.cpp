@@ -35,7 +35,8 @@ namespace {
 constexpr double kR0 = 0.002;       // [m]
 constexpr double kK = 8.660254e7;   // [N/m]
 constexpr double kRho = 2700;       // [kg/m^3]
-constexpr double kVrms = 1.0;       // [m/s], per component
+constexpr double kVrms = 1.0;       // rms speed [m/s]: v_rms / sqrt(dim) per component, as LAMMPS's
+                                    // "velocity create" at T = m v_rms^2 / (2 kB) in 2-D
 constexpr unsigned kSeed = 20240611; // velocity seed (recorded in the RESULT lines)
 
 struct Case {
@@ -85,8 +86,8 @@ pm::ModelSpec make_spec(const Case& c) {
 
 void thermal_velocities(pm::State& s) {
   std::mt19937_64 rng(kSeed);
-  std::normal_distribution<double> g(0.0, kVrms);
   auto& p = s.particles;
+  std::normal_distribution<double> g(0.0, kVrms / std::sqrt(double(p.dim)));
   for (int d = 0; d < p.dim; ++d) {
     double mean = 0;
     for (auto& v : p.v[d]) mean += (v = g(rng));
