@@ -32,11 +32,11 @@
 
 namespace {
 
-constexpr double kR0 = 0.002;       // [m]
-constexpr double kK = 8.660254e7;   // [N/m]
-constexpr double kRho = 2700;       // [kg/m^3]
-constexpr double kVrms = 1.0;       // rms speed [m/s]: v_rms / sqrt(dim) per component, as LAMMPS's
-                                    // "velocity create" at T = m v_rms^2 / (2 kB) in 2-D
+constexpr double kR0 = 0.002;     // [m]
+constexpr double kK = 8.660254e7; // [N/m]
+constexpr double kRho = 2700;     // [kg/m^3]
+constexpr double kVrms = 1.0;     // rms speed [m/s]: v_rms / sqrt(dim) per component, as LAMMPS's
+                                  // "velocity create" at T = m v_rms^2 / (2 kB) in 2-D
 constexpr unsigned kSeed = 20240611; // velocity seed (recorded in the RESULT lines)
 
 struct Case {
@@ -52,7 +52,8 @@ pm::BondTypeSpec bond_type(bool bcc) {
   b.nearest.p = 7;
   b.nearest.q = 14;
   b.nearest.k = kK;
-  if (bcc) b.next = pm::ShellLawSpec{7, 14, 0.5 * kK, std::nullopt};
+  if (bcc)
+    b.next = pm::ShellLawSpec{7, 14, 0.5 * kK, std::nullopt};
   b.rule = pm::BreakRule::PeakForce;
   return b;
 }
@@ -71,7 +72,8 @@ pm::ModelSpec make_spec(const Case& c) {
     const long rows = std::lround(c.n_target / double(cols));
     s.specimen.lattice = pm::LatticeKind::Hex2D;
     s.specimen.thickness = kR0;
-    s.specimen.shape = pm::make_box(2, {0, 0, 0}, {(double(cols) - 0.5) * kR0, (double(rows) - 0.75) * h, 0});
+    s.specimen.shape =
+        pm::make_box(2, {0, 0, 0}, {(double(cols) - 0.5) * kR0, (double(rows) - 0.75) * h, 0});
     s.bond_types = {bond_type(false)};
   } else {
     const double a = 2.0 * kR0 / std::sqrt(3.0);
@@ -90,13 +92,17 @@ void thermal_velocities(pm::State& s) {
   std::normal_distribution<double> g(0.0, kVrms / std::sqrt(double(p.dim)));
   for (int d = 0; d < p.dim; ++d) {
     double mean = 0;
-    for (auto& v : p.v[d]) mean += (v = g(rng));
+    for (auto& v : p.v[d])
+      mean += (v = g(rng));
     mean /= double(p.size());
-    for (auto& v : p.v[d]) v -= mean; // zero net momentum (equal masses)
+    for (auto& v : p.v[d])
+      v -= mean; // zero net momentum (equal masses)
   }
 }
 
-template <class T> std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+template <class T> std::size_t bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
 
 // Memory held per particle by the State and the Model's per-particle data [B].
 struct Footprint {
@@ -115,7 +121,8 @@ Footprint footprint(const pm::Simulation& sim) {
   b.neighbour = bytes(s.slots.neighbour);
   b.bond_class = bytes(s.slots.bond_class);
   b.initial = bytes(s.slots.initial_count);
-  for (const pm::Group& grp : sim.model().groups) b.groups += bytes(grp.particles);
+  for (const pm::Group& grp : sim.model().groups)
+    b.groups += bytes(grp.particles);
   return b;
 }
 
@@ -129,12 +136,14 @@ double median(std::vector<double> v) {
 // softirq + steal), and of this process (all threads) [s].
 double machine_busy_seconds() {
   std::FILE* fp = std::fopen("/proc/stat", "r");
-  if (!fp) return 0.0;
+  if (!fp)
+    return 0.0;
   unsigned long long u = 0, ni = 0, sy = 0, id = 0, io = 0, irq = 0, sirq = 0, st = 0;
-  const int got = std::fscanf(fp, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &u, &ni, &sy, &id, &io,
-                              &irq, &sirq, &st);
+  const int got = std::fscanf(fp, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &u, &ni, &sy, &id,
+                              &io, &irq, &sirq, &st);
   std::fclose(fp);
-  if (got != 8) return 0.0;
+  if (got != 8)
+    return 0.0;
   return double(u + ni + sy + irq + sirq + st) / double(sysconf(_SC_CLK_TCK));
 }
 double process_cpu_seconds() {
@@ -152,7 +161,8 @@ struct Timing {
 Timing run_steps(pm::Simulation& sim, long steps) {
   const double busy0 = machine_busy_seconds(), cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long s = 0; s < steps; ++s) sim.step();
+  for (long s = 0; s < steps; ++s)
+    sim.step();
   const auto t1 = std::chrono::steady_clock::now();
   const double busy1 = machine_busy_seconds(), cpu1 = process_cpu_seconds();
   Timing t;
@@ -166,7 +176,8 @@ Timing run_steps(pm::Simulation& sim, long steps) {
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');) out.push_back(item);
+  for (std::string item; std::getline(ss, item, ',');)
+    out.push_back(item);
   return out;
 }
 
@@ -198,19 +209,28 @@ int main(int argc, char** argv) {
       }
       return argv[++a];
     };
-    if (arg == "--reps") reps = std::stoi(next());
-    else if (arg == "--seconds") seconds = std::stod(next());
-    else if (arg == "--cases") case_names = split(next());
+    if (arg == "--reps")
+      reps = std::stoi(next());
+    else if (arg == "--seconds")
+      seconds = std::stod(next());
+    else if (arg == "--cases")
+      case_names = split(next());
     else if (arg == "--threads") {
       thread_counts.clear();
-      for (const auto& t : split(next())) thread_counts.push_back(std::stoi(t));
+      for (const auto& t : split(next()))
+        thread_counts.push_back(std::stoi(t));
     } else {
-      std::fprintf(stderr, "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] [--threads 1,2]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] "
+                   "[--threads 1,2]\n",
+                   argv[0]);
       return 2;
     }
   }
-  const std::vector<Case> all = {{"hex1e4", "hex2d", 1e4}, {"hex1e5", "hex2d", 1e5},
-                                 {"hex1e6", "hex2d", 1e6}, {"bcc1e5", "bcc3d", 1e5}};
+  const std::vector<Case> all = {{"hex1e4", "hex2d", 1e4},
+                                 {"hex1e5", "hex2d", 1e5},
+                                 {"hex1e6", "hex2d", 1e6},
+                                 {"bcc1e5", "bcc3d", 1e5}};
 
   std::vector<Row> rows;
   int failures = 0;
@@ -225,19 +245,22 @@ int main(int argc, char** argv) {
     const double m = b.model.motion[0].mass;
     const double omega = std::sqrt(kK / m);
     b.model.dt = 0.05 * 2.0 * M_PI / omega;
-    const pm::StableStep st =
-        pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles, b.model.motion, 0.0, 0.0);
+    const pm::StableStep st = pm::stable_time_step(b.state.slots, b.model.classes,
+                                                   b.state.particles, b.model.motion, 0.0, 0.0);
     thermal_velocities(b.state);
     pm::Simulation sim(std::move(b.model), std::move(b.state));
     const std::size_t n = sim.state().particles.size();
     const Footprint fp = footprint(sim);
     const double bpp = double(fp.total()) / double(n);
     auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
-    std::printf("# %s: N = %zu, lattice %s, kernel %s/%s, dt = %.6e s (%.3f of the Gershgorin bound %.4e s), "
-                "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial %.1f groups %.1f)\n",
-                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), pm::bond_kernel_isa(), sim.model().dt, sim.model().dt / st.bound,
-                st.bound, bpp, per(fp.x), per(fp.v), per(fp.f), per(fp.tags), per(fp.neighbour),
-                per(fp.bond_class), per(fp.initial), per(fp.groups));
+    std::printf("# %s: N = %zu, lattice %s, kernel %s/%s, dt = %.6e s (%.3f of the Gershgorin "
+                "bound %.4e s), "
+                "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial "
+                "%.1f groups %.1f)\n",
+                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), pm::bond_kernel_isa(),
+                sim.model().dt, sim.model().dt / st.bound, st.bound, bpp, per(fp.x), per(fp.v),
+                per(fp.f), per(fp.tags), per(fp.neighbour), per(fp.bond_class), per(fp.initial),
+                per(fp.groups));
 
     // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
     omp_set_num_threads(1);
@@ -269,8 +292,8 @@ int main(int argc, char** argv) {
     const std::string health = sim.health_check();
     const std::uint64_t broken = sim.state().broken_bonds;
     if (!health.empty() || broken != 0) {
-      std::fprintf(stderr, "%s: unhealthy run (%s), %llu broken bonds\n", c.name.c_str(), health.c_str(),
-                   (unsigned long long)broken);
+      std::fprintf(stderr, "%s: unhealthy run (%s), %llu broken bonds\n", c.name.c_str(),
+                   health.c_str(), (unsigned long long)broken);
       ++failures;
     }
     for (std::size_t k = 0; k < thread_counts.size(); ++k) {
@@ -283,25 +306,29 @@ int main(int argc, char** argv) {
 
   auto one_thread = [&](const Row& r) {
     for (const Row& o : rows)
-      if (o.name == r.name && o.threads == 1) return o.med;
+      if (o.name == r.name && o.threads == 1)
+        return o.med;
     return 0.0;
   };
-  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | B/particle | speed-up vs 1 thread | bg CPU %% (max) |\n");
+  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | "
+              "B/particle | speed-up vs 1 thread | bg CPU %% (max) |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
     char speedup[32] = "-";
-    if (base > 0) std::snprintf(speedup, sizeof speedup, "%.2fx", r.med / base);
-    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f |\n", r.name.c_str(), r.n,
-                r.threads, r.steps, r.med, r.lo, r.hi, r.bpp, speedup, r.bg_max);
+    if (base > 0)
+      std::snprintf(speedup, sizeof speedup, "%.2fx", r.med / base);
+    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f |\n", r.name.c_str(),
+                r.n, r.threads, r.steps, r.med, r.lo, r.hi, r.bpp, speedup, r.bg_max);
   }
   std::printf("\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
-    std::printf("RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
-                "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f per_cpu_time=%.6e seed=%u\n",
-                r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
-                base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, kSeed);
+    std::printf(
+        "RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
+        "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f per_cpu_time=%.6e seed=%u\n",
+        r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
+        base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, kSeed);
   }
   return failures == 0 ? 0 : 1;
 }

@@ -24,7 +24,8 @@ struct InvMass {
   std::vector<double> table[3]; // [component][motion class]; empty: no kick
   InvMass(const MotionClass* mc, std::size_t count, int dim) {
     for (int d = 0; d < dim && mc; ++d)
-      for (std::size_t c = 0; c < count; ++c) table[d].push_back(mc[c].inv_mass[d]);
+      for (std::size_t c = 0; c < count; ++c)
+        table[d].push_back(mc[c].inv_mass[d]);
   }
 };
 
@@ -37,7 +38,8 @@ void kick_block(Particles& p, std::size_t i0, std::size_t m, const InvMass& im, 
     const double* f = p.f[d].data();
     const double* w = im.table[d].data();
 #pragma omp simd
-    for (std::size_t i = i0; i < i0 + m; ++i) v[i] += h * f[i] * w[mo[i]];
+    for (std::size_t i = i0; i < i0 + m; ++i)
+      v[i] += h * f[i] * w[mo[i]];
   }
 }
 
@@ -49,9 +51,11 @@ void kick_block(Particles& p, std::size_t i0, std::size_t m, const InvMass& im, 
 // the law's parameters become loop constants instead of three gathers per bond.
 inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
   std::uint8_t c = 0;
-  for (std::size_t l = 0; l < m; ++l) c = std::max(c, cn[l]);
+  for (std::size_t l = 0; l < m; ++l)
+    c = std::max(c, cn[l]);
   bool mixed = false;
-  for (std::size_t l = 0; l < m; ++l) mixed |= (cn[l] != 0) & (cn[l] != c);
+  for (std::size_t l = 0; l < m; ++l)
+    mixed |= (cn[l] != 0) & (cn[l] != c);
   return mixed ? -1 : c;
 }
 
@@ -100,7 +104,8 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
     }
     f0[l] += fr * dx;
     f1[l] += fr * dy;
-    if constexpr (D == 3) f2[l] += fr * dz;
+    if constexpr (D == 3)
+      f2[l] += fr * dz;
   }
   return over;
 }
@@ -125,7 +130,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     const std::size_t i0 = blk * kBlock;
     const std::size_t m = std::min(kBlock, n - i0);
     for (int d = 0; d < D; ++d)
-      for (std::size_t l = 0; l < m; ++l) f[d][i0 + l] = 0.0;
+      for (std::size_t l = 0; l < m; ++l)
+        f[d][i0 + l] = 0.0;
     int over = 0;
     // Slot by slot: each row's neighbour and class entries are contiguous (bond_slots.hpp),
     // and f[.][i0 .. i0+m) (2 or 3 x 2 KiB) stays in L1 across the rows. The sum over slots
@@ -133,12 +139,14 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     for (int k = 0; k < S; ++k) {
       const std::size_t r = slots.row(blk, k);
       const int c_row = uniform_class(cls + r, m);
-      if (c_row == 0) continue; // no bond in this row
+      if (c_row == 0)
+        continue; // no bond in this row
       over |= c_row > 0 ? row_forces<D, Exponents, true>(nbr + r, cls + r, i0, m, t, c_row, x, f)
                         : row_forces<D, Exponents, false>(nbr + r, cls + r, i0, m, t, c_row, x, f);
     }
     over_break[blk] = std::uint8_t(over);
-    if (kick) kick_block<D>(p, i0, m, im, half_dt);
+    if (kick)
+      kick_block<D>(p, i0, m, im, half_dt);
   }
 }
 
@@ -168,7 +176,8 @@ struct LaneTable {
 };
 LaneTable lane_table(const double* values, std::size_t count) {
   alignas(64) double lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c) lanes[c] = values[c];
+  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c)
+    lanes[c] = values[c];
   return {_mm512_load_pd(lanes), values, count <= 8};
 }
 inline __m512d lookup(const LaneTable& t, __m512i c) {
@@ -234,9 +243,13 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           _mm_prefetch(reinterpret_cast<const char*>(f[d] + i + kBlock), _MM_HINT_T0);
         }
         for (int k = 0; k < S && (l0 & 15) == 0; ++k) // 16 neighbours per 64 B line
-          _mm_prefetch(reinterpret_cast<const char*>(nbr_b + block_slots + std::size_t(k) * kBlock + l0), _MM_HINT_T0);
+          _mm_prefetch(
+              reinterpret_cast<const char*>(nbr_b + block_slots + std::size_t(k) * kBlock + l0),
+              _MM_HINT_T0);
         for (int k = 0; k < S && (l0 & 63) == 0; ++k) // 64 classes per line
-          _mm_prefetch(reinterpret_cast<const char*>(cls_b + block_slots + std::size_t(k) * kBlock + l0), _MM_HINT_T0);
+          _mm_prefetch(
+              reinterpret_cast<const char*>(cls_b + block_slots + std::size_t(k) * kBlock + l0),
+              _MM_HINT_T0);
         __m512d xi[D], acc[D];
         for (int d = 0; d < D; ++d) {
           xi[d] = _mm512_maskz_loadu_pd(live, x[d] + i);
@@ -247,7 +260,8 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           const __m512i c =
               _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cls_b + s)));
           const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
-          if (!bonded) continue; // an all-empty row segment adds nothing
+          if (!bonded)
+            continue; // an all-empty row segment adds nothing
           const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
           const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
           // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
@@ -261,28 +275,35 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           if (how == 2 && live == 0xFF) {
             j1m = _mm256_extract_epi32(j, 1) - 1;
             const __m256i run1 = _mm256_add_epi32(_mm256_set1_epi32(j1m), iota);
-            const __mmask8 two = (_mm256_cmpeq_epi32_mask(j, run0) & 0x55) | (_mm256_cmpeq_epi32_mask(j, run1) & 0xAA);
-            if (two == 0xFF) how = 1;
+            const __mmask8 two = (_mm256_cmpeq_epi32_mask(j, run0) & 0x55) |
+                                 (_mm256_cmpeq_epi32_mask(j, run1) & 0xAA);
+            if (two == 0xFF)
+              how = 1;
           }
           __m512d dx[D];
           for (int d = 0; d < D; ++d) {
             __m512d xj;
-            if (how == 0) xj = _mm512_maskz_loadu_pd(live, x[d] + j0);
+            if (how == 0)
+              xj = _mm512_maskz_loadu_pd(live, x[d] + j0);
             else if (how == 1)
               xj = _mm512_mask_blend_pd(0xAA, _mm512_maskz_loadu_pd(0x55, x[d] + j0),
                                         _mm512_maskz_loadu_pd(0xAA, x[d] + j1m));
-            else xj = _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
+            else
+              xj = _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
             dx[d] = xi[d] - xj;
           }
           __m512d r2 = dx[0] * dx[0] + dx[1] * dx[1];
-          if constexpr (D == 3) r2 = r2 + dx[2] * dx[2];
+          if constexpr (D == 3)
+            r2 = r2 + dx[2] * dx[2];
           r2 = _mm512_mask_blend_pd(bonded, one, r2); // an empty slot points at i itself (r = 0)
           const __m512d inv_r = one / _mm512_sqrt_pd(r2);
           const __m512d fr = Exponents::force_over_r(inv_r, lookup(G, c), lookup(H, c), 0, 0);
           over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
-          for (int d = 0; d < D; ++d) acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
+          for (int d = 0; d < D; ++d)
+            acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
         }
-        for (int d = 0; d < D; ++d) _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
+        for (int d = 0; d < D; ++d)
+          _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
         if (kick) {
           const __m512i mc = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(live, mo + i));
           for (int d = 0; d < D; ++d) {
@@ -301,18 +322,24 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
 template <int D, class Fn> void dispatch(const BondClassTable& t, Fn&& fn) {
   int p = 0, q = 0;
   if (t.uniform_exponents(p, q)) {
-    if (p == 7 && q == 14) return fn(FixedExponents<7, 14>{});
-    if (p == 3 && q == 5) return fn(FixedExponents<3, 5>{});
-    if (p == 5 && q == 10) return fn(FixedExponents<5, 10>{});
-    if (p == 2 && q == 10) return fn(FixedExponents<2, 10>{});
-    if (p == 7 && q == 13) return fn(FixedExponents<7, 13>{});
+    if (p == 7 && q == 14)
+      return fn(FixedExponents<7, 14>{});
+    if (p == 3 && q == 5)
+      return fn(FixedExponents<3, 5>{});
+    if (p == 5 && q == 10)
+      return fn(FixedExponents<5, 10>{});
+    if (p == 2 && q == 10)
+      return fn(FixedExponents<2, 10>{});
+    if (p == 7 && q == 13)
+      return fn(FixedExponents<7, 13>{});
   }
   return fn(RuntimeExponents{});
 }
 
 template <int D>
 void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
-         std::vector<std::uint8_t>& over_break, const std::vector<MotionClass>* motion, double half_dt) {
+         std::vector<std::uint8_t>& over_break, const std::vector<MotionClass>* motion,
+         double half_dt) {
   const MotionClass* mc = motion ? motion->data() : nullptr;
   dispatch<D>(classes, [&](auto e) {
     using E = decltype(e);
@@ -320,7 +347,8 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
     // The gathers take signed 32-bit indices.
     if constexpr (E::fixed)
       if (p.size() < (std::size_t(1) << 31))
-        return kernel_avx512<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
+        return kernel_avx512<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0,
+                                   half_dt);
 #endif
     kernel_generic<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
   });
@@ -330,21 +358,26 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
 
 void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, Particles& p,
                          std::vector<std::uint8_t>& over_break) {
-  if (p.dim == 2) run<2>(slots, classes, p, over_break, nullptr, 0.0);
-  else run<3>(slots, classes, p, over_break, nullptr, 0.0);
+  if (p.dim == 2)
+    run<2>(slots, classes, p, over_break, nullptr, 0.0);
+  else
+    run<3>(slots, classes, p, over_break, nullptr, 0.0);
 }
 
 void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
                                   Particles& p, std::vector<std::uint8_t>& over_break,
                                   const std::vector<MotionClass>& motion, double half_dt) {
-  if (p.dim == 2) run<2>(slots, classes, p, over_break, &motion, half_dt);
-  else run<3>(slots, classes, p, over_break, &motion, half_dt);
+  if (p.dim == 2)
+    run<2>(slots, classes, p, over_break, &motion, half_dt);
+  else
+    run<3>(slots, classes, p, over_break, &motion, half_dt);
 }
 
 const char* bond_kernel_name(const BondClassTable& classes) {
   const char* name = "runtime";
   dispatch<2>(classes, [&](auto e) {
-    if constexpr (decltype(e)::fixed) name = "fixed";
+    if constexpr (decltype(e)::fixed)
+      name = "fixed";
   });
   return name;
 }
@@ -370,7 +403,8 @@ double bond_energy(const BondSlots& slots, const BondClassTable& t, const Partic
         const std::size_t s = slots.slot(i, k);
         const std::uint32_t j = slots.neighbour[s];
         const int c = slots.bond_class[s];
-        if (c == 0 || j < i) continue; // each bond once
+        if (c == 0 || j < i)
+          continue; // each bond once
         double r2 = 0.0;
         for (int d = 0; d < p.dim; ++d) {
           const double dx = p.x[d][i] - p.x[d][j];
@@ -382,7 +416,8 @@ double bond_energy(const BondSlots& slots, const BondClassTable& t, const Partic
     partial[blk] = e;
   }
   double total = 0.0;
-  for (double e : partial) total += e; // fixed order
+  for (double e : partial)
+    total += e; // fixed order
   return total;
 }
 

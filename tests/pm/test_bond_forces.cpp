@@ -56,12 +56,14 @@ void check_against_reference(const pm::ModelSpec& spec) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-0.02 * r0, 0.02 * r0);
   for (int d = 0; d < p.dim; ++d)
-    for (auto& x : p.x[d]) x += u(rng);
+    for (auto& x : p.x[d])
+      x += u(rng);
   // Break a few bonds (both directions), and stretch one bond past its break length.
   for (std::size_t i = 3; i < n; i += 97)
     for (int kk = 0; kk < st.slots.stride; kk += 5) {
       const std::size_t s = st.slots.slot(i, kk);
-      if (!st.slots.intact(s)) continue;
+      if (!st.slots.intact(s))
+        continue;
       const std::size_t ps = st.slots.partner_slot(i, st.slots.neighbour[s]);
       st.slots.bond_class[s] = 0;
       st.slots.bond_class[ps] = 0;
@@ -80,7 +82,8 @@ void check_against_reference(const pm::ModelSpec& spec) {
     for (int kk = 0; kk < st.slots.stride; ++kk) {
       const std::size_t s = st.slots.slot(i, kk);
       const int c = st.slots.bond_class[s];
-      if (c == 0) continue;
+      if (c == 0)
+        continue;
       const std::uint32_t j = st.slots.neighbour[s];
       double e[3] = {0, 0, 0}, r2 = 0;
       for (int d = 0; d < p.dim; ++d) {
@@ -88,12 +91,15 @@ void check_against_reference(const pm::ModelSpec& spec) {
         r2 += e[d] * e[d];
       }
       const double r = std::sqrt(r2);
-      for (int d = 0; d < p.dim; ++d) ref[d] += t.classes[c].law.force(r) / r * e[d];
-      if (r > t.classes[c].break_length) over_ref[i / pm::kBlock] = 1;
+      for (int d = 0; d < p.dim; ++d)
+        ref[d] += t.classes[c].law.force(r) / r * e[d];
+      if (r > t.classes[c].break_length)
+        over_ref[i / pm::kBlock] = 1;
       scale = std::max(scale, std::abs(t.classes[c].law.force(r)));
     }
     for (int d = 0; d < p.dim; ++d)
-      ASSERT_NEAR(p.f[d][i], ref[d], 1e-11 * scale + 1e-9 * std::abs(ref[d])) << "particle " << i << " component " << d;
+      ASSERT_NEAR(p.f[d][i], ref[d], 1e-11 * scale + 1e-9 * std::abs(ref[d]))
+          << "particle " << i << " component " << d;
   }
   EXPECT_EQ(over, over_ref);
   EXPECT_EQ(over[stretched / pm::kBlock], 1);
@@ -101,7 +107,8 @@ void check_against_reference(const pm::ModelSpec& spec) {
   // The fused kick gives the same f and v = v0 + dt/2 f/m.
   pm::Particles q = p;
   for (int d = 0; d < q.dim; ++d)
-    for (std::size_t i = 0; i < n; ++i) q.v[d][i] = 0.5 + 0.001 * double(i % 13);
+    for (std::size_t i = 0; i < n; ++i)
+      q.v[d][i] = 0.5 + 0.001 * double(i % 13);
   const pm::Particles q0 = q;
   const double h = 1e-8;
   std::vector<std::uint8_t> over2;
@@ -115,9 +122,17 @@ void check_against_reference(const pm::ModelSpec& spec) {
     }
 }
 
-TEST(BondForces, HexMatchesReferenceFewClasses) { check_against_reference(striped_spec(hex_spec(50 * r0, 12 * r0), 3, 50 * r0)); }
-TEST(BondForces, HexMatchesReferenceManyClasses) { check_against_reference(striped_spec(hex_spec(50 * r0, 12 * r0), 4, 50 * r0)); }
-TEST(BondForces, BccMatchesReference) { check_against_reference(striped_spec(bcc_spec(7 * r0), 2, 7 * r0)); }
-TEST(BondForces, BccMatchesReferenceManyClasses) { check_against_reference(striped_spec(bcc_spec(7 * r0), 3, 7 * r0)); }
+TEST(BondForces, HexMatchesReferenceFewClasses) {
+  check_against_reference(striped_spec(hex_spec(50 * r0, 12 * r0), 3, 50 * r0));
+}
+TEST(BondForces, HexMatchesReferenceManyClasses) {
+  check_against_reference(striped_spec(hex_spec(50 * r0, 12 * r0), 4, 50 * r0));
+}
+TEST(BondForces, BccMatchesReference) {
+  check_against_reference(striped_spec(bcc_spec(7 * r0), 2, 7 * r0));
+}
+TEST(BondForces, BccMatchesReferenceManyClasses) {
+  check_against_reference(striped_spec(bcc_spec(7 * r0), 3, 7 * r0));
+}
 
 } // namespace
