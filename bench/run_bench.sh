@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # pmfrag vs LAMMPS on the same 2-D hexagonal (7,14) lattice, measured in the same run.
 #
-#   bench/run_bench.sh            # full: ~10 min on the 2-core VM (see doc/benchmarks.md)
-#   PM_REPS=3 LAMMPS_REPS=1 bench/run_bench.sh   # quicker, ~4 min
+#   bench/run_bench.sh            # full: ~8 min on the 2-core VM (see doc/benchmarks.md)
+#   PM_REPS=2 LAMMPS_REPS=1 bench/run_bench.sh   # quicker, ~4.5 min
 #
 # 1. builds build/release (preset "release", -j2) if bench_lattice is missing or stale;
 # 2. runs bench_lattice (hex 1e4/1e5/1e6, BCC 1e5; 1 and 2 OpenMP threads, PM_REPS timed
