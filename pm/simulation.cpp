@@ -24,9 +24,8 @@ void Simulation::step() {
   kick_and_drift();                                     // v += dt/2 f/m; x += dt v
   state_.time += dt;
   ++state_.step;
-  compute_forces();                                     // bonds, then contacts
-  break_bonds();                                        // after the force evaluation
-  kick();                                               // v += dt/2 f/m
+  compute_forces_and_kick();                            // bonds, contacts; v += dt/2 f/m
+  break_bonds();                                        // flagged by the force evaluation
   account_boundary_work();                              // work of the prescribed motion
 }
 
@@ -44,19 +43,36 @@ void Simulation::apply_prescribed_velocities(double t) {
       }
 }
 
+namespace {
+
+// 1/m of component d per motion class, as a flat table: the vectoriser cannot gather from
+// the MotionClass structs (mc[m[i]].inv_mass[d]) but can from a double array. The builder
+// allows at most 255 motion classes.
+struct InvMassTable {
+  double value[256];
+  InvMassTable(const std::vector<MotionClass>& mc, int d) {
+    for (std::size_t c = 0; c < mc.size() && c < 256; ++c) value[c] = mc[c].inv_mass[d];
+  }
+};
+
+} // namespace
+
 void Simulation::kick_and_drift() {
   Particles& p = state_.particles;
   const double dt = model_.dt, h = 0.5 * model_.dt;
   const std::size_t n = p.size();
-  const MotionClass* mc = model_.motion.data();
+  const std::uint8_t* m = p.motion.data();
+  // One parallel region for all components; the static schedule gives every thread the same
+  // particles in each component's loop, so no barrier is needed between them.
+#pragma omp parallel
   for (int d = 0; d < p.dim; ++d) {
+    const InvMassTable im(model_.motion, d);
     double* x = p.x[d].data();
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
-    const std::uint8_t* m = p.motion.data();
-#pragma omp parallel for simd schedule(static)
+#pragma omp for simd schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      v[i] += h * f[i] * mc[m[i]].inv_mass[d];
+      v[i] += h * f[i] * im.value[m[i]];
       x[i] += dt * v[i];
     }
   }
@@ -66,14 +82,27 @@ void Simulation::kick() {
   Particles& p = state_.particles;
   const double h = 0.5 * model_.dt;
   const std::size_t n = p.size();
-  const MotionClass* mc = model_.motion.data();
+  const std::uint8_t* m = p.motion.data();
+#pragma omp parallel
   for (int d = 0; d < p.dim; ++d) {
+    const InvMassTable im(model_.motion, d);
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
-    const std::uint8_t* m = p.motion.data();
-#pragma omp parallel for simd schedule(static)
-    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * mc[m[i]].inv_mass[d];
+#pragma omp for simd schedule(static) nowait
+    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * im.value[m[i]];
   }
+}
+
+// With contacts off the bond forces are final as soon as the bond kernel has them, so the
+// kernel applies the half-kick per block while f is in registers (saves a pass over f, v).
+void Simulation::compute_forces_and_kick() {
+  if (contacts_.settings().mode == ContactMode::Off) {
+    compute_bond_forces_and_kick(state_.slots, model_.classes, state_.particles, over_break_,
+                                 model_.motion, 0.5 * model_.dt);
+    return;
+  }
+  compute_forces();
+  kick();
 }
 
 void Simulation::compute_forces() {
