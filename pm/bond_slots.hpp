@@ -33,12 +33,15 @@ struct BondSlots {
   std::size_t row(std::size_t b, int k) const {
     return b * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock;
   }
+  // Length of the slot arrays for n particles: padded to whole blocks.
+  std::size_t storage_size(std::size_t n) const {
+    return (n + kSlotBlock - 1) / kSlotBlock * kSlotBlock * std::size_t(stride);
+  }
   // n particles with `slots_per_particle` empty slots each (neighbour = the particle itself).
   void resize(std::size_t n, int slots_per_particle) {
     stride = slots_per_particle;
-    const std::size_t blocks = (n + kSlotBlock - 1) / kSlotBlock;
-    neighbour.assign(blocks * kSlotBlock * stride, 0);
-    bond_class.assign(blocks * kSlotBlock * stride, 0);
+    neighbour.assign(storage_size(n), 0);
+    bond_class.assign(storage_size(n), 0);
     initial_count.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < stride; ++k) neighbour[slot(i, k)] = std::uint32_t(i);

@@ -319,7 +319,7 @@ void RunWriter::write_frame(const Simulation& sim) {
                                 std::to_string(p.dim) + "-D, the run was created with " +
                                 std::to_string(n) + " in " + std::to_string(dim_) + "-D");
   if (state.slots.initial_count.size() != n ||
-      state.slots.bond_class.size() != n * std::size_t(state.slots.stride))
+      state.slots.bond_class.size() != state.slots.storage_size(n))
     throw std::invalid_argument(path_ + ": write_frame: bond slots do not match the particles");
 
   const std::size_t k = frame_times_.size();

@@ -108,10 +108,17 @@ TEST(BridgeCli, BadArgumentsExitWith2) {
            "1"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "unknown option --bogus"));
-  r = run({"forward", "case.toml"});
+  r = run({"forward", "no_such_case.toml"});
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(has(r.err, "not available yet"));
+  EXPECT_TRUE(has(r.err, "no_such_case.toml"));
   EXPECT_EQ(run({"help"}).code, 0);
+}
+
+TEST(BridgeCli, ForwardOfACaseFileReportsEveryBondType) {
+  const CliRun r = run({"forward", std::string(PMFRAG_SOURCE_DIR) + "/cases/drop_weight_hex.toml"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* name : {"'plate'", "'ore'", "'interface'"}) EXPECT_TRUE(has(r.out, name)) << name;
+  EXPECT_TRUE(has(r.out, "E (plane stress)                                     2e+11  Pa")) << r.out;
 }
 
 TEST(BridgeCli, MdMap) {
