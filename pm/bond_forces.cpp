@@ -125,7 +125,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const bool kick = kick_motion != nullptr;
   const InvMass im(kick_motion, n_motion, D);
 
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     const std::size_t i0 = blk * kBlock;
     const std::size_t m = std::min(kBlock, n - i0);
@@ -193,7 +193,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
   over_break.resize(nblocks); // every entry is written below
   const InvMass inv_mass(kick_motion, n_motion, D);
 
-#pragma omp parallel
+#pragma omp parallel if (n >= kMinParallelItems)
   {
     // Everything the loop reads is copied into locals of the thread: the intrinsics' vector
     // stores may alias anything, so shared variables would be reloaded after every store.
@@ -395,7 +395,7 @@ double bond_energy(const BondSlots& slots, const BondClassTable& t, const Partic
   const int S = slots.stride;
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<double> partial(nblocks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     double e = 0.0;
     for (std::size_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i)

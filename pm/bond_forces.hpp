@@ -14,6 +14,12 @@ namespace pm {
 // order, so results do not depend on the thread count.
 inline constexpr std::size_t kBlock = kSlotBlock;
 
+// Below this many particles (or pairs) a loop runs on the calling thread: an OpenMP parallel
+// region costs about 3 us on this 2-core machine kind (bench/), more than such a loop takes,
+// and on a busy machine a lock-stepped thread pair is far slower still. Results are the same
+// either way (every particle's sum has a fixed order).
+inline constexpr std::size_t kMinParallelItems = 4096;
+
 // Overwrites f with the bond forces. over_break[b] is set to 1 for every block b that holds
 // a bond longer than its break length (checked for i < j only after the call).
 void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, Particles& p,

@@ -1,5 +1,7 @@
 #include "contacts.hpp"
 
+#include "bond_forces.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -121,7 +123,7 @@ bool Contacts::needs_rebuild(const Particles& p) const {
   const double half_skin2 = 0.25 * settings_.skin * settings_.skin;
   const std::size_t n = p.size();
   int moved = 0;
-#pragma omp parallel for reduction(| : moved) schedule(static)
+#pragma omp parallel for reduction(| : moved) schedule(static) if (n >= kMinParallelItems)
   for (std::size_t i = 0; i < n; ++i) {
     double d2 = 0;
     for (int d = 0; d < p.dim; ++d) {
@@ -142,7 +144,7 @@ void Contacts::add_forces(Particles& p, const BondSlots& slots) {
   const int D = p.dim;
   // Detect active pairs in parallel (flag per pair), apply them serially in list order.
   std::vector<std::uint8_t> active(np, 0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (np >= kMinParallelItems)
   for (std::size_t k = 0; k < np; ++k) {
     const std::uint32_t i = pair_i_[k], j = pair_j_[k];
     double r2 = 0;

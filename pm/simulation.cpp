@@ -64,7 +64,7 @@ void Simulation::kick_and_drift() {
   const std::uint8_t* m = p.motion.data();
   // One parallel region for all components; the static schedule gives every thread the same
   // particles in each component's loop, so no barrier is needed between them.
-#pragma omp parallel
+#pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
     const InvMassTable im(model_.motion, d);
     double* x = p.x[d].data();
@@ -83,7 +83,7 @@ void Simulation::kick() {
   const double h = 0.5 * model_.dt;
   const std::size_t n = p.size();
   const std::uint8_t* m = p.motion.data();
-#pragma omp parallel
+#pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
     const InvMassTable im(model_.motion, d);
     double* v = p.v[d].data();
@@ -155,7 +155,7 @@ double Simulation::kinetic_energy() const {
   const std::size_t n = p.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   std::vector<double> partial(nblocks, 0.0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::size_t b = 0; b < nblocks; ++b) {
     double e = 0.0;
     for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {

@@ -101,20 +101,31 @@ TEST(Dynamics, TimeReversible) {
 }
 
 TEST(Dynamics, BitwiseIdenticalForOneAndTwoThreads) {
-  auto run = [](int threads) {
-    omp_set_num_threads(threads);
-    pm::ModelSpec spec = hex_spec(60 * r0, 30 * r0, 7, 14, pm::BreakRule::PeakForce);
-    pm::Simulation sim = make_sim(spec, 0.2, 0.0, [](pm::State& s) { random_velocities(s, 40.0, 11); });
-    for (int s = 0; s < 800; ++s) sim.step();
-    return std::make_pair(sim.state().particles.x, sim.state().broken_bonds);
-  };
-  const auto a = run(1);
-  const auto b = run(2);
-  omp_set_num_threads(2);
-  EXPECT_EQ(a.second, b.second);
-  for (int d = 0; d < 2; ++d) {
-    ASSERT_EQ(a.first[d].size(), b.first[d].size());
-    EXPECT_EQ(0, std::memcmp(a.first[d].data(), b.first[d].data(), a.first[d].size() * sizeof(double)));
+  // Both kernel paths: the fused bond pass (contacts off) and bonds then contacts.
+  for (const bool contacts : {false, true}) {
+    auto run = [contacts](int threads) {
+      omp_set_num_threads(threads);
+      // Large enough (> kMinParallelItems particles) that the loops really run on 2 threads.
+      pm::ModelSpec spec = hex_spec(120 * r0, 50 * r0, 7, 14, pm::BreakRule::PeakForce);
+      if (contacts) {
+        spec.contacts.mode = pm::ContactMode::Dynamic;
+        spec.contacts.law = {0.5 * r0, k};
+        spec.contacts.skin = 0.3 * r0;
+      }
+      pm::Simulation sim = make_sim(spec, 0.2, 0.0, [](pm::State& s) { random_velocities(s, 300.0, 11); });
+      for (int s = 0; s < 800; ++s) sim.step();
+      return std::make_pair(sim.state().particles.x, sim.state().broken_bonds);
+    };
+    const auto a = run(1);
+    const auto b = run(2);
+    omp_set_num_threads(2);
+    EXPECT_GT(a.second, 0u) << "the run should break bonds";
+    EXPECT_EQ(a.second, b.second);
+    for (int d = 0; d < 2; ++d) {
+      ASSERT_EQ(a.first[d].size(), b.first[d].size());
+      EXPECT_EQ(0, std::memcmp(a.first[d].data(), b.first[d].data(), a.first[d].size() * sizeof(double)))
+          << "contacts " << contacts;
+    }
   }
 }
 
