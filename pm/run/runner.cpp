@@ -164,8 +164,15 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     };
     Progress progress(log, nsteps, opt.progress);
     output_due(false);
+    // Series rows and break events also reach the disk at least every 10 s of wall time, so a
+    // killed run loses little even when frames are far apart.
+    double last_flush = 0.0;
     for (std::uint64_t s = 0; s < nsteps; ++s) {
       sim.step();
+      if (sim.state().step % 100 == 0 && progress.elapsed() - last_flush > 10.0) {
+        writer.flush();
+        last_flush = progress.elapsed();
+      }
       if (sim.state().step % 100 == 0 || s + 1 == nsteps) {
         failure = sim.health_check();
         if (!failure.empty()) {
