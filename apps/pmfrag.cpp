@@ -41,28 +41,37 @@ int cmd_run(const std::vector<std::string>& args, bool check_only) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](const char* what) -> std::string {
-      if (k + 1 >= args.size()) throw std::invalid_argument(std::string(what) + " needs a value");
+      if (k + 1 >= args.size())
+        throw std::invalid_argument(std::string(what) + " needs a value");
       return args[++k];
     };
     try {
-      if (a == "--out") opt.out_dir = value("--out");
+      if (a == "--out")
+        opt.out_dir = value("--out");
       else if (a == "--threads") {
         const std::string v = value("--threads");
         std::size_t used = 0;
         opt.threads = std::stoi(v, &used);
-        if (used != v.size() || opt.threads < 1) throw std::invalid_argument("--threads expects a positive integer, got '" + v + "'");
-      } else if (a == "--no-progress") opt.progress = false;
-      else if (a == "--overwrite") opt.overwrite = true;
-      else if (!a.empty() && a[0] == '-') return usage_error("unknown option '" + a + "'");
-      else if (case_path.empty()) case_path = a;
-      else return usage_error("more than one case file given");
+        if (used != v.size() || opt.threads < 1)
+          throw std::invalid_argument("--threads expects a positive integer, got '" + v + "'");
+      } else if (a == "--no-progress")
+        opt.progress = false;
+      else if (a == "--overwrite")
+        opt.overwrite = true;
+      else if (!a.empty() && a[0] == '-')
+        return usage_error("unknown option '" + a + "'");
+      else if (case_path.empty())
+        case_path = a;
+      else
+        return usage_error("more than one case file given");
     } catch (const std::invalid_argument& e) {
       return usage_error(e.what());
     } catch (const std::out_of_range&) {
       return usage_error("--threads value out of range");
     }
   }
-  if (case_path.empty()) return usage_error("no case file given");
+  if (case_path.empty())
+    return usage_error("no case file given");
   pm::CaseFile cf;
   try {
     cf = pm::read_case_file(case_path);
@@ -82,7 +91,8 @@ int cmd_run(const std::vector<std::string>& args, bool check_only) {
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) return usage_error("no command given");
+  if (args.empty())
+    return usage_error("no command given");
   const std::string cmd = args[0];
   args.erase(args.begin());
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
@@ -93,8 +103,10 @@ int main(int argc, char** argv) {
     std::cout << pm::build_info() << "\n";
     return pm::kExitOk;
   }
-  if (cmd == "run") return cmd_run(args, false);
-  if (cmd == "check") return cmd_run(args, true);
+  if (cmd == "run")
+    return cmd_run(args, false);
+  if (cmd == "check")
+    return cmd_run(args, true);
   if (cmd == "bridge") {
     const int code = bridge::run_bridge_command(args, std::cout, std::cerr);
     return code == 0 ? pm::kExitOk : (code == 2 ? pm::kExitUsage : pm::kExitCase);

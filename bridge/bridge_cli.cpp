@@ -141,7 +141,8 @@ pm::ShellLawSpec shell_law(const Options& o, const std::string& pq_key, const st
 }
 
 int forward(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.size() == 2 && args[1].rfind("--", 0) != 0) return forward_case(args[1], out, err);
+  if (args.size() == 2 && args[1].rfind("--", 0) != 0)
+    return forward_case(args[1], out, err);
   const Options o(args, 1,
                   {"lattice", "pq", "k", "G", "r0", "rho", "t", "next-pq", "next-k", "next-G",
                    "break", "compression", "safety", "name", "phase"});

@@ -13,7 +13,8 @@ namespace {
 
 double density_of(const pm::CaseFile& cf, const pm::BondTypeSpec& b) {
   std::map<std::string, double> rho;
-  for (const pm::PhaseSpec& p : cf.model.phases) rho[p.name] = p.density;
+  for (const pm::PhaseSpec& p : cf.model.phases)
+    rho[p.name] = p.density;
   return 0.5 * (rho.at(b.phase_a) + rho.at(b.phase_b));
 }
 
@@ -33,7 +34,8 @@ void resolve_bond_targets(pm::CaseFile& cf) {
   std::ostringstream record;
   record << std::setprecision(12);
   for (pm::BondTypeSpec& b : cf.model.bond_types) {
-    if (!b.target) continue;
+    if (!b.target)
+      continue;
     CalibrationTarget t;
     t.lattice = cf.model.specimen.lattice;
     t.E = b.target->E;
@@ -51,7 +53,8 @@ void resolve_bond_targets(pm::CaseFile& cf) {
     try {
       c = calibrate(t);
     } catch (const std::invalid_argument& e) {
-      throw pm::CaseError(cf.path + ": [[bond]] '" + b.name + "': the target cannot be met: " + e.what());
+      throw pm::CaseError(cf.path + ": [[bond]] '" + b.name +
+                          "': the target cannot be met: " + e.what());
     }
     const pm::BondTargetSpec target = *b.target;
     const std::string name = b.name, pa = b.phase_a, pb = b.phase_b;
@@ -62,11 +65,15 @@ void resolve_bond_targets(pm::CaseFile& cf) {
     b.target.reset();
     record << "\n[resolved.bonds.\"" << name << "\"]  # from the bridge's calibration\n"
            << "E = " << target.E << "\nsigma_t = " << target.sigma_t << "\nk = " << c.k << "\n";
-    if (c.k_next > 0) record << "k_next = " << c.k_next << "\n";
+    if (c.k_next > 0)
+      record << "k_next = " << c.k_next << "\n";
     record << "break = \""
-           << (b.rule == pm::BreakRule::PeakForce ? "peak" : b.rule == pm::BreakRule::Never ? "never" : "stretch")
+           << (b.rule == pm::BreakRule::PeakForce ? "peak"
+               : b.rule == pm::BreakRule::Never   ? "never"
+                                                  : "stretch")
            << "\"\n";
-    if (b.rule == pm::BreakRule::CriticalStretch) record << "critical_stretch = " << b.critical_stretch << "\n";
+    if (b.rule == pm::BreakRule::CriticalStretch)
+      record << "critical_stretch = " << b.critical_stretch << "\n";
     record << "ideal_strength = " << c.ideal_strength << "\n";
   }
   cf.resolved_toml += record.str();
@@ -85,9 +92,9 @@ int forward_case(const std::string& path, std::ostream& out, std::ostream& err) 
     out << "== bond type '" << b.name << "' (" << b.phase_a << " - " << b.phase_b << "), density "
         << density_of(cf, b) << " kg/m^3\n";
     try {
-      print_forward_report(forward_report(material_of(cf, b), cf.time_step.max_compression,
-                                          cf.time_step.safety),
-                           out);
+      print_forward_report(
+          forward_report(material_of(cf, b), cf.time_step.max_compression, cf.time_step.safety),
+          out);
     } catch (const std::invalid_argument& e) {
       out << "  cannot report: " << e.what() << "\n";
     }

@@ -10,11 +10,11 @@
 namespace pm {
 
 struct BondClass {
-  std::string type_name;    // the material's bond type (phase pair)
-  int shell = 0;            // 0: nearest neighbours, 1: next-nearest (BCC)
-  PowerLaw law;             // H chosen so that F(rest_length) = 0
-  double rest_length = 0;   // [m]
-  double break_length = 0;  // [m]; the bond breaks once r > break_length
+  std::string type_name;   // the material's bond type (phase pair)
+  int shell = 0;           // 0: nearest neighbours, 1: next-nearest (BCC)
+  PowerLaw law;            // H chosen so that F(rest_length) = 0
+  double rest_length = 0;  // [m]
+  double break_length = 0; // [m]; the bond breaks once r > break_length
 };
 
 // Class 0 is reserved for "no bond": G = H = 0 and an infinite break length.
@@ -32,11 +32,13 @@ struct BondClassTable {
 
   // True if every real class uses the same (p, q), so a fixed-exponent kernel applies.
   bool uniform_exponents(int& p_out, int& q_out) const {
-    if (classes.size() < 2) return false;
+    if (classes.size() < 2)
+      return false;
     p_out = classes[1].law.p;
     q_out = classes[1].law.q;
     for (std::size_t c = 2; c < classes.size(); ++c)
-      if (classes[c].law.p != p_out || classes[c].law.q != q_out) return false;
+      if (classes[c].law.p != p_out || classes[c].law.q != q_out)
+        return false;
     return true;
   }
 

@@ -21,9 +21,9 @@ namespace pm {
 inline constexpr std::size_t kSlotBlock = 256;
 
 struct BondSlots {
-  int stride = 0;                        // 6 (hex2d), 8 (bcc nearest only), 14 (bcc)
-  std::vector<std::uint32_t> neighbour;  // partner particle; the particle itself if empty
-  std::vector<std::uint8_t> bond_class;  // 0: no bond (empty or broken); else class id
+  int stride = 0;                          // 6 (hex2d), 8 (bcc nearest only), 14 (bcc)
+  std::vector<std::uint32_t> neighbour;    // partner particle; the particle itself if empty
+  std::vector<std::uint8_t> bond_class;    // 0: no bond (empty or broken); else class id
   std::vector<std::uint8_t> initial_count; // bonds each particle had at t = 0
 
   std::size_t slot(std::size_t i, int k) const {
@@ -44,19 +44,22 @@ struct BondSlots {
     bond_class.assign(storage_size(n), 0);
     initial_count.assign(n, 0);
     for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < stride; ++k) neighbour[slot(i, k)] = std::uint32_t(i);
+      for (int k = 0; k < stride; ++k)
+        neighbour[slot(i, k)] = std::uint32_t(i);
   }
   bool intact(std::size_t s) const { return bond_class[s] != 0; }
 
   // The slot of particle j that holds the bond to i (stride is small, linear search).
   std::size_t partner_slot(std::size_t i, std::size_t j) const {
     for (int k = 0; k < stride; ++k)
-      if (neighbour[slot(j, k)] == i && bond_class[slot(j, k)] != 0) return slot(j, k);
+      if (neighbour[slot(j, k)] == i && bond_class[slot(j, k)] != 0)
+        return slot(j, k);
     return static_cast<std::size_t>(-1);
   }
   int intact_count(std::size_t i) const {
     int c = 0;
-    for (int k = 0; k < stride; ++k) c += bond_class[slot(i, k)] != 0;
+    for (int k = 0; k < stride; ++k)
+      c += bond_class[slot(i, k)] != 0;
     return c;
   }
   // Fraction of particle i's initial bonds that are broken (0 for an isolated particle).

@@ -13,7 +13,8 @@ namespace {
 // i < j closer than cutoff, in ascending (i, j) order.
 template <class Emit> void for_pairs_within(const Particles& p, double cutoff, Emit&& emit) {
   const std::size_t n = p.size();
-  if (n == 0) return;
+  if (n == 0)
+    return;
   const int D = p.dim;
   Vec3 lo{0, 0, 0}, hi{0, 0, 0};
   for (int d = 0; d < D; ++d) {
@@ -21,11 +22,13 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
     hi[d] = *std::max_element(p.x[d].begin(), p.x[d].end());
   }
   std::array<long, 3> nc{1, 1, 1};
-  for (int d = 0; d < D; ++d) nc[d] = std::max(1L, long((hi[d] - lo[d]) / cutoff));
+  for (int d = 0; d < D; ++d)
+    nc[d] = std::max(1L, long((hi[d] - lo[d]) / cutoff));
   const double total = double(nc[0]) * double(nc[1]) * double(nc[2]);
   if (total > 4.0 * double(n) + 64) { // keep the cell array O(n) for sparse clouds
     const double scale = std::pow(total / (4.0 * double(n) + 64), 1.0 / D);
-    for (int d = 0; d < D; ++d) nc[d] = std::max(1L, long(double(nc[d]) / scale));
+    for (int d = 0; d < D; ++d)
+      nc[d] = std::max(1L, long(double(nc[d]) / scale));
   }
   auto cell_of = [&](std::size_t i, int d) {
     const double w = (hi[d] - lo[d]) / double(nc[d]);
@@ -37,14 +40,17 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
   std::vector<std::uint32_t> cell(n);
   for (std::size_t i = 0; i < n; ++i) {
     long c = 0;
-    for (int d = D - 1; d >= 0; --d) c = c * nc[d] + cell_of(i, d);
+    for (int d = D - 1; d >= 0; --d)
+      c = c * nc[d] + cell_of(i, d);
     cell[i] = std::uint32_t(c);
     ++start[c + 1];
   }
-  for (std::size_t c = 0; c < ncells; ++c) start[c + 1] += start[c];
+  for (std::size_t c = 0; c < ncells; ++c)
+    start[c + 1] += start[c];
   {
     std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) members[fill[cell[i]]++] = std::uint32_t(i);
+    for (std::size_t i = 0; i < n; ++i)
+      members[fill[cell[i]]++] = std::uint32_t(i);
   }
   const double cut2 = cutoff * cutoff;
   std::vector<std::uint32_t> found;
@@ -55,21 +61,25 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
       for (long dy = -1; dy <= 1; ++dy)
         for (long dx = -1; dx <= 1; ++dx) {
           const long c0 = ci[0] + dx, c1 = ci[1] + dy, c2 = ci[2] + dz;
-          if (c0 < 0 || c1 < 0 || c2 < 0 || c0 >= nc[0] || c1 >= nc[1] || c2 >= nc[2]) continue;
+          if (c0 < 0 || c1 < 0 || c2 < 0 || c0 >= nc[0] || c1 >= nc[1] || c2 >= nc[2])
+            continue;
           const std::size_t c = std::size_t((c2 * nc[1] + c1) * nc[0] + c0);
           for (std::uint32_t m = start[c]; m < start[c + 1]; ++m) {
             const std::uint32_t j = members[m];
-            if (j <= i) continue;
+            if (j <= i)
+              continue;
             double r2 = 0;
             for (int d = 0; d < D; ++d) {
               const double e = p.x[d][i] - p.x[d][j];
               r2 += e * e;
             }
-            if (r2 <= cut2) found.push_back(j);
+            if (r2 <= cut2)
+              found.push_back(j);
           }
         }
     std::sort(found.begin(), found.end());
-    for (std::uint32_t j : found) emit(std::uint32_t(i), j);
+    for (std::uint32_t j : found)
+      emit(std::uint32_t(i), j);
   }
 }
 
@@ -79,10 +89,12 @@ constexpr std::uint32_t kNoSlot = ~0u;
 
 Contacts::Contacts(const ContactSettings& settings, const Particles& p, const BondSlots& slots)
     : settings_(settings) {
-  if (settings_.mode == ContactMode::Off) return;
+  if (settings_.mode == ContactMode::Off)
+    return;
   if (!(settings_.law.activation > 0) || !(settings_.law.stiffness > 0))
     throw std::invalid_argument("contacts need a positive activation distance and stiffness");
-  if (!(settings_.skin > 0)) throw std::invalid_argument("contacts need a positive Verlet skin");
+  if (!(settings_.skin > 0))
+    throw std::invalid_argument("contacts need a positive Verlet skin");
   if (settings_.mode == ContactMode::Paper) {
     if (!(settings_.candidate_radius >= settings_.law.activation))
       throw std::invalid_argument("paper-mode contacts need candidate radius R >= activation r1");
@@ -91,13 +103,15 @@ Contacts::Contacts(const ContactSettings& settings, const Particles& p, const Bo
       ++candidate_start_[i + 1];
       candidate_.push_back(j); // emitted in ascending (i, j) order
     });
-    for (std::size_t i = 0; i < p.size(); ++i) candidate_start_[i + 1] += candidate_start_[i];
+    for (std::size_t i = 0; i < p.size(); ++i)
+      candidate_start_[i + 1] += candidate_start_[i];
   }
   build_pairs(p, slots);
 }
 
 bool Contacts::is_candidate(std::uint32_t i, std::uint32_t j) const {
-  const auto b = candidate_.begin() + candidate_start_[i], e = candidate_.begin() + candidate_start_[i + 1];
+  const auto b = candidate_.begin() + candidate_start_[i],
+             e = candidate_.begin() + candidate_start_[i + 1];
   return std::binary_search(b, e, j);
 }
 
@@ -106,16 +120,20 @@ void Contacts::build_pairs(const Particles& p, const BondSlots& slots) {
   pair_j_.clear();
   pair_slot_.clear();
   const bool paper = settings_.mode == ContactMode::Paper;
-  for_pairs_within(p, settings_.law.activation + settings_.skin, [&](std::uint32_t i, std::uint32_t j) {
-    if (paper && !is_candidate(i, j)) return;
-    std::uint32_t slot = kNoSlot;
-    for (int k = 0; k < slots.stride; ++k)
-      if (slots.neighbour[slots.slot(i, k)] == j) slot = std::uint32_t(slots.slot(i, k));
-    pair_i_.push_back(i);
-    pair_j_.push_back(j);
-    pair_slot_.push_back(slot);
-  });
-  for (int d = 0; d < p.dim; ++d) reference_[d] = p.x[d];
+  for_pairs_within(p, settings_.law.activation + settings_.skin,
+                   [&](std::uint32_t i, std::uint32_t j) {
+                     if (paper && !is_candidate(i, j))
+                       return;
+                     std::uint32_t slot = kNoSlot;
+                     for (int k = 0; k < slots.stride; ++k)
+                       if (slots.neighbour[slots.slot(i, k)] == j)
+                         slot = std::uint32_t(slots.slot(i, k));
+                     pair_i_.push_back(i);
+                     pair_j_.push_back(j);
+                     pair_slot_.push_back(slot);
+                   });
+  for (int d = 0; d < p.dim; ++d)
+    reference_[d] = p.x[d];
   ++rebuilds_;
 }
 
@@ -137,8 +155,10 @@ bool Contacts::needs_rebuild(const Particles& p) const {
 
 void Contacts::add_forces(Particles& p, const BondSlots& slots) {
   active_ = 0;
-  if (settings_.mode == ContactMode::Off) return;
-  if (needs_rebuild(p)) build_pairs(p, slots);
+  if (settings_.mode == ContactMode::Off)
+    return;
+  if (needs_rebuild(p))
+    build_pairs(p, slots);
   const double ra2 = settings_.law.activation * settings_.law.activation;
   const std::size_t np = pair_i_.size();
   const int D = p.dim;
@@ -155,7 +175,8 @@ void Contacts::add_forces(Particles& p, const BondSlots& slots) {
     active[k] = r2 < ra2 && (pair_slot_[k] == kNoSlot || slots.bond_class[pair_slot_[k]] == 0);
   }
   for (std::size_t k = 0; k < np; ++k) {
-    if (!active[k]) continue;
+    if (!active[k])
+      continue;
     const std::uint32_t i = pair_i_[k], j = pair_j_[k];
     double e[3] = {0, 0, 0}, r2 = 0;
     for (int d = 0; d < D; ++d) {
@@ -163,7 +184,8 @@ void Contacts::add_forces(Particles& p, const BondSlots& slots) {
       r2 += e[d] * e[d];
     }
     const double r = std::sqrt(r2);
-    if (r == 0.0) continue; // coincident: no direction; cannot happen with finite k_c and dt
+    if (r == 0.0)
+      continue; // coincident: no direction; cannot happen with finite k_c and dt
     const double fr = settings_.law.force(r) / r;
     for (int d = 0; d < D; ++d) {
       p.f[d][i] += fr * e[d];
@@ -174,10 +196,12 @@ void Contacts::add_forces(Particles& p, const BondSlots& slots) {
 }
 
 double Contacts::energy(const Particles& p, const BondSlots& slots) const {
-  if (settings_.mode == ContactMode::Off) return 0.0;
+  if (settings_.mode == ContactMode::Off)
+    return 0.0;
   double u = 0.0;
   for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    if (pair_slot_[k] != kNoSlot && slots.bond_class[pair_slot_[k]] != 0) continue;
+    if (pair_slot_[k] != kNoSlot && slots.bond_class[pair_slot_[k]] != 0)
+      continue;
     double r2 = 0;
     for (int d = 0; d < p.dim; ++d) {
       const double e = p.x[d][pair_i_[k]] - p.x[d][pair_j_[k]];

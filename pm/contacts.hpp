@@ -46,9 +46,9 @@ public:
 private:
   ContactSettings settings_;
   std::vector<std::uint32_t> candidate_start_, candidate_; // paper mode: CSR of j > i within R
-  std::vector<std::uint32_t> pair_i_, pair_j_; // Verlet list, i < j, sorted
-  std::vector<std::uint32_t> pair_slot_;       // slot of the bond i-j in i's row, or ~0u
-  std::vector<double> reference_[3];           // positions at the last list build (dynamic)
+  std::vector<std::uint32_t> pair_i_, pair_j_;             // Verlet list, i < j, sorted
+  std::vector<std::uint32_t> pair_slot_; // slot of the bond i-j in i's row, or ~0u
+  std::vector<double> reference_[3];     // positions at the last list build (dynamic)
   std::size_t active_ = 0;
   std::size_t rebuilds_ = 0;
 

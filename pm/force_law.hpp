@@ -66,8 +66,9 @@ struct PowerLaw {
   }
   static void validate_exponents(int p, int q) {
     if (p < 2 || q <= p || q > 30)
-      throw std::invalid_argument("force law exponents must satisfy 2 <= p < q <= 30, got (p, q) = (" +
-                                  std::to_string(p) + ", " + std::to_string(q) + ")");
+      throw std::invalid_argument(
+          "force law exponents must satisfy 2 <= p < q <= 30, got (p, q) = (" + std::to_string(p) +
+          ", " + std::to_string(q) + ")");
   }
 
   double force(double r) const { return -G / std::pow(r, p) + H / std::pow(r, q); }
@@ -82,9 +83,7 @@ struct PowerLaw {
   // Equilibrium length F(r0) = 0: r0 = (H/G)^(1/(q-p)) [m].
   double rest_length() const { return std::pow(H / G, 1.0 / (q - p)); }
   // Distance of peak attraction, dF/dr = 0: r_m = r0 (q/p)^(1/(q-p)) [m].
-  double peak_distance() const {
-    return rest_length() * std::pow(double(q) / p, 1.0 / (q - p));
-  }
+  double peak_distance() const { return rest_length() * std::pow(double(q) / p, 1.0 / (q - p)); }
   // Peak attractive force magnitude F_max = (G/r_m^p)(q-p)/q [N].
   double peak_force() const { return G / std::pow(peak_distance(), p) * (q - p) / q; }
   // Well depth U(inf) - U(r0) = G (q-p) / ((p-1)(q-1) r0^(p-1)) [J].
@@ -111,7 +110,8 @@ struct RuntimeExponents {
     return -G * inv_pow_runtime(inv_r, p + 1) + H * inv_pow_runtime(inv_r, q + 1);
   }
   static double potential(double inv_r, double G, double H, int p, int q) {
-    return -G / (p - 1) * inv_pow_runtime(inv_r, p - 1) + H / (q - 1) * inv_pow_runtime(inv_r, q - 1);
+    return -G / (p - 1) * inv_pow_runtime(inv_r, p - 1) +
+           H / (q - 1) * inv_pow_runtime(inv_r, q - 1);
   }
 };
 

@@ -13,20 +13,25 @@ double break_overstretched_bonds(BondSlots& slots, const BondClassTable& t, cons
   const int S = slots.stride;
   double released = 0.0;
   for (std::size_t blk = 0; blk < over_break.size(); ++blk) {
-    if (!over_break[blk]) continue;
+    if (!over_break[blk])
+      continue;
     for (std::size_t i = blk * kBlock; i < std::min(n, (blk + 1) * kBlock); ++i)
       for (int k = 0; k < S; ++k) {
         const std::size_t s = slots.slot(i, k);
         const int c = slots.bond_class[s];
         const std::uint32_t j = slots.neighbour[s];
-        if (c == 0 || j < i) continue;
+        if (c == 0 || j < i)
+          continue;
         Vec3 d{0, 0, 0};
-        for (int a = 0; a < p.dim; ++a) d[a] = p.x[a][i] - p.x[a][j];
+        for (int a = 0; a < p.dim; ++a)
+          d[a] = p.x[a][i] - p.x[a][j];
         const double r2 = dot(d, d);
-        if (!(r2 > t.break2[c])) continue;
+        if (!(r2 > t.break2[c]))
+          continue;
         const std::size_t ps = slots.partner_slot(i, j);
         slots.bond_class[s] = 0;
-        if (ps != std::size_t(-1)) slots.bond_class[ps] = 0;
+        if (ps != std::size_t(-1))
+          slots.bond_class[ps] = 0;
         const double r = std::sqrt(r2);
         BreakEvent e;
         e.time = time;

@@ -6,35 +6,49 @@
 namespace pm {
 
 LatticeKind lattice_kind_from_string(const std::string& s) {
-  if (s == "hex2d") return LatticeKind::Hex2D;
-  if (s == "bcc3d") return LatticeKind::Bcc3D;
-  if (s == "bcc3d_nearest") return LatticeKind::Bcc3DNearest;
-  throw std::invalid_argument("unknown lattice '" + s + "' (expected hex2d, bcc3d or bcc3d_nearest)");
+  if (s == "hex2d")
+    return LatticeKind::Hex2D;
+  if (s == "bcc3d")
+    return LatticeKind::Bcc3D;
+  if (s == "bcc3d_nearest")
+    return LatticeKind::Bcc3DNearest;
+  throw std::invalid_argument("unknown lattice '" + s +
+                              "' (expected hex2d, bcc3d or bcc3d_nearest)");
 }
 
 std::string to_string(LatticeKind k) {
   switch (k) {
-  case LatticeKind::Hex2D: return "hex2d";
-  case LatticeKind::Bcc3D: return "bcc3d";
-  case LatticeKind::Bcc3DNearest: return "bcc3d_nearest";
+  case LatticeKind::Hex2D:
+    return "hex2d";
+  case LatticeKind::Bcc3D:
+    return "bcc3d";
+  case LatticeKind::Bcc3DNearest:
+    return "bcc3d_nearest";
   }
   return "?";
 }
 
-int lattice_dim(LatticeKind k) { return k == LatticeKind::Hex2D ? 2 : 3; }
+int lattice_dim(LatticeKind k) {
+  return k == LatticeKind::Hex2D ? 2 : 3;
+}
 int lattice_stride(LatticeKind k) {
   return k == LatticeKind::Hex2D ? 6 : (k == LatticeKind::Bcc3D ? 14 : 8);
 }
-int lattice_shells(LatticeKind k) { return k == LatticeKind::Bcc3D ? 2 : 1; }
+int lattice_shells(LatticeKind k) {
+  return k == LatticeKind::Bcc3D ? 2 : 1;
+}
 
 double shell_distance(LatticeKind k, double r0, int s) {
-  if (s == 0) return r0;
-  if (k == LatticeKind::Bcc3D && s == 1) return 2.0 * r0 / std::sqrt(3.0);
+  if (s == 0)
+    return r0;
+  if (k == LatticeKind::Bcc3D && s == 1)
+    return 2.0 * r0 / std::sqrt(3.0);
   throw std::invalid_argument("lattice " + to_string(k) + " has no shell " + std::to_string(s));
 }
 
 double site_measure(LatticeKind k, double r0) {
-  if (k == LatticeKind::Hex2D) return std::sqrt(3.0) / 2.0 * r0 * r0;
+  if (k == LatticeKind::Hex2D)
+    return std::sqrt(3.0) / 2.0 * r0 * r0;
   const double a = 2.0 * r0 / std::sqrt(3.0);
   return a * a * a / 2.0; // two sites per cubic cell
 }
@@ -72,7 +86,8 @@ LatticeSites build(int dim, int stride, int ni, int nj, int nk, int ns, double r
           }
         }
   const std::size_t n = out.position.size();
-  if (n > 0xFFFFFFF0u) throw std::length_error("lattice too large for 32-bit particle indices");
+  if (n > 0xFFFFFFF0u)
+    throw std::length_error("lattice too large for 32-bit particle indices");
   out.neighbour.resize(n * stride);
   out.shell.assign(n * stride, 0);
   for (int k = 0; k < nk; ++k)
@@ -80,14 +95,17 @@ LatticeSites build(int dim, int stride, int ni, int nj, int nk, int ns, double r
       for (int i = 0; i < ni; ++i)
         for (int s = 0; s < ns; ++s) {
           const std::int64_t me = id[gid(i, j, k, s)];
-          if (me < 0) continue;
+          if (me < 0)
+            continue;
           int slot = 0;
           neighbours(i, j, k, s, [&](int i2, int j2, int k2, int s2, int shell) {
             const std::size_t at = std::size_t(me) * stride + slot++;
             out.neighbour[at] = std::uint32_t(me);
-            if (i2 < 0 || j2 < 0 || k2 < 0 || i2 >= ni || j2 >= nj || k2 >= nk) return;
+            if (i2 < 0 || j2 < 0 || k2 < 0 || i2 >= ni || j2 >= nj || k2 >= nk)
+              return;
             const std::int64_t other = id[gid(i2, j2, k2, s2)];
-            if (other < 0) return;
+            if (other < 0)
+              return;
             out.neighbour[at] = std::uint32_t(other);
             out.shell[at] = std::uint8_t(shell + 1);
           });
@@ -98,7 +116,8 @@ LatticeSites build(int dim, int stride, int ni, int nj, int nk, int ns, double r
 } // namespace
 
 LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region) {
-  if (!(r0 > 0)) throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (!(r0 > 0))
+    throw std::invalid_argument("lattice spacing r0 must be positive");
   if (region.dim() != lattice_dim(kind))
     throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +
                                 to_string(kind) + " lattice");
@@ -122,7 +141,8 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region)
     };
     return build(2, 6, ni, nj, 1, 1, r0, region, pos, nbrs);
   }
-  const double a = 2.0 * r0 / std::sqrt(3.0); // cubic cell edge; nearest distance sqrt(3) a / 2 = r0
+  const double a =
+      2.0 * r0 / std::sqrt(3.0); // cubic cell edge; nearest distance sqrt(3) a / 2 = r0
   const int ni = int(std::floor((b.hi[0] - b.lo[0]) / a + 1e-9)) + 1;
   const int nj = int(std::floor((b.hi[1] - b.lo[1]) / a + 1e-9)) + 1;
   const int nk = int(std::floor((b.hi[2] - b.lo[2]) / a + 1e-9)) + 1;
@@ -136,7 +156,8 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region)
     const int lo = s == 0 ? -1 : 0; // corner: body sites of the 8 cells around it
     for (int dk = 0; dk < 2; ++dk)
       for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
+        for (int di = 0; di < 2; ++di)
+          emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
     if (second) {
       emit(i + 1, j, k, s, 1);
       emit(i - 1, j, k, s, 1);

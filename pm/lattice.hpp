@@ -11,16 +11,16 @@
 namespace pm {
 
 enum class LatticeKind {
-  Hex2D,          // triangular, 6 nearest neighbours at r0
-  Bcc3D,          // 8 nearest at r0 and 6 next-nearest at a = 2 r0 / sqrt(3)
-  Bcc3DNearest,   // 8 nearest only: mechanically unstable (C11 = C12), for fidelity to the paper
+  Hex2D,        // triangular, 6 nearest neighbours at r0
+  Bcc3D,        // 8 nearest at r0 and 6 next-nearest at a = 2 r0 / sqrt(3)
+  Bcc3DNearest, // 8 nearest only: mechanically unstable (C11 = C12), for fidelity to the paper
 };
 
 LatticeKind lattice_kind_from_string(const std::string& s); // "hex2d", "bcc3d", "bcc3d_nearest"
 std::string to_string(LatticeKind k);
 int lattice_dim(LatticeKind k);
-int lattice_stride(LatticeKind k);   // neighbour slots per particle
-int lattice_shells(LatticeKind k);   // 1 or 2
+int lattice_stride(LatticeKind k); // neighbour slots per particle
+int lattice_shells(LatticeKind k); // 1 or 2
 // Ideal rest length of shell s [m].
 double shell_distance(LatticeKind k, double r0, int s);
 // Volume (3-D) or area (2-D) per site [m^3] or [m^2].
@@ -29,9 +29,9 @@ double site_measure(LatticeKind k, double r0);
 struct LatticeSites {
   int dim = 2;
   int stride = 0;
-  std::vector<Vec3> position;             // [m]
-  std::vector<std::uint32_t> neighbour;   // size n * stride; the site itself where empty
-  std::vector<std::uint8_t> shell;        // size n * stride; 0 = empty, s + 1 = shell s
+  std::vector<Vec3> position;           // [m]
+  std::vector<std::uint32_t> neighbour; // size n * stride; the site itself where empty
+  std::vector<std::uint8_t> shell;      // size n * stride; 0 = empty, s + 1 = shell s
 
   std::size_t size() const { return position.size(); }
 };

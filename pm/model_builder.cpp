@@ -10,28 +10,33 @@ PowerLaw resolve_shell_law(const ShellLawSpec& s, double rest_length) {
   if (s.k.has_value() == s.G.has_value())
     throw std::invalid_argument("give exactly one of k (stiffness) and G for a bond law");
   if (s.k) {
-    if (!(*s.k > 0)) throw std::invalid_argument("bond stiffness k must be positive");
+    if (!(*s.k > 0))
+      throw std::invalid_argument("bond stiffness k must be positive");
     return PowerLaw::from_stiffness(s.p, s.q, *s.k, rest_length);
   }
-  if (!(*s.G > 0)) throw std::invalid_argument("bond coefficient G must be positive");
+  if (!(*s.G > 0))
+    throw std::invalid_argument("bond coefficient G must be positive");
   return PowerLaw::from_G(s.p, s.q, *s.G, rest_length);
 }
 
 double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double rest_length) {
   switch (t.rule) {
-  case BreakRule::PeakForce: return law.peak_distance();
+  case BreakRule::PeakForce:
+    return law.peak_distance();
   case BreakRule::CriticalStretch:
     if (!(t.critical_stretch > 0))
       throw std::invalid_argument("bond type '" + t.name + "': critical stretch must be positive");
     return rest_length * (1.0 + t.critical_stretch);
-  case BreakRule::Never: return 1e300;
+  case BreakRule::Never:
+    return 1e300;
   }
   return 1e300;
 }
 
 BuiltModel build_model(const ModelSpec& spec) {
   const SpecimenSpec& sp = spec.specimen;
-  if (!sp.shape) throw std::invalid_argument("the specimen needs a shape");
+  if (!sp.shape)
+    throw std::invalid_argument("the specimen needs a shape");
   const int dim = lattice_dim(sp.lattice);
   if (dim == 2 && !(sp.thickness > 0))
     throw std::invalid_argument("a 2-D specimen needs a positive plate thickness");
@@ -47,7 +52,8 @@ BuiltModel build_model(const ModelSpec& spec) {
   }
   auto phase_of = [&](const std::string& name) {
     auto it = phase_id.find(name);
-    if (it == phase_id.end()) throw std::invalid_argument("unknown phase '" + name + "'");
+    if (it == phase_id.end())
+      throw std::invalid_argument("unknown phase '" + name + "'");
     return it->second;
   };
 
@@ -59,29 +65,36 @@ BuiltModel build_model(const ModelSpec& spec) {
   for (const PhaseRegionSpec& inc : sp.inclusions) {
     const int ph = phase_of(inc.phase);
     for (std::size_t i = 0; i < n_all; ++i)
-      if (inc.region->contains(sites.position[i], tol)) phase[i] = ph;
+      if (inc.region->contains(sites.position[i], tol))
+        phase[i] = ph;
   }
   std::vector<std::int64_t> new_id(n_all, -1);
   std::size_t n = 0;
   for (std::size_t i = 0; i < n_all; ++i) {
     bool removed = false;
-    for (const RegionPtr& v : sp.voids) removed = removed || v->contains(sites.position[i], tol);
-    if (!removed) new_id[i] = std::int64_t(n++);
+    for (const RegionPtr& v : sp.voids)
+      removed = removed || v->contains(sites.position[i], tol);
+    if (!removed)
+      new_id[i] = std::int64_t(n++);
   }
-  if (n == 0) throw std::invalid_argument("the specimen holds no particles");
+  if (n == 0)
+    throw std::invalid_argument("the specimen holds no particles");
 
   BuiltModel out;
   Model& model = out.model;
   State& state = out.state;
   model.r0 = sp.r0;
   model.thickness = dim == 2 ? sp.thickness : 0.0;
-  for (const PhaseSpec& ph : spec.phases) model.phase_names.push_back(ph.name);
+  for (const PhaseSpec& ph : spec.phases)
+    model.phase_names.push_back(ph.name);
   Particles& p = state.particles;
   p.resize(dim, n);
   for (std::size_t i = 0; i < n_all; ++i) {
-    if (new_id[i] < 0) continue;
+    if (new_id[i] < 0)
+      continue;
     const std::size_t me = std::size_t(new_id[i]);
-    for (int d = 0; d < dim; ++d) p.x[d][me] = sites.position[i][d];
+    for (int d = 0; d < dim; ++d)
+      p.x[d][me] = sites.position[i][d];
     p.phase[me] = std::uint8_t(phase[i]);
   }
 
@@ -108,7 +121,8 @@ BuiltModel build_model(const ModelSpec& spec) {
   std::map<std::pair<int, int>, int> class_of; // (type, shell) -> class id
   auto class_for = [&](int type, int shell) {
     auto it = class_of.find({type, shell});
-    if (it != class_of.end()) return it->second;
+    if (it != class_of.end())
+      return it->second;
     const BondTypeSpec& bt = spec.bond_types[type];
     const double rest = shell_distance(sp.lattice, sp.r0, shell);
     BondClass c;
@@ -117,7 +131,8 @@ BuiltModel build_model(const ModelSpec& spec) {
     c.law = resolve_shell_law(shell == 0 ? bt.nearest : *bt.next, rest);
     c.rest_length = rest;
     c.break_length = resolve_break_length(bt, c.law, rest);
-    if (model.classes.size() >= 255) throw std::invalid_argument("more than 254 bond classes");
+    if (model.classes.size() >= 255)
+      throw std::invalid_argument("more than 254 bond classes");
     const int id = model.classes.add(c);
     class_of[{type, shell}] = id;
     return id;
@@ -126,14 +141,16 @@ BuiltModel build_model(const ModelSpec& spec) {
   BondSlots& slots = state.slots;
   slots.resize(n, sites.stride);
   for (std::size_t i = 0; i < n_all; ++i) {
-    if (new_id[i] < 0) continue;
+    if (new_id[i] < 0)
+      continue;
     const std::size_t me = std::size_t(new_id[i]);
     int count = 0;
     for (int k = 0; k < sites.stride; ++k) {
       const std::size_t s = i * sites.stride + k;
       const std::size_t out_s = slots.slot(me, k);
       const std::uint32_t j = sites.neighbour[s];
-      if (sites.shell[s] == 0 || new_id[j] < 0) continue;
+      if (sites.shell[s] == 0 || new_id[j] < 0)
+        continue;
       const int type = type_of_pair[phase[i] * nphase + phase[j]];
       if (type < 0)
         throw std::invalid_argument("no bond type for phases '" + spec.phases[phase[i]].name +
@@ -151,7 +168,8 @@ BuiltModel build_model(const ModelSpec& spec) {
     Group grp;
     grp.name = g.name;
     for (std::size_t i = 0; i < n; ++i)
-      if (g.region->contains(p.position(i), tol)) grp.particles.push_back(std::uint32_t(i));
+      if (g.region->contains(p.position(i), tol))
+        grp.particles.push_back(std::uint32_t(i));
     if (grp.particles.empty())
       throw std::invalid_argument("group '" + g.name + "' selects no particles");
     if (!group_id.emplace(g.name, model.groups.size()).second)
@@ -160,7 +178,8 @@ BuiltModel build_model(const ModelSpec& spec) {
   }
   auto group_of = [&](const std::string& name) {
     auto it = group_id.find(name);
-    if (it == group_id.end()) throw std::invalid_argument("unknown group '" + name + "'");
+    if (it == group_id.end())
+      throw std::invalid_argument("unknown group '" + name + "'");
     return it->second;
   };
 
@@ -174,11 +193,13 @@ BuiltModel build_model(const ModelSpec& spec) {
     vc.mask = c.mask;
     vc.velocity = c.velocity;
     if (c.mask == 0 || (c.mask >> dim) != 0)
-      throw std::invalid_argument("boundary condition '" + c.name + "' prescribes no valid component");
+      throw std::invalid_argument("boundary condition '" + c.name +
+                                  "' prescribes no valid component");
     for (std::uint32_t i : model.groups[vc.group].particles) {
       if (mask[i] & c.mask)
-        throw std::invalid_argument("boundary condition '" + c.name +
-                                    "' prescribes a component another condition already prescribes");
+        throw std::invalid_argument(
+            "boundary condition '" + c.name +
+            "' prescribes a component another condition already prescribes");
       mask[i] |= c.mask;
     }
     model.constraints.push_back(vc);
@@ -192,8 +213,10 @@ BuiltModel build_model(const ModelSpec& spec) {
       mc.phase = p.phase[i];
       mc.constrained_mask = mask[i];
       mc.mass = spec.phases[p.phase[i]].density * measure;
-      for (int d = 0; d < 3; ++d) mc.inv_mass[d] = (mask[i] >> d & 1) || d >= dim ? 0.0 : 1.0 / mc.mass;
-      if (model.motion.size() >= 255) throw std::invalid_argument("too many motion classes");
+      for (int d = 0; d < 3; ++d)
+        mc.inv_mass[d] = (mask[i] >> d & 1) || d >= dim ? 0.0 : 1.0 / mc.mass;
+      if (model.motion.size() >= 255)
+        throw std::invalid_argument("too many motion classes");
       it = motion_of.emplace(key, int(model.motion.size())).first;
       model.motion.push_back(mc);
     }
@@ -206,12 +229,14 @@ BuiltModel build_model(const ModelSpec& spec) {
     const std::size_t g = group_of(iv.group);
     for (std::uint32_t i : model.groups[g].particles)
       for (int d = 0; d < dim; ++d)
-        if (iv.mask >> d & 1) p.v[d][i] = iv.value[d];
+        if (iv.mask >> d & 1)
+          p.v[d][i] = iv.value[d];
   }
   for (const VelocityConstraint& c : model.constraints)
     for (std::uint32_t i : model.groups[c.group].particles)
       for (int d = 0; d < dim; ++d)
-        if (c.mask >> d & 1) p.v[d][i] = c.velocity[d](0.0);
+        if (c.mask >> d & 1)
+          p.v[d][i] = c.velocity[d](0.0);
 
   model.contacts = spec.contacts;
   if (model.contacts.mode != ContactMode::Off && model.contacts.law.stiffness == 0.0) {

@@ -25,27 +25,27 @@ enum class BreakRule { PeakForce, CriticalStretch, Never };
 // The law of one neighbour shell: exponents and either the stiffness k at rest [N/m] or G.
 struct ShellLawSpec {
   int p = 7, q = 14;
-  std::optional<double> k;  // [N/m]
-  std::optional<double> G;  // [N m^p]
+  std::optional<double> k; // [N/m]
+  std::optional<double> G; // [N m^p]
 };
 
 // A bond type given by the continuum properties it should produce instead of k (or G) and a
 // break rule; the bridge (bridge/case_targets.hpp) turns it into k, the next-shell k and the
 // critical stretch before the model is built.
 struct BondTargetSpec {
-  double E = 0;                      // Young's modulus [Pa] (bcc3d: along [100])
-  double sigma_t = 0;                // tensile strength [Pa]
-  std::optional<double> nu;          // bcc3d: Poisson's ratio along [100]
-  std::optional<double> next_ratio;  // bcc3d: k_next / k instead of nu
+  double E = 0;                     // Young's modulus [Pa] (bcc3d: along [100])
+  double sigma_t = 0;               // tensile strength [Pa]
+  std::optional<double> nu;         // bcc3d: Poisson's ratio along [100]
+  std::optional<double> next_ratio; // bcc3d: k_next / k instead of nu
 };
 
 struct BondTypeSpec {
   std::string name;
-  std::string phase_a, phase_b;   // unordered pair
+  std::string phase_a, phase_b; // unordered pair
   ShellLawSpec nearest;
   std::optional<ShellLawSpec> next; // BCC next-nearest shell (required for bcc3d)
   BreakRule rule = BreakRule::PeakForce;
-  double critical_stretch = 0;      // (r_b - r_rest) / r_rest, for CriticalStretch
+  double critical_stretch = 0;          // (r_b - r_rest) / r_rest, for CriticalStretch
   std::optional<BondTargetSpec> target; // set: k, next and the break rule are still to resolve
 };
 
@@ -56,10 +56,10 @@ struct PhaseRegionSpec {
 
 struct SpecimenSpec {
   LatticeKind lattice = LatticeKind::Hex2D;
-  double r0 = 0;          // [m]
-  double thickness = 0;   // [m], 2-D only
-  RegionPtr shape;        // the specimen outline (may be a union of parts)
-  std::string base_phase; // phase of every particle not in an inclusion
+  double r0 = 0;                           // [m]
+  double thickness = 0;                    // [m], 2-D only
+  RegionPtr shape;                         // the specimen outline (may be a union of parts)
+  std::string base_phase;                  // phase of every particle not in an inclusion
   std::vector<PhaseRegionSpec> inclusions; // later entries win
   std::vector<RegionPtr> voids;
 };

@@ -11,12 +11,12 @@
 namespace pm {
 
 struct Particles {
-  int dim = 2;                              // 2 or 3; components >= dim are unused (empty)
-  std::array<std::vector<double>, 3> x;     // position [m]
-  std::array<std::vector<double>, 3> v;     // velocity [m/s]
-  std::array<std::vector<double>, 3> f;     // net interparticle force [N]
-  std::vector<std::uint8_t> phase;          // index into the material's phase table
-  std::vector<std::uint8_t> motion;         // index into the motion-class table (mass, constraints)
+  int dim = 2;                          // 2 or 3; components >= dim are unused (empty)
+  std::array<std::vector<double>, 3> x; // position [m]
+  std::array<std::vector<double>, 3> v; // velocity [m/s]
+  std::array<std::vector<double>, 3> f; // net interparticle force [N]
+  std::vector<std::uint8_t> phase;      // index into the material's phase table
+  std::vector<std::uint8_t> motion;     // index into the motion-class table (mass, constraints)
 
   std::size_t size() const { return phase.size(); }
 
@@ -31,24 +31,18 @@ struct Particles {
     phase.assign(n, 0);
     motion.assign(n, 0);
   }
-  Vec3 position(std::size_t i) const {
-    return {x[0][i], x[1][i], dim == 3 ? x[2][i] : 0.0};
-  }
-  Vec3 velocity(std::size_t i) const {
-    return {v[0][i], v[1][i], dim == 3 ? v[2][i] : 0.0};
-  }
-  Vec3 force(std::size_t i) const {
-    return {f[0][i], f[1][i], dim == 3 ? f[2][i] : 0.0};
-  }
+  Vec3 position(std::size_t i) const { return {x[0][i], x[1][i], dim == 3 ? x[2][i] : 0.0}; }
+  Vec3 velocity(std::size_t i) const { return {v[0][i], v[1][i], dim == 3 ? v[2][i] : 0.0}; }
+  Vec3 force(std::size_t i) const { return {f[0][i], f[1][i], dim == 3 ? f[2][i] : 0.0}; }
 };
 
 // Mass and per-component constraint of a set of particles. A constrained component has
 // inverse mass 0, so forces do not change its velocity; its velocity is prescribed.
 struct MotionClass {
-  double mass = 0.0;                       // [kg]
-  std::array<double, 3> inv_mass{};         // [1/kg], 0 on constrained components
+  double mass = 0.0;                // [kg]
+  std::array<double, 3> inv_mass{}; // [1/kg], 0 on constrained components
   std::uint8_t phase = 0;
-  std::uint8_t constrained_mask = 0;        // bit c set: component c is prescribed
+  std::uint8_t constrained_mask = 0; // bit c set: component c is prescribed
 };
 
 } // namespace pm

@@ -21,12 +21,12 @@ void Simulation::step() {
   const double dt = model_.dt;
   record_constraint_forces(constrained_force_before_);
   apply_prescribed_velocities(state_.time + 0.5 * dt); // v on prescribed components
-  kick_and_drift();                                     // v += dt/2 f/m; x += dt v
+  kick_and_drift();                                    // v += dt/2 f/m; x += dt v
   state_.time += dt;
   ++state_.step;
-  compute_forces_and_kick();                            // bonds, contacts; v += dt/2 f/m
-  break_bonds();                                        // flagged by the force evaluation
-  account_boundary_work();                              // work of the prescribed motion
+  compute_forces_and_kick(); // bonds, contacts; v += dt/2 f/m
+  break_bonds();             // flagged by the force evaluation
+  account_boundary_work();   // work of the prescribed motion
 }
 
 void Simulation::apply_prescribed_velocities(double t) {
@@ -34,7 +34,8 @@ void Simulation::apply_prescribed_velocities(double t) {
   for (const VelocityConstraint& c : model_.constraints)
     for (std::uint32_t i : model_.groups[c.group].particles)
       for (int d = 0; d < p.dim; ++d) {
-        if (!(c.mask >> d & 1)) continue;
+        if (!(c.mask >> d & 1))
+          continue;
         const double v_new = c.velocity[d](t);
         const double m = model_.motion[p.motion[i]].mass;
         // The kinetic energy the constraint injects by changing the velocity.
@@ -51,7 +52,8 @@ namespace {
 struct InvMassTable {
   double value[256];
   InvMassTable(const std::vector<MotionClass>& mc, int d) {
-    for (std::size_t c = 0; c < mc.size() && c < 256; ++c) value[c] = mc[c].inv_mass[d];
+    for (std::size_t c = 0; c < mc.size() && c < 256; ++c)
+      value[c] = mc[c].inv_mass[d];
   }
 };
 
@@ -89,7 +91,8 @@ void Simulation::kick() {
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
 #pragma omp for simd schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) v[i] += h * f[i] * im.value[m[i]];
+    for (std::size_t i = 0; i < n; ++i)
+      v[i] += h * f[i] * im.value[m[i]];
   }
 }
 
@@ -112,9 +115,8 @@ void Simulation::compute_forces() {
 
 void Simulation::break_bonds() {
   const std::size_t before = events_.size();
-  state_.broken_energy += break_overstretched_bonds(state_.slots, model_.classes,
-                                                    state_.particles, over_break_, state_.time,
-                                                    state_.step, events_);
+  state_.broken_energy += break_overstretched_bonds(state_.slots, model_.classes, state_.particles,
+                                                    over_break_, state_.time, state_.step, events_);
   state_.broken_bonds += events_.size() - before;
 }
 
@@ -124,7 +126,8 @@ void Simulation::record_constraint_forces(std::vector<double>& out) const {
   for (const VelocityConstraint& c : model_.constraints)
     for (std::uint32_t i : model_.groups[c.group].particles)
       for (int d = 0; d < p.dim; ++d)
-        if (c.mask >> d & 1) out.push_back(p.f[d][i]);
+        if (c.mask >> d & 1)
+          out.push_back(p.f[d][i]);
 }
 
 // The constraint force on a prescribed component is m a - f; its work over the step is
@@ -160,13 +163,15 @@ double Simulation::kinetic_energy() const {
     double e = 0.0;
     for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
       double v2 = 0.0;
-      for (int d = 0; d < p.dim; ++d) v2 += p.v[d][i] * p.v[d][i];
+      for (int d = 0; d < p.dim; ++d)
+        v2 += p.v[d][i] * p.v[d][i];
       e += 0.5 * model_.motion[p.motion[i]].mass * v2;
     }
     partial[b] = e;
   }
   double total = 0.0;
-  for (double e : partial) total += e;
+  for (double e : partial)
+    total += e;
   return total;
 }
 
@@ -204,6 +209,8 @@ std::string Simulation::health_check() const {
   return {};
 }
 
-const char* Simulation::kernel_name() const { return bond_kernel_name(model_.classes); }
+const char* Simulation::kernel_name() const {
+  return bond_kernel_name(model_.classes);
+}
 
 } // namespace pm

@@ -17,25 +17,25 @@ namespace pm {
 
 // Everything a run needs besides the evolving state; fixed after set-up.
 struct Model {
-  double r0 = 0;                         // lattice spacing [m]
-  double thickness = 0;                  // plate thickness (2-D) [m]; 0 in 3-D
+  double r0 = 0;        // lattice spacing [m]
+  double thickness = 0; // plate thickness (2-D) [m]; 0 in 3-D
   std::vector<std::string> phase_names;
   BondClassTable classes;
   std::vector<MotionClass> motion;
   std::vector<Group> groups;
   std::vector<VelocityConstraint> constraints;
   ContactSettings contacts;
-  double dt = 0;                          // [s]
+  double dt = 0; // [s]
 };
 
 // The evolving state: everything a checkpoint must hold.
 struct State {
   Particles particles;
   BondSlots slots;
-  double time = 0;                        // [s]
+  double time = 0; // [s]
   std::uint64_t step = 0;
-  double broken_energy = 0;               // bond energy carried off by broken bonds [J]
-  double boundary_work = 0;               // work done by prescribed motion [J]
+  double broken_energy = 0; // bond energy carried off by broken bonds [J]
+  double boundary_work = 0; // work done by prescribed motion [J]
   std::uint64_t broken_bonds = 0;
 };
 

@@ -20,14 +20,16 @@ StableStep stable_time_step(const BondSlots& slots, const BondClassTable& classe
   double w2_max = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     double ksum = contact_stiffness;
-    for (int k = 0; k < slots.stride; ++k) ksum += k_min[slots.bond_class[slots.slot(i, k)]];
+    for (int k = 0; k < slots.stride; ++k)
+      ksum += k_min[slots.bond_class[slots.slot(i, k)]];
     const double w2 = 2.0 * ksum / motion[p.motion[i]].mass;
     if (w2 > w2_max) {
       w2_max = w2;
       out.limiting_particle = std::uint32_t(i);
     }
   }
-  if (!(w2_max > 0)) throw std::runtime_error("no bonds or contacts: the stable time step is unbounded");
+  if (!(w2_max > 0))
+    throw std::runtime_error("no bonds or contacts: the stable time step is unbounded");
   out.omega_max = std::sqrt(w2_max);
   out.bound = 2.0 / out.omega_max;
   return out;

@@ -16,8 +16,8 @@
 namespace pm {
 
 struct StableStep {
-  double bound = 0;          // 2 / omega_max [s]
-  double omega_max = 0;      // Gershgorin bound [rad/s]
+  double bound = 0;     // 2 / omega_max [s]
+  double omega_max = 0; // Gershgorin bound [rad/s]
   double max_compression = 0;
   std::uint32_t limiting_particle = 0;
 };

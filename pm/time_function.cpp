@@ -46,13 +46,16 @@ TimeFunction TimeFunction::integral_of(const TimeFunction& rate, double initial)
   f.cumulative_.resize(f.t_.size());
   f.cumulative_[0] = f.y_[0] * f.t_[0];
   for (std::size_t k = 1; k < f.t_.size(); ++k)
-    f.cumulative_[k] = f.cumulative_[k - 1] + 0.5 * (f.y_[k] + f.y_[k - 1]) * (f.t_[k] - f.t_[k - 1]);
+    f.cumulative_[k] =
+        f.cumulative_[k - 1] + 0.5 * (f.y_[k] + f.y_[k - 1]) * (f.t_[k] - f.t_[k - 1]);
   return f;
 }
 
 double TimeFunction::table_value(double t) const {
-  if (t <= t_.front()) return y_.front();
-  if (t >= t_.back()) return y_.back();
+  if (t <= t_.front())
+    return y_.front();
+  if (t >= t_.back())
+    return y_.back();
   const auto it = std::upper_bound(t_.begin(), t_.end(), t);
   const std::size_t k = std::size_t(it - t_.begin());
   const double w = (t - t_[k - 1]) / (t_[k] - t_[k - 1]);
@@ -61,11 +64,15 @@ double TimeFunction::table_value(double t) const {
 
 double TimeFunction::operator()(double t) const {
   switch (kind_) {
-  case Kind::Constant: return value_;
-  case Kind::Table: return table_value(t);
+  case Kind::Constant:
+    return value_;
+  case Kind::Table:
+    return table_value(t);
   case Kind::Integral: {
-    if (t <= t_.front()) return value_ + y_.front() * t;
-    if (t >= t_.back()) return value_ + cumulative_.back() + y_.back() * (t - t_.back());
+    if (t <= t_.front())
+      return value_ + y_.front() * t;
+    if (t >= t_.back())
+      return value_ + cumulative_.back() + y_.back() * (t - t_.back());
     const auto it = std::upper_bound(t_.begin(), t_.end(), t);
     const std::size_t k = std::size_t(it - t_.begin());
     const double yt = table_value(t);
@@ -77,19 +84,22 @@ double TimeFunction::operator()(double t) const {
 
 TimeFunction read_time_table_csv(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open time table");
+  if (!in)
+    throw std::runtime_error(path + ": cannot open time table");
   std::vector<double> t, y;
   std::string line;
   int lineno = 0;
   while (std::getline(in, line)) {
     ++lineno;
-    if (line.empty() || line[0] == '#') continue;
+    if (line.empty() || line[0] == '#')
+      continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream ss(line);
     double a = 0, b = 0;
     std::string extra;
     if (!(ss >> a >> b)) {
-      if (t.empty() && lineno == 1) continue; // header
+      if (t.empty() && lineno == 1)
+        continue; // header
       throw std::runtime_error(path + ":" + std::to_string(lineno) +
                                ": expected two numbers 'time, value'");
     }
@@ -104,7 +114,8 @@ TimeFunction read_time_table_csv(const std::string& path) {
     t.push_back(a);
     y.push_back(b);
   }
-  if (t.empty()) throw std::runtime_error(path + ": time table has no rows");
+  if (t.empty())
+    throw std::runtime_error(path + ": time table has no rows");
   return TimeFunction::table(std::move(t), std::move(y));
 }
 

@@ -10,7 +10,9 @@
 namespace pm {
 namespace {
 
-std::uint8_t component_bit(char c) { return std::uint8_t(1u << (c - 'x')); }
+std::uint8_t component_bit(char c) {
+  return std::uint8_t(1u << (c - 'x'));
+}
 const char* kComponents[3] = {"x", "y", "z"};
 
 ShellLawSpec read_shell_law(TomlReader& t, const ShellLawSpec* fallback) {
@@ -22,7 +24,8 @@ ShellLawSpec read_shell_law(TomlReader& t, const ShellLawSpec* fallback) {
     s.p = int(t.integer("p", 2, 29));
     s.q = int(t.integer("q", 3, 30));
   }
-  if (s.q <= s.p) t.fail("q", "expected q > p");
+  if (s.q <= s.p)
+    t.fail("q", "expected q > p");
   s.k = t.optional_number("k", positive());
   s.G = t.optional_number("G", positive());
   if (s.k.has_value() == s.G.has_value())
@@ -37,7 +40,8 @@ void read_bond_target(TomlReader& t, int dim, BondTypeSpec& b) {
   target.sigma_t = t.number("sigma_t", positive());
   b.nearest.p = int(t.integer("p", 2, 29));
   b.nearest.q = int(t.integer("q", 3, 30));
-  if (b.nearest.q <= b.nearest.p) t.fail("q", "expected q > p");
+  if (b.nearest.q <= b.nearest.p)
+    t.fail("q", "expected q > p");
   for (const char* key : {"k", "G", "break", "critical_stretch"})
     if (t.has(key))
       t.fail(key, "not allowed with E and sigma_t: the bridge derives the stiffness and the "
@@ -45,10 +49,13 @@ void read_bond_target(TomlReader& t, int dim, BondTypeSpec& b) {
   target.nu = t.optional_number("nu", in_range(0.0, 0.5));
   target.next_ratio = t.optional_number("next_ratio", positive());
   if (dim == 2 && (target.nu || target.next_ratio))
-    t.fail(target.nu ? "nu" : "next_ratio",
-           "the hexagonal lattice's Poisson ratio is fixed at 1/3; nu and next_ratio are bcc3d keys");
-  if (target.nu && target.next_ratio) t.fail("next_ratio", "give nu or next_ratio, not both");
-  if (t.has("next")) t.fail("next", "not allowed with E and sigma_t (use nu or next_ratio)");
+    t.fail(
+        target.nu ? "nu" : "next_ratio",
+        "the hexagonal lattice's Poisson ratio is fixed at 1/3; nu and next_ratio are bcc3d keys");
+  if (target.nu && target.next_ratio)
+    t.fail("next_ratio", "give nu or next_ratio, not both");
+  if (t.has("next"))
+    t.fail("next", "not allowed with E and sigma_t (use nu or next_ratio)");
   b.target = target;
 }
 
@@ -65,8 +72,10 @@ BondTypeSpec read_bond(TomlReader& t, int dim) {
   }
   b.nearest = read_shell_law(t, nullptr);
   const std::string rule = t.string_or("break", "peak", {"peak", "stretch", "never"});
-  if (rule == "peak") b.rule = BreakRule::PeakForce;
-  if (rule == "never") b.rule = BreakRule::Never;
+  if (rule == "peak")
+    b.rule = BreakRule::PeakForce;
+  if (rule == "never")
+    b.rule = BreakRule::Never;
   if (rule == "stretch") {
     b.rule = BreakRule::CriticalStretch;
     b.critical_stretch = t.number("critical_stretch", positive());
@@ -74,7 +83,8 @@ BondTypeSpec read_bond(TomlReader& t, int dim) {
     t.fail("critical_stretch", "only allowed with break = \"stretch\"");
   }
   if (auto next = t.optional_table("next")) {
-    if (dim != 3) next->fail_here("a next-nearest law is only used by the bcc3d lattice");
+    if (dim != 3)
+      next->fail_here("a next-nearest law is only used by the bcc3d lattice");
     b.next = read_shell_law(*next, &b.nearest);
     next->finish();
   }
@@ -86,13 +96,16 @@ BondTypeSpec read_bond(TomlReader& t, int dim) {
 TimeFunction read_time_function(TomlReader& parent, const std::string& key,
                                 const std::string& base_dir) {
   toml::node* n = parent.raw().get(key);
-  if (n->is_number()) return TimeFunction::constant(parent.number(key));
-  if (!n->is_table()) parent.fail(key, "expected a number or a table {t = [...], value = [...]} or {csv = \"file\"}");
+  if (n->is_number())
+    return TimeFunction::constant(parent.number(key));
+  if (!n->is_table())
+    parent.fail(key, "expected a number or a table {t = [...], value = [...]} or {csv = \"file\"}");
   TomlReader t = parent.table(key);
   TimeFunction f = TimeFunction::constant(0);
   if (auto csv = t.optional_string("csv")) {
     std::filesystem::path p(*csv);
-    if (p.is_relative()) p = std::filesystem::path(base_dir) / p;
+    if (p.is_relative())
+      p = std::filesystem::path(base_dir) / p;
     try {
       f = read_time_table_csv(p.string());
     } catch (const std::exception& e) {
@@ -118,11 +131,14 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
   const std::string type = t.string("type", {"fixed", "velocity", "acceleration"});
   if (type == "fixed") {
     c.mask = std::uint8_t((1u << dim) - 1);
-    for (int d = 0; d < dim; ++d) c.velocity[d] = TimeFunction::constant(0);
-    if (auto comps = t.has("components") ? std::optional(t.strings("components", 0)) : std::nullopt) {
+    for (int d = 0; d < dim; ++d)
+      c.velocity[d] = TimeFunction::constant(0);
+    if (auto comps =
+            t.has("components") ? std::optional(t.strings("components", 0)) : std::nullopt) {
       c.mask = 0;
       for (const std::string& s : *comps) {
-        if (s.size() != 1 || s[0] < 'x' || s[0] >= 'x' + dim) t.fail("components", "expected names among x, y" + std::string(dim == 3 ? ", z" : ""));
+        if (s.size() != 1 || s[0] < 'x' || s[0] >= 'x' + dim)
+          t.fail("components", "expected names among x, y" + std::string(dim == 3 ? ", z" : ""));
         c.mask |= component_bit(s[0]);
       }
     }
@@ -130,8 +146,10 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
     const std::string prefix = type == "velocity" ? "v" : "a";
     for (int d = 0; d < 3; ++d) {
       const std::string key = prefix + kComponents[d];
-      if (!t.has(key)) continue;
-      if (d >= dim) t.fail(key, "a 2-D case has no z component");
+      if (!t.has(key))
+        continue;
+      if (d >= dim)
+        t.fail(key, "a 2-D case has no z component");
       TimeFunction f = read_time_function(t, key, base_dir);
       if (type == "acceleration") {
         const double v0 = t.number_or(std::string("v") + kComponents[d] + "0", 0.0);
@@ -141,8 +159,8 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
       c.mask |= std::uint8_t(1u << d);
     }
     if (c.mask == 0)
-      t.fail_here("a '" + type + "' boundary needs at least one of " + prefix + "x, " + prefix + "y" +
-                  (dim == 3 ? ", " + prefix + "z" : std::string()));
+      t.fail_here("a '" + type + "' boundary needs at least one of " + prefix + "x, " + prefix +
+                  "y" + (dim == 3 ? ", " + prefix + "z" : std::string()));
   }
   t.finish();
   return c;
@@ -173,14 +191,19 @@ CaseFile read_case_file(const std::string& path) {
     sp.lattice = lattice_kind_from_string(kind);
     dim = lattice_dim(sp.lattice);
     sp.r0 = lat.number("r0", positive());
-    if (dim == 2) sp.thickness = lat.number("thickness", positive());
-    else if (lat.has("thickness")) lat.fail("thickness", "only a 2-D lattice has a plate thickness");
+    if (dim == 2)
+      sp.thickness = lat.number("thickness", positive());
+    else if (lat.has("thickness"))
+      lat.fail("thickness", "only a 2-D lattice has a plate thickness");
     lat.finish();
   }
   // [time_step]
   {
     auto ts = top.optional_table("time_step");
-    TomlReader t = ts ? *ts : TomlReader(root.insert("time_step", toml::table{}).first->second.ref<toml::table>(), path, "time_step");
+    TomlReader t =
+        ts ? *ts
+           : TomlReader(root.insert("time_step", toml::table{}).first->second.ref<toml::table>(),
+                        path, "time_step");
     cf.time_step.safety = t.number_or("safety", 0.5, in_range(1e-6, 1.0));
     cf.time_step.max_compression = t.number_or("max_compression", 0.1, in_range(0.0, 0.5));
     cf.time_step.dt = t.optional_number("dt", positive());
@@ -198,7 +221,8 @@ CaseFile read_case_file(const std::string& path) {
     ph.finish();
   }
   auto check_phase = [&](TomlReader& t, const std::string& key, const std::string& name) {
-    if (!phases.count(name)) t.fail(key, "unknown phase '" + name + "' (define it in a [[phase]] table)");
+    if (!phases.count(name))
+      t.fail(key, "unknown phase '" + name + "' (define it in a [[phase]] table)");
   };
   // [[bond]]
   for (TomlReader& b : top.table_array("bond")) {
@@ -206,7 +230,8 @@ CaseFile read_case_file(const std::string& path) {
     check_phase(b, "phases", bt.phase_a);
     check_phase(b, "phases", bt.phase_b);
     if (lattice_shells(sp.lattice) == 2 && !bt.next && !bt.target)
-      b.fail_here("the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
+      b.fail_here(
+          "the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
     cf.model.bond_types.push_back(bt);
   }
   // [specimen]
@@ -237,14 +262,16 @@ CaseFile read_case_file(const std::string& path) {
   for (TomlReader& g : top.tables("group")) {
     GroupSpec gs;
     gs.name = g.string("name");
-    if (!groups.emplace(gs.name, 0).second) g.fail("name", "group '" + gs.name + "' is defined twice");
+    if (!groups.emplace(gs.name, 0).second)
+      g.fail("name", "group '" + gs.name + "' is defined twice");
     TomlReader sh = g.table("region");
     gs.region = read_shape(sh, dim);
     g.finish();
     cf.model.groups.push_back(gs);
   }
   auto check_group = [&](TomlReader& t, const std::string& name) {
-    if (!groups.count(name)) t.fail("group", "unknown group '" + name + "' (define it in a [[group]] table)");
+    if (!groups.count(name))
+      t.fail("group", "unknown group '" + name + "' (define it in a [[group]] table)");
   };
   // [[initial_velocity]]
   for (TomlReader& iv : top.tables("initial_velocity")) {
@@ -253,12 +280,15 @@ CaseFile read_case_file(const std::string& path) {
     check_group(iv, s.group);
     for (int d = 0; d < 3; ++d) {
       const std::string key = std::string("v") + kComponents[d];
-      if (!iv.has(key)) continue;
-      if (d >= dim) iv.fail(key, "a 2-D case has no z component");
+      if (!iv.has(key))
+        continue;
+      if (d >= dim)
+        iv.fail(key, "a 2-D case has no z component");
       s.value[d] = iv.number(key);
       s.mask |= std::uint8_t(1u << d);
     }
-    if (s.mask == 0) iv.fail_here("give at least one of vx, vy" + std::string(dim == 3 ? ", vz" : ""));
+    if (s.mask == 0)
+      iv.fail_here("give at least one of vx, vy" + std::string(dim == 3 ? ", vz" : ""));
     iv.finish();
     cf.model.initial_velocities.push_back(s);
   }
@@ -273,11 +303,14 @@ CaseFile read_case_file(const std::string& path) {
     ContactSettings& c = cf.model.contacts;
     if (auto ct = top.optional_table("contacts")) {
       const std::string mode = ct->string("mode", {"off", "paper", "dynamic"});
-      c.mode = mode == "off" ? ContactMode::Off : mode == "paper" ? ContactMode::Paper : ContactMode::Dynamic;
+      c.mode = mode == "off"     ? ContactMode::Off
+               : mode == "paper" ? ContactMode::Paper
+                                 : ContactMode::Dynamic;
       c.law.activation = ct->number_or("activation", 0.1 * sp.r0, positive());
       if (c.mode == ContactMode::Paper) {
         c.candidate_radius = ct->number_or("radius", 10 * sp.r0, positive());
-        if (c.candidate_radius < c.law.activation) ct->fail("radius", "expected radius >= activation");
+        if (c.candidate_radius < c.law.activation)
+          ct->fail("radius", "expected radius >= activation");
       } else if (ct->has("radius")) {
         ct->fail("radius", "only used by mode = \"paper\"");
       }
@@ -294,7 +327,8 @@ CaseFile read_case_file(const std::string& path) {
     const std::string type = p.string("type", {"point", "group"});
     if (type == "point") {
       const auto at = p.numbers("at", std::size_t(dim));
-      for (int d = 0; d < dim; ++d) ps.at[d] = at[d];
+      for (int d = 0; d < dim; ++d)
+        ps.at[d] = at[d];
     } else {
       ps.kind = ProbeSpec::Kind::Group;
       ps.group = p.string("group");
@@ -306,7 +340,10 @@ CaseFile read_case_file(const std::string& path) {
   // [output]
   {
     auto out = top.optional_table("output");
-    TomlReader o = out ? *out : TomlReader(root.insert("output", toml::table{}).first->second.ref<toml::table>(), path, "output");
+    TomlReader o =
+        out ? *out
+            : TomlReader(root.insert("output", toml::table{}).first->second.ref<toml::table>(),
+                         path, "output");
     if (auto times = o.optional_numbers("frame_times", 0)) {
       cf.output.frame_times = *times;
       for (std::size_t k = 0; k < times->size(); ++k)

@@ -14,8 +14,8 @@ struct ProbeSpec {
   enum class Kind { Point, Group };
   std::string name;
   Kind kind = Kind::Point;
-  Vec3 at{0, 0, 0};   // point probe: the particle nearest to this point at t = 0 [m]
-  std::string group;  // group probe: resultant over the group
+  Vec3 at{0, 0, 0};  // point probe: the particle nearest to this point at t = 0 [m]
+  std::string group; // group probe: resultant over the group
 };
 
 struct TimeStepSpec {
@@ -34,7 +34,7 @@ struct OutputSpec {
 struct CaseFile {
   std::string path;
   std::string name;
-  double end_time = 0;  // [s]
+  double end_time = 0; // [s]
   TimeStepSpec time_step;
   ModelSpec model;
   std::vector<ProbeSpec> probes;

@@ -13,7 +13,8 @@ std::string TomlReader::location(const toml::node* n) const {
   std::ostringstream s;
   s << file_;
   const toml::source_region& src = n ? n->source() : table_->source();
-  if (src.begin.line > 0) s << ":" << src.begin.line << ":" << src.begin.column;
+  if (src.begin.line > 0)
+    s << ":" << src.begin.line << ":" << src.begin.column;
   return s.str();
 }
 
@@ -40,7 +41,8 @@ double TomlReader::as_number(const std::string& key, toml::node& n, const Check&
   } else {
     fail(key, "expected a number");
   }
-  if (!std::isfinite(v)) fail(key, "expected a finite number");
+  if (!std::isfinite(v))
+    fail(key, "expected a finite number");
   if (check) {
     const std::string why = check(v);
     if (!why.empty()) {
@@ -55,18 +57,21 @@ double TomlReader::as_number(const std::string& key, toml::node& n, const Check&
 
 double TomlReader::number(const std::string& key, const Check& check) {
   toml::node* n = node(key);
-  if (!n) fail_here("missing required key '" + key + "'");
+  if (!n)
+    fail_here("missing required key '" + key + "'");
   return as_number(key, *n, check);
 }
 
 std::optional<double> TomlReader::optional_number(const std::string& key, const Check& check) {
   toml::node* n = node(key);
-  if (!n) return std::nullopt;
+  if (!n)
+    return std::nullopt;
   return as_number(key, *n, check);
 }
 
 double TomlReader::number_or(const std::string& key, double fallback, const Check& check) {
-  if (auto v = optional_number(key, check)) return *v;
+  if (auto v = optional_number(key, check))
+    return *v;
   table_->insert(key, fallback);
   return fallback;
 }
@@ -74,9 +79,11 @@ double TomlReader::number_or(const std::string& key, double fallback, const Chec
 std::optional<long long> TomlReader::optional_integer(const std::string& key, long long lo,
                                                       long long hi) {
   toml::node* n = node(key);
-  if (!n) return std::nullopt;
+  if (!n)
+    return std::nullopt;
   auto i = n->value_exact<int64_t>();
-  if (!i) fail(key, "expected an integer");
+  if (!i)
+    fail(key, "expected an integer");
   if (*i < lo || *i > hi)
     fail(key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
                   "], got " + std::to_string(*i));
@@ -84,15 +91,18 @@ std::optional<long long> TomlReader::optional_integer(const std::string& key, lo
 }
 
 long long TomlReader::integer(const std::string& key, long long lo, long long hi) {
-  if (!table_->contains(key)) fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key))
+    fail_here("missing required key '" + key + "'");
   return *optional_integer(key, lo, hi);
 }
 
 std::optional<std::string> TomlReader::optional_string(const std::string& key) {
   toml::node* n = node(key);
-  if (!n) return std::nullopt;
+  if (!n)
+    return std::nullopt;
   auto s = n->value_exact<std::string>();
-  if (!s) fail(key, "expected a string");
+  if (!s)
+    fail(key, "expected a string");
   return *s;
 }
 
@@ -103,7 +113,8 @@ bool TomlReader::boolean_or(const std::string& key, bool fallback) {
     return fallback;
   }
   auto b = n->value_exact<bool>();
-  if (!b) fail(key, "expected true or false");
+  if (!b)
+    fail(key, "expected true or false");
   return *b;
 }
 
@@ -139,36 +150,45 @@ std::string TomlReader::string_or(const std::string& key, const std::string& fal
 std::optional<std::vector<double>> TomlReader::optional_numbers(const std::string& key,
                                                                 std::size_t size) {
   toml::node* n = node(key);
-  if (!n) return std::nullopt;
+  if (!n)
+    return std::nullopt;
   toml::array* a = n->as_array();
-  const std::string want = size ? "an array of " + std::to_string(size) + " numbers"
-                                : "a non-empty array of numbers";
-  if (!a || (size && a->size() != size) || a->empty()) fail(key, "expected " + want);
+  const std::string want =
+      size ? "an array of " + std::to_string(size) + " numbers" : "a non-empty array of numbers";
+  if (!a || (size && a->size() != size) || a->empty())
+    fail(key, "expected " + want);
   std::vector<double> out;
   for (toml::node& e : *a) {
-    if (auto d = e.value_exact<double>()) out.push_back(*d);
-    else if (auto i = e.value_exact<int64_t>()) out.push_back(double(*i));
-    else fail(key, "expected " + want);
-    if (!std::isfinite(out.back())) fail(key, "expected finite numbers");
+    if (auto d = e.value_exact<double>())
+      out.push_back(*d);
+    else if (auto i = e.value_exact<int64_t>())
+      out.push_back(double(*i));
+    else
+      fail(key, "expected " + want);
+    if (!std::isfinite(out.back()))
+      fail(key, "expected finite numbers");
   }
   return out;
 }
 
 std::vector<double> TomlReader::numbers(const std::string& key, std::size_t size) {
-  if (!table_->contains(key)) fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key))
+    fail_here("missing required key '" + key + "'");
   return *optional_numbers(key, size);
 }
 
 std::vector<std::string> TomlReader::strings(const std::string& key, std::size_t size) {
   toml::node* n = node(key);
-  if (!n) fail_here("missing required key '" + key + "'");
+  if (!n)
+    fail_here("missing required key '" + key + "'");
   toml::array* a = n->as_array();
   if (!a || (size && a->size() != size) || a->empty())
     fail(key, "expected an array of " + (size ? std::to_string(size) + " " : "") + "strings");
   std::vector<std::string> out;
   for (toml::node& e : *a) {
     auto s = e.value_exact<std::string>();
-    if (!s) fail(key, "expected an array of strings");
+    if (!s)
+      fail(key, "expected an array of strings");
     out.push_back(*s);
   }
   return out;
@@ -176,9 +196,11 @@ std::vector<std::string> TomlReader::strings(const std::string& key, std::size_t
 
 std::optional<TomlReader> TomlReader::optional_table(const std::string& key) {
   toml::node* n = node(key);
-  if (!n) return std::nullopt;
+  if (!n)
+    return std::nullopt;
   toml::table* t = n->as_table();
-  if (!t) fail(key, "expected a table");
+  if (!t)
+    fail(key, "expected a table");
   return TomlReader(*t, file_, where_.empty() ? key : where_ + "." + key);
 }
 
@@ -193,23 +215,29 @@ TomlReader TomlReader::table(const std::string& key) {
 std::vector<TomlReader> TomlReader::tables(const std::string& key) {
   std::vector<TomlReader> out;
   toml::node* n = node(key);
-  if (!n) return out;
+  if (!n)
+    return out;
   toml::array* a = n->as_array();
-  if (!a) fail(key, "expected an array of tables ([[" + key + "]])");
+  if (!a)
+    fail(key, "expected an array of tables ([[" + key + "]])");
   std::size_t k = 0;
   for (toml::node& e : *a) {
     toml::table* t = e.as_table();
-    if (!t) fail(key, "expected an array of tables ([[" + key + "]])");
-    const std::string w = (where_.empty() ? key : where_ + "." + key) + "[" + std::to_string(k++) + "]";
+    if (!t)
+      fail(key, "expected an array of tables ([[" + key + "]])");
+    const std::string w =
+        (where_.empty() ? key : where_ + "." + key) + "[" + std::to_string(k++) + "]";
     out.emplace_back(*t, file_, w);
   }
   return out;
 }
 
 std::vector<TomlReader> TomlReader::table_array(const std::string& key) {
-  if (!table_->contains(key)) fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key))
+    fail_here("missing required key '" + key + "'");
   auto out = tables(key);
-  if (out.empty()) fail(key, "expected a non-empty array of tables");
+  if (out.empty())
+    fail(key, "expected a non-empty array of tables");
   return out;
 }
 
@@ -232,7 +260,8 @@ TomlReader::Check finite() {
 }
 TomlReader::Check in_range(double lo, double hi) {
   return [lo, hi](double v) {
-    if (v >= lo && v <= hi) return std::string();
+    if (v >= lo && v <= hi)
+      return std::string();
     std::ostringstream s;
     s << "a number in [" << lo << ", " << hi << "]";
     return s.str();
@@ -245,7 +274,8 @@ toml::table parse_toml_file(const std::string& path) {
   } catch (const toml::parse_error& e) {
     std::ostringstream s;
     s << path;
-    if (e.source().begin.line > 0) s << ":" << e.source().begin.line << ":" << e.source().begin.column;
+    if (e.source().begin.line > 0)
+      s << ":" << e.source().begin.line << ":" << e.source().begin.column;
     s << ": TOML syntax error: " << e.description();
     throw CaseError(s.str());
   }

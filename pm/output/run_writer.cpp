@@ -14,7 +14,6 @@
 #include "run_layout.hpp"
 #include "xdmf.hpp"
 
-
 namespace pm {
 
 namespace {

@@ -29,7 +29,8 @@ std::vector<ResolvedProbe> resolve_probes(const std::vector<ProbeSpec>& specs, c
           r.particles = g.particles;
           found = true;
         }
-      if (!found) throw std::invalid_argument("probe '" + s.name + "': unknown group '" + s.group + "'");
+      if (!found)
+        throw std::invalid_argument("probe '" + s.name + "': unknown group '" + s.group + "'");
     }
     out.push_back(std::move(r));
   }
@@ -38,7 +39,8 @@ std::vector<ResolvedProbe> resolve_probes(const std::vector<ProbeSpec>& specs, c
 
 Vec3 probe_force(const ResolvedProbe& probe, const Particles& p) {
   Vec3 f{0, 0, 0};
-  for (std::uint32_t i : probe.particles) f = f + p.force(i);
+  for (std::uint32_t i : probe.particles)
+    f = f + p.force(i);
   return f;
 }
 

@@ -14,9 +14,11 @@ double Progress::elapsed() const {
 }
 
 void Progress::update(std::uint64_t step, double time, std::uint64_t broken) {
-  if (!enabled_) return;
+  if (!enabled_)
+    return;
   const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_).count() < 0.5) return;
+  if (std::chrono::duration<double>(now - last_).count() < 0.5)
+    return;
   last_ = now;
   draw(step, time, broken);
 }
@@ -28,7 +30,8 @@ void Progress::draw(std::uint64_t step, double time, std::uint64_t broken) {
   const int width = 24;
   const int filled = total_ ? int(double(width) * double(step) / double(total_)) : width;
   char buf[256];
-  std::snprintf(buf, sizeof buf, "\r[%s%s] step %llu/%llu  t = %.4e s  %.3g steps/s  ETA %.0f s  broken %llu   ",
+  std::snprintf(buf, sizeof buf,
+                "\r[%s%s] step %llu/%llu  t = %.4e s  %.3g steps/s  ETA %.0f s  broken %llu   ",
                 std::string(std::size_t(filled), '#').c_str(),
                 std::string(std::size_t(width - filled), ' ').c_str(), (unsigned long long)step,
                 (unsigned long long)total_, time, rate, eta, (unsigned long long)broken);
@@ -36,7 +39,8 @@ void Progress::draw(std::uint64_t step, double time, std::uint64_t broken) {
 }
 
 void Progress::finish(std::uint64_t step, double time, std::uint64_t broken) {
-  if (!enabled_) return;
+  if (!enabled_)
+    return;
   draw(step, time, broken);
   out_ << "\n";
 }

@@ -17,10 +17,11 @@ namespace pm {
 namespace {
 
 std::vector<std::string> series_columns(const std::vector<ResolvedProbe>& probes, int dim) {
-  std::vector<std::string> c = {"time",   "step",  "kinetic",  "bond",         "contact",
-                                "broken", "work",  "residual", "broken_bonds", "active_contacts"};
+  std::vector<std::string> c = {"time",   "step", "kinetic",  "bond",         "contact",
+                                "broken", "work", "residual", "broken_bonds", "active_contacts"};
   for (const ResolvedProbe& p : probes)
-    for (int d = 0; d < dim; ++d) c.push_back(p.name + "_f" + "xyz"[d]);
+    for (int d = 0; d < dim; ++d)
+      c.push_back(p.name + "_f" + "xyz"[d]);
   return c;
 }
 
@@ -32,29 +33,40 @@ double energy_scale(const EnergyLedger& e) {
 std::vector<double> series_row(const Simulation& sim, const EnergyLedger& e,
                                const std::vector<ResolvedProbe>& probes) {
   const State& s = sim.state();
-  std::vector<double> row = {s.time,     double(s.step), e.kinetic,  e.bond,
-                             e.contact,  e.broken,       e.work,     e.residual(),
-                             double(s.broken_bonds), double(sim.contacts().active_pairs())};
+  std::vector<double> row = {s.time,
+                             double(s.step),
+                             e.kinetic,
+                             e.bond,
+                             e.contact,
+                             e.broken,
+                             e.work,
+                             e.residual(),
+                             double(s.broken_bonds),
+                             double(sim.contacts().active_pairs())};
   for (const ResolvedProbe& p : probes) {
     const Vec3 f = probe_force(p, s.particles);
-    for (int d = 0; d < s.particles.dim; ++d) row.push_back(f[d]);
+    for (int d = 0; d < s.particles.dim; ++d)
+      row.push_back(f[d]);
   }
   return row;
 }
 
 // Frame times: the explicit list, or every interval from 0 to end_time inclusive.
 std::vector<double> frame_schedule(const CaseFile& cf) {
-  if (!cf.output.frame_times.empty()) return cf.output.frame_times;
+  if (!cf.output.frame_times.empty())
+    return cf.output.frame_times;
   std::vector<double> t;
   const double h = *cf.output.frame_interval;
-  for (long k = 0; double(k) * h <= cf.end_time * (1 + 1e-12); ++k) t.push_back(double(k) * h);
+  for (long k = 0; double(k) * h <= cf.end_time * (1 + 1e-12); ++k)
+    t.push_back(double(k) * h);
   return t;
 }
 
 } // namespace
 
 int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
+  if (opt.threads > 0)
+    omp_set_num_threads(opt.threads);
 
   BuiltModel built;
   try {
@@ -64,7 +76,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     return kExitCase;
   }
   Model& model = built.model;
-  const double k_contact = model.contacts.mode == ContactMode::Off ? 0.0 : model.contacts.law.stiffness;
+  const double k_contact =
+      model.contacts.mode == ContactMode::Off ? 0.0 : model.contacts.law.stiffness;
   const StableStep st = stable_time_step(built.state.slots, model.classes, built.state.particles,
                                          model.motion, cf.time_step.max_compression, k_contact);
   model.dt = cf.time_step.dt ? *cf.time_step.dt : cf.time_step.safety * st.bound;
@@ -86,7 +99,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
   Simulation sim(std::move(built.model), std::move(built.state));
   const Particles& p = sim.state().particles;
   std::size_t bonds = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) bonds += sim.state().slots.initial_count[i];
+  for (std::size_t i = 0; i < p.size(); ++i)
+    bonds += sim.state().slots.initial_count[i];
   bonds /= 2;
 
   log << std::setprecision(4);
@@ -96,8 +110,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
       << sim.kernel_name() << ", " << omp_get_max_threads() << " threads\n"
       << "  time step dt = " << sim.model().dt << " s; stable bound 2/omega_max = " << st.bound
       << " s (Gershgorin, bonds at " << (1 - st.max_compression) << " r_rest"
-      << (k_contact > 0 ? ", contacts included" : "") << "); margin bound/dt = "
-      << st.bound / sim.model().dt << "\n"
+      << (k_contact > 0 ? ", contacts included" : "")
+      << "); margin bound/dt = " << st.bound / sim.model().dt << "\n"
       << "  " << nsteps << " steps to t = " << cf.end_time << " s\n";
   if (cf.model.specimen.lattice == LatticeKind::Bcc3DNearest)
     log << "  warning: bcc3d_nearest has C11 = C12 (no stiffness against tetragonal shear) and "
@@ -106,7 +120,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
   std::error_code ec;
   std::filesystem::create_directories(opt.out_dir, ec);
   if (ec) {
-    log << "pmfrag: cannot create output directory '" << opt.out_dir << "': " << ec.message() << "\n";
+    log << "pmfrag: cannot create output directory '" << opt.out_dir << "': " << ec.message()
+        << "\n";
     return kExitIo;
   }
   const std::string h5 = (std::filesystem::path(opt.out_dir) / (cf.name + ".h5")).string();
@@ -115,8 +130,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
   resolved << cf.resolved_toml << "\n\n# Derived at run time\n[resolved]\n"
            << std::setprecision(17) << "dt = " << sim.model().dt << "\nstable_bound = " << st.bound
            << "\nsteps = " << nsteps << "\nparticles = " << p.size() << "\nbonds = " << bonds
-           << "\ncontact_stiffness = " << sim.model().contacts.law.stiffness
-           << "\nkernel = \"" << sim.kernel_name() << "\"\nthreads = " << omp_get_max_threads() << "\n";
+           << "\ncontact_stiffness = " << sim.model().contacts.law.stiffness << "\nkernel = \""
+           << sim.kernel_name() << "\"\nthreads = " << omp_get_max_threads() << "\n";
   RunMetadata meta;
   meta.case_toml = resolved.str();
   meta.case_path = cf.path;
@@ -147,9 +162,12 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
           failure = why.str();
           balanced = false;
         }
-        if (cf.output.breaks) writer.append_break_events(sim.take_break_events());
-        else sim.take_break_events();
-        while (next_series <= t + half) next_series += cf.output.series_interval;
+        if (cf.output.breaks)
+          writer.append_break_events(sim.take_break_events());
+        else
+          sim.take_break_events();
+        while (next_series <= t + half)
+          next_series += cf.output.series_interval;
       }
       bool frame = false;
       while (next_frame < frames.size() && frames[next_frame] <= t + half) {
@@ -197,18 +215,20 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     const double scale = energy_scale(e);
     log << std::setprecision(4) << (code == kExitOk ? "done" : "STOPPED") << ": "
         << sim.state().step << " steps in " << wall << " s ("
-        << double(p.size()) * double(sim.state().step) / std::max(wall, 1e-9) << " particle-steps/s)\n"
+        << double(p.size()) * double(sim.state().step) / std::max(wall, 1e-9)
+        << " particle-steps/s)\n"
         << "  broken bonds " << sim.state().broken_bonds << " of " << bonds << "\n"
         << "  energy [J]: kinetic " << e.kinetic << ", bond " << e.bond << ", contact " << e.contact
-        << ", broken " << e.broken << ", work in " << e.work << ", balance residual " << e.residual()
-        << " (" << e.residual() / scale << " of the energy scale)\n"
+        << ", broken " << e.broken << ", work in " << e.work << ", balance residual "
+        << e.residual() << " (" << e.residual() / scale << " of the energy scale)\n"
         << "  output: " << h5 << " (+ .xmf, _series.csv)\n";
   } catch (const std::runtime_error& e) {
     log << "\npmfrag: output error: " << e.what() << "\n";
     return kExitIo;
   }
   if (code == kExitUnstable)
-    log << "pmfrag: run unstable: " << failure << "\n  the last state was written to " << h5 << "\n";
+    log << "pmfrag: run unstable: " << failure << "\n  the last state was written to " << h5
+        << "\n";
   return code;
 }
 

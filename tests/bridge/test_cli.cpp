@@ -117,8 +117,10 @@ TEST(BridgeCli, BadArgumentsExitWith2) {
 TEST(BridgeCli, ForwardOfACaseFileReportsEveryBondType) {
   const CliRun r = run({"forward", std::string(PMFRAG_SOURCE_DIR) + "/cases/drop_weight_hex.toml"});
   ASSERT_EQ(r.code, 0) << r.err;
-  for (const char* name : {"'plate'", "'ore'", "'interface'"}) EXPECT_TRUE(has(r.out, name)) << name;
-  EXPECT_TRUE(has(r.out, "E (plane stress)                                     2e+11  Pa")) << r.out;
+  for (const char* name : {"'plate'", "'ore'", "'interface'"})
+    EXPECT_TRUE(has(r.out, name)) << name;
+  EXPECT_TRUE(has(r.out, "E (plane stress)                                     2e+11  Pa"))
+      << r.out;
 }
 
 TEST(BridgeCli, MdMap) {

@@ -37,7 +37,8 @@ int line_of(const std::string& path, const std::string& needle) {
   std::ifstream in(path);
   std::string line;
   for (int n = 1; std::getline(in, line); ++n)
-    if (line.find(needle) != std::string::npos) return n;
+    if (line.find(needle) != std::string::npos)
+      return n;
   return -1;
 }
 
@@ -97,7 +98,8 @@ TEST(CaseFile, BadValuesSayWhatWasExpected) {
   p = variant("density = 2700", "density = \"heavy\"", "string_density");
   expect_error(p, line_of(p, "density"), "density: expected a number");
   p = variant("kind = \"hex2d\"", "kind = \"square\"", "bad_kind");
-  expect_error(p, line_of(p, "kind"), "expected one of 'hex2d', 'bcc3d' or 'bcc3d_nearest', got 'square'");
+  expect_error(p, line_of(p, "kind"),
+               "expected one of 'hex2d', 'bcc3d' or 'bcc3d_nearest', got 'square'");
   p = variant("k = 8.66e7", "k = 8.66e7\nG = 1.0", "k_and_G");
   expect_error(p, line_of(p, "[[bond]]"), "exactly one of 'k'");
   p = variant("q = 14", "q = 5", "q_below_p");
@@ -107,12 +109,14 @@ TEST(CaseFile, BadValuesSayWhatWasExpected) {
 }
 
 TEST(CaseFile, ReferencesToUndefinedNamesAreRejected) {
-  auto p = variant("phases = [\"rock\", \"rock\"]", "phases = [\"rock\", \"ore\"]", "unknown_phase");
+  auto p =
+      variant("phases = [\"rock\", \"rock\"]", "phases = [\"rock\", \"ore\"]", "unknown_phase");
   expect_error(p, line_of(p, "phases ="), "unknown phase 'ore'");
-  p = variant("group = \"left\"\ntype = \"fixed\"", "group = \"lft\"\ntype = \"fixed\"", "unknown_group");
+  p = variant("group = \"left\"\ntype = \"fixed\"", "group = \"lft\"\ntype = \"fixed\"",
+              "unknown_group");
   expect_error(p, line_of(p, "\"lft\""), "unknown group 'lft'");
-  p = variant("vx = { t = [0.0, 1.0e-5], value = [0.0, 20.0] }", "vx = { csv = \"no_such_table.csv\" }",
-              "missing_csv");
+  p = variant("vx = { t = [0.0, 1.0e-5], value = [0.0, 20.0] }",
+              "vx = { csv = \"no_such_table.csv\" }", "missing_csv");
   expect_error(p, line_of(p, "no_such_table"), "cannot open time table");
 }
 
@@ -146,13 +150,16 @@ namespace {
 // Every case shipped in cases/ reads and builds (lattice cut, phases, groups all non-empty).
 TEST(CaseFile, ShippedCasesReadAndBuild) {
   int n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(PMFRAG_SOURCE_DIR) + "/cases")) {
-    if (entry.path().extension() != ".toml") continue;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(PMFRAG_SOURCE_DIR) + "/cases")) {
+    if (entry.path().extension() != ".toml")
+      continue;
     SCOPED_TRACE(entry.path().string());
     const pm::CaseFile cf = pm::read_case_file(entry.path().string());
     const pm::BuiltModel b = pm::build_model(cf.model);
     EXPECT_GT(b.state.particles.size(), 1000u);
-    for (const pm::Group& g : b.model.groups) EXPECT_FALSE(g.particles.empty()) << g.name;
+    for (const pm::Group& g : b.model.groups)
+      EXPECT_FALSE(g.particles.empty()) << g.name;
     std::printf("%s: %zu particles, %zu bond classes\n", entry.path().filename().c_str(),
                 b.state.particles.size(), b.model.classes.size() - 1);
     ++n;

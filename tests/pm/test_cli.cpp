@@ -50,7 +50,9 @@ TEST(Cli, BadCaseFileExitsWithCode2AndNamesTheLine) {
 
 TEST(Cli, MultiPhaseImpact2DRunsEndToEnd) {
   ASSERT_EQ(pmfrag("run " + kData + "/cases/golden_impact.toml --out " + kOut +
-                   " --threads 2 --overwrite --no-progress"), 0) << last_log();
+                   " --threads 2 --overwrite --no-progress"),
+            0)
+      << last_log();
   const std::string log = last_log();
   EXPECT_NE(log.find("stable bound"), std::string::npos) << log;
   EXPECT_NE(log.find("balance residual"), std::string::npos) << log;
@@ -65,7 +67,8 @@ TEST(Cli, MultiPhaseImpact2DRunsEndToEnd) {
   EXPECT_TRUE(std::filesystem::exists(kOut + "/golden_impact_series.csv"));
   EXPECT_NE(r.meta().case_toml.find("[resolved]"), std::string::npos);
   // A second run without --overwrite must refuse and leave the first intact.
-  EXPECT_EQ(pmfrag("run " + kData + "/cases/golden_impact.toml --out " + kOut + " --no-progress"), 4);
+  EXPECT_EQ(pmfrag("run " + kData + "/cases/golden_impact.toml --out " + kOut + " --no-progress"),
+            4);
   pm::RunReader again(kOut + "/golden_impact.h5");
   EXPECT_EQ(again.frames().size(), r.frames().size());
 }
@@ -89,7 +92,9 @@ TEST(Cli, UnstableRunStopsWithCode3AndKeepsTheLastState) {
 
 TEST(Cli, BccBlock3DRunsEndToEnd) {
   ASSERT_EQ(pmfrag("run " + kData + "/cases/small_bcc.toml --out " + kOut +
-                   " --threads 2 --overwrite --no-progress"), 0) << last_log();
+                   " --threads 2 --overwrite --no-progress"),
+            0)
+      << last_log();
   pm::RunReader r(kOut + "/small_bcc.h5");
   EXPECT_EQ(r.dim(), 3);
   EXPECT_GE(r.frames().size(), 5u);

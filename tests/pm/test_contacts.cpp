@@ -25,9 +25,9 @@ pm::ModelSpec two_blocks(pm::ContactMode mode, double speed) {
 }
 
 struct Outcome {
-  double min_gap;   // smallest x(right) - x(left) over rows, relative to r0, at the end
-  double vx_left;   // mean x velocity of the left block at the end [m/s]
-  double e_rel;     // |E_end - E_0| / E_0
+  double min_gap; // smallest x(right) - x(left) over rows, relative to r0, at the end
+  double vx_left; // mean x velocity of the left block at the end [m/s]
+  double e_rel;   // |E_end - E_0| / E_0
   std::size_t rebuilds;
 };
 
@@ -38,14 +38,16 @@ Outcome collide(pm::ContactMode mode) {
   const double e0 = sim.energy().kinetic;
   // Long enough for the blocks to pass through each other completely if nothing stops them.
   const double t_end = 30 * r0 / speed;
-  while (sim.state().time < t_end) sim.step();
+  while (sim.state().time < t_end)
+    sim.step();
   const auto& p = sim.state().particles;
   double max_left = -1e9, min_right = 1e9, vx = 0;
   for (auto i : g[0].particles) {
     max_left = std::max(max_left, p.x[0][i]);
     vx += p.v[0][i];
   }
-  for (auto i : g[1].particles) min_right = std::min(min_right, p.x[0][i]);
+  for (auto i : g[1].particles)
+    min_right = std::min(min_right, p.x[0][i]);
   const pm::EnergyLedger e = sim.energy();
   return {(min_right - max_left) / r0, vx / double(g[0].particles.size()),
           std::abs(e.kinetic + e.bond + e.contact - e0) / e0, sim.contacts().rebuilds()};
@@ -80,11 +82,13 @@ double min_nonbonded_distance(const pm::Simulation& sim) {
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       const double d = pm::norm(p.position(i) - p.position(j));
-      if (d >= best) continue;
+      if (d >= best)
+        continue;
       bool bonded = false;
       for (int kk = 0; kk < sl.stride; ++kk)
         bonded = bonded || (sl.neighbour[sl.slot(i, kk)] == j && sl.intact(sl.slot(i, kk)));
-      if (!bonded) best = d;
+      if (!bonded)
+        best = d;
     }
   return best;
 }
@@ -114,7 +118,8 @@ double crushed_min_distance(pm::ContactMode mode) {
   pm::Simulation sim = make_sim(s, 0.3, 0.5);
   double best = 1e9;
   while (sim.state().time < 3 * r0 / 200.0) { // the punch travels 3 r0
-    for (int n = 0; n < 20; ++n) sim.step();
+    for (int n = 0; n < 20; ++n)
+      sim.step();
     best = std::min(best, min_nonbonded_distance(sim));
   }
   return best / r0;

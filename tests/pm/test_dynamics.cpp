@@ -28,7 +28,8 @@ TEST(Dynamics, TwoParticlesOscillateWithHarmonicPeriod) {
     const double t0 = sim.state().time;
     sim.step();
     const double cur = sim.state().particles.v[0][1] - sim.state().particles.v[0][0];
-    if (prev < 0 && cur >= 0) crossings.push_back(t0 + (sim.state().time - t0) * (-prev) / (cur - prev));
+    if (prev < 0 && cur >= 0)
+      crossings.push_back(t0 + (sim.state().time - t0) * (-prev) / (cur - prev));
     prev = cur;
   }
   const double measured = (crossings.back() - crossings.front()) / (double(crossings.size() - 1));
@@ -37,11 +38,13 @@ TEST(Dynamics, TwoParticlesOscillateWithHarmonicPeriod) {
 
 TEST(Dynamics, PerfectLatticeAtRestStaysAtRest) {
   pm::Simulation sim = make_sim(hex_spec(30 * r0, 30 * r0));
-  for (int s = 0; s < 2000; ++s) sim.step();
+  for (int s = 0; s < 2000; ++s)
+    sim.step();
   const auto& p = sim.state().particles;
   double vmax = 0;
   for (int d = 0; d < 2; ++d)
-    for (double v : p.v[d]) vmax = std::max(vmax, std::abs(v));
+    for (double v : p.v[d])
+      vmax = std::max(vmax, std::abs(v));
   // Round-off in the lattice positions leaves forces ~1e-16 k r0; nothing may grow.
   EXPECT_LT(vmax, 1e-9);
 }
@@ -53,12 +56,14 @@ double total_energy(const pm::Simulation& sim) {
 
 TEST(Dynamics, IntactLatticeConservesEnergyAndMomentum) {
   for (auto spec : {hex_spec(40 * r0, 40 * r0), bcc_spec(8 * r0)}) {
-    pm::Simulation sim = make_sim(spec, 0.1, 0.0, [](pm::State& s) { random_velocities(s, 1.0, 7); });
+    pm::Simulation sim =
+        make_sim(spec, 0.1, 0.0, [](pm::State& s) { random_velocities(s, 1.0, 7); });
     const double e0 = total_energy(sim);
     const auto& p = sim.state().particles;
     auto momentum = [&](int d) {
       double m = 0;
-      for (std::size_t i = 0; i < p.size(); ++i) m += sim.model().motion[p.motion[i]].mass * p.v[d][i];
+      for (std::size_t i = 0; i < p.size(); ++i)
+        m += sim.model().motion[p.motion[i]].mass * p.v[d][i];
       return m;
     };
     const double m_scale = sim.model().motion[0].mass * 1.0 * std::sqrt(double(p.size()));
@@ -73,15 +78,18 @@ TEST(Dynamics, IntactLatticeConservesEnergyAndMomentum) {
       }
       return sum / steps;
     };
-    for (int s = 0; s < 2000; ++s) sim.step();
+    for (int s = 0; s < 2000; ++s)
+      sim.step();
     const double first = window_mean(1000);
-    for (int s = 0; s < 8000; ++s) sim.step();
+    for (int s = 0; s < 8000; ++s)
+      sim.step();
     const double last = window_mean(1000);
     std::printf("dim %d: E0 %.9e first-window %.9e last-window %.9e drift %.3e\n", p.dim, e0, first,
                 last, (last - first) / e0);
     EXPECT_LT(std::abs(last - first) / e0, 1e-6) << "dim " << p.dim;
     EXPECT_LT(std::abs(first - e0) / e0, 1e-2) << "offset from the initial energy";
-    for (int d = 0; d < p.dim; ++d) EXPECT_LT(std::abs(momentum(d)), 1e-10 * m_scale);
+    for (int d = 0; d < p.dim; ++d)
+      EXPECT_LT(std::abs(momentum(d)), 1e-10 * m_scale);
   }
 }
 
@@ -89,14 +97,18 @@ TEST(Dynamics, TimeReversible) {
   pm::Simulation sim = make_sim(hex_spec(20 * r0, 20 * r0), 0.2, 0.0,
                                 [](pm::State& s) { random_velocities(s, 5.0, 3); });
   const auto x0 = sim.state().particles.x;
-  for (int s = 0; s < 500; ++s) sim.step();
+  for (int s = 0; s < 500; ++s)
+    sim.step();
   auto& p = sim.mutable_state().particles;
   for (int d = 0; d < 2; ++d)
-    for (double& v : p.v[d]) v = -v;
-  for (int s = 0; s < 500; ++s) sim.step();
+    for (double& v : p.v[d])
+      v = -v;
+  for (int s = 0; s < 500; ++s)
+    sim.step();
   double err = 0;
   for (int d = 0; d < 2; ++d)
-    for (std::size_t i = 0; i < p.size(); ++i) err = std::max(err, std::abs(p.x[d][i] - x0[d][i]));
+    for (std::size_t i = 0; i < p.size(); ++i)
+      err = std::max(err, std::abs(p.x[d][i] - x0[d][i]));
   EXPECT_LT(err, 1e-12 * r0 * 1e3); // round-off only
 }
 
@@ -112,8 +124,10 @@ TEST(Dynamics, BitwiseIdenticalForOneAndTwoThreads) {
         spec.contacts.law = {0.5 * r0, k};
         spec.contacts.skin = 0.3 * r0;
       }
-      pm::Simulation sim = make_sim(spec, 0.2, 0.0, [](pm::State& s) { random_velocities(s, 300.0, 11); });
-      for (int s = 0; s < 800; ++s) sim.step();
+      pm::Simulation sim =
+          make_sim(spec, 0.2, 0.0, [](pm::State& s) { random_velocities(s, 300.0, 11); });
+      for (int s = 0; s < 800; ++s)
+        sim.step();
       return std::make_pair(sim.state().particles.x, sim.state().broken_bonds);
     };
     const auto a = run(1);
@@ -123,7 +137,8 @@ TEST(Dynamics, BitwiseIdenticalForOneAndTwoThreads) {
     EXPECT_EQ(a.second, b.second);
     for (int d = 0; d < 2; ++d) {
       ASSERT_EQ(a.first[d].size(), b.first[d].size());
-      EXPECT_EQ(0, std::memcmp(a.first[d].data(), b.first[d].data(), a.first[d].size() * sizeof(double)))
+      EXPECT_EQ(
+          0, std::memcmp(a.first[d].data(), b.first[d].data(), a.first[d].size() * sizeof(double)))
           << "contacts " << contacts;
     }
   }

@@ -71,7 +71,10 @@ TEST(ForceLaw, FixedExponentKernelEqualsRuntimeKernel) {
 
 TEST(ForceLaw, PaperTableOfBondProperties) {
   // physics.md section 1: r_m/r0 and F_max/(k r0).
-  struct Row { int p, q; double rm, fmax; };
+  struct Row {
+    int p, q;
+    double rm, fmax;
+  };
   for (const Row& row : {Row{7, 14, 1.104, 0.0357}, Row{5, 10, 1.149, 0.0500},
                          Row{2, 10, 1.223, 0.0669}, Row{3, 5, 1.291, 0.0930}}) {
     const auto law = PowerLaw::from_stiffness(row.p, row.q, k, r0);

@@ -32,7 +32,8 @@ TEST(Fracture, BondBreaksAtTheFirstStepBeyondItsThresholdAndIsRecorded) {
     const double v = 3.0; // [m/s]
     pm::Simulation sim = make_sim(pulled_pair(v, rule, stretch), 0.3);
     const pm::BondClass& bc = sim.model().classes.classes[1];
-    const double rb = rule == pm::BreakRule::PeakForce ? bc.law.peak_distance() : r0 * (1 + stretch);
+    const double rb =
+        rule == pm::BreakRule::PeakForce ? bc.law.peak_distance() : r0 * (1 + stretch);
     EXPECT_NEAR(bc.break_length, rb, 1e-15);
     std::uint64_t expected_step = 0;
     std::vector<pm::BreakEvent> events;
@@ -40,7 +41,8 @@ TEST(Fracture, BondBreaksAtTheFirstStepBeyondItsThresholdAndIsRecorded) {
       sim.step();
       const auto& p = sim.state().particles;
       const double r = std::hypot(p.x[0][1] - p.x[0][0], p.x[1][1] - p.x[1][0]);
-      if (expected_step == 0 && r > rb) expected_step = sim.state().step;
+      if (expected_step == 0 && r > rb)
+        expected_step = sim.state().step;
       events = sim.take_break_events();
       if (events.empty()) {
         ASSERT_LE(r, rb) << "bond still intact beyond its break length";
@@ -53,7 +55,8 @@ TEST(Fracture, BondBreaksAtTheFirstStepBeyondItsThresholdAndIsRecorded) {
     EXPECT_EQ(e.j, 1u);
     EXPECT_GT(e.stretch * r0, rb);
     EXPECT_LT(e.stretch * r0 - rb, v * sim.model().dt * 1.000001); // within one step of travel
-    EXPECT_NEAR(e.energy, bc.law.potential(e.stretch * r0) - bc.law.potential(r0), 1e-12 * std::abs(e.energy));
+    EXPECT_NEAR(e.energy, bc.law.potential(e.stretch * r0) - bc.law.potential(r0),
+                1e-12 * std::abs(e.energy));
     EXPECT_NEAR(e.midpoint[0], 0.5 * e.stretch * r0, 1e-12);
     EXPECT_EQ(sim.state().broken_bonds, 1u);
     EXPECT_EQ(sim.state().slots.intact_count(0), 0);
@@ -70,7 +73,8 @@ TEST(Boundary, FixedGroupStaysAndPrescribedVelocityIsFollowed) {
   pm::Simulation sim = make_sim(pulled_pair(2.0, pm::BreakRule::Never), 0.3);
   const auto x0 = sim.state().particles.position(0);
   const auto x1 = sim.state().particles.position(1);
-  for (int s = 0; s < 1000; ++s) sim.step();
+  for (int s = 0; s < 1000; ++s)
+    sim.step();
   const auto& p = sim.state().particles;
   EXPECT_EQ(p.position(0), x0);
   EXPECT_NEAR(p.x[0][1] - x1[0], 2.0 * sim.state().time, 1e-12 * r0);
@@ -91,14 +95,16 @@ TEST(Boundary, VelocityTableAndAccelerationHistoryIntegrateExactly) {
   pm::ConstraintSpec acc;
   acc.name = acc.group = "right";
   acc.mask = 1;
-  acc.velocity[0] = pm::TimeFunction::integral_of(pm::TimeFunction::constant(1e5), 0.0); // a = 1e5 m/s^2
+  acc.velocity[0] =
+      pm::TimeFunction::integral_of(pm::TimeFunction::constant(1e5), 0.0); // a = 1e5 m/s^2
   s.constraints = {table, acc};
   pm::Simulation sim = make_sim(s, 0.3);
   const auto& p = sim.state().particles;
   const std::uint32_t l = sim.model().groups[0].particles[0];
   const std::uint32_t r = sim.model().groups[1].particles[0];
   const double xl0 = p.x[0][l], xr0 = p.x[0][r];
-  while (sim.state().time < 2e-5) sim.step();
+  while (sim.state().time < 2e-5)
+    sim.step();
   const double t = sim.state().time;
   // Exact integral of the table: ramp to -4 m/s over 1e-5 s, then constant.
   const double ul = -0.5 * 4.0 * 1e-5 - 4.0 * (t - 1e-5);
@@ -118,12 +124,14 @@ TEST(Boundary, InitialVelocityOfAGroupAndMomentumThereafter) {
   const double m = sim.model().motion[0].mass;
   auto py = [&]() {
     double sum = 0;
-    for (double v : p.v[1]) sum += m * v;
+    for (double v : p.v[1])
+      sum += m * v;
     return sum;
   };
   const double p0 = py();
   EXPECT_NEAR(p0, -20.0 * m * double(sim.model().groups[0].particles.size()), 1e-12 * std::abs(p0));
-  for (int k = 0; k < 3000; ++k) sim.step();
+  for (int k = 0; k < 3000; ++k)
+    sim.step();
   EXPECT_NEAR(py(), p0, 1e-9 * std::abs(p0)); // traction-free elsewhere: momentum conserved
 }
 
@@ -142,7 +150,8 @@ TEST(Energy, LedgerBalancesUnderPrescribedPullingWithFracture) {
   pm::Simulation sim = make_sim(s, 0.2);
   double max_rel = 0, max_work = 0;
   while (sim.state().time < 2e-4) {
-    for (int k = 0; k < 200; ++k) sim.step();
+    for (int k = 0; k < 200; ++k)
+      sim.step();
     const pm::EnergyLedger e = sim.energy();
     max_work = std::max(max_work, std::abs(e.work));
     max_rel = std::max(max_rel, std::abs(e.residual()) / std::max(std::abs(e.work), 1e-30));

@@ -24,9 +24,9 @@ struct Summary {
 Summary run_case() {
   const pm::CaseFile cf = pm::read_case_file(kCase);
   pm::BuiltModel b = pm::build_model(cf.model);
-  const auto st = pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles,
-                                       b.model.motion, cf.time_step.max_compression,
-                                       b.model.contacts.law.stiffness);
+  const auto st =
+      pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles, b.model.motion,
+                           cf.time_step.max_compression, b.model.contacts.law.stiffness);
   b.model.dt = cf.time_step.safety * st.bound;
   pm::Simulation sim(std::move(b.model), std::move(b.state));
   Summary s;
@@ -45,14 +45,16 @@ Summary run_case() {
     mxx += p.x[0][i] * p.x[0][i];
     myy += p.x[1][i] * p.x[1][i];
   }
-  s.values = {double(sim.state().step), e.kinetic, e.bond, e.contact, e.broken, e.work, mx, my, mxx, myy};
+  s.values = {
+      double(sim.state().step), e.kinetic, e.bond, e.contact, e.broken, e.work, mx, my, mxx, myy};
   return s;
 }
 
 TEST(Golden, SmallMultiPhaseImpactMatchesTheGoldenFile) {
   const Summary s = run_case();
   ASSERT_GT(s.events.size(), 10u) << "the golden case should fracture";
-  if (const char* regen = std::getenv("PMFRAG_REGENERATE_GOLDEN"); regen && std::string(regen) == "1") {
+  if (const char* regen = std::getenv("PMFRAG_REGENERATE_GOLDEN");
+      regen && std::string(regen) == "1") {
     std::ofstream out(kGolden);
     out << "# golden_impact: values (step, kinetic, bond, contact, broken, work, sum x, sum y, "
            "sum x^2, sum y^2) then break events (step i j class)\n";
@@ -62,7 +64,8 @@ TEST(Golden, SmallMultiPhaseImpactMatchesTheGoldenFile) {
       out << buf << "\n";
     }
     out << "events " << s.events.size() << "\n";
-    for (const auto& e : s.events) out << e << "\n";
+    for (const auto& e : s.events)
+      out << e << "\n";
     GTEST_SKIP() << "regenerated " << kGolden;
   }
   std::ifstream in(kGolden);

@@ -36,9 +36,11 @@ TEST(Lattice, HexInteriorHasSixNeighboursAtR0) {
   std::size_t six = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     int c = 0;
-    for (int k = 0; k < 6; ++k) c += s.shell[i * 6 + k] != 0;
+    for (int k = 0; k < 6; ++k)
+      c += s.shell[i * 6 + k] != 0;
     const auto& x = s.position[i];
-    const bool interior = x[0] > 1.5 * r0 && x[0] < 18.5 * r0 && x[1] > 1.5 * r0 && x[1] < 18.5 * r0;
+    const bool interior =
+        x[0] > 1.5 * r0 && x[0] < 18.5 * r0 && x[1] > 1.5 * r0 && x[1] < 18.5 * r0;
     if (interior) {
       EXPECT_EQ(c, 6);
     }
@@ -70,7 +72,8 @@ TEST(Lattice, BccHasEightPlusSixNeighbours) {
       }
       const auto& x = s.position[i];
       bool interior = true;
-      for (int d = 0; d < 3; ++d) interior = interior && x[d] > 1.1 * a && x[d] < 8 * r0 - 1.1 * a;
+      for (int d = 0; d < 3; ++d)
+        interior = interior && x[d] > 1.1 * a && x[d] < 8 * r0 - 1.1 * a;
       if (interior) {
         EXPECT_EQ(n1, 8);
         EXPECT_EQ(n2, kind == pm::LatticeKind::Bcc3D ? 6 : 0);

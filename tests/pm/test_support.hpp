@@ -10,9 +10,9 @@
 
 namespace pmtest {
 
-constexpr double r0 = 0.002;      // [m]
-constexpr double k = 8.660254e7;  // [N/m]
-constexpr double rho = 2700;      // [kg/m^3]
+constexpr double r0 = 0.002;     // [m]
+constexpr double k = 8.660254e7; // [N/m]
+constexpr double rho = 2700;     // [kg/m^3]
 
 inline pm::ModelSpec hex_spec(double w, double h, int p = 7, int q = 14,
                               pm::BreakRule rule = pm::BreakRule::Never) {
@@ -53,16 +53,14 @@ inline pm::ModelSpec bcc_spec(double edge) {
 
 // dt = safety * Gershgorin bound.
 inline pm::Simulation make_sim(const pm::ModelSpec& spec, double safety = 0.3,
-                               double compression = 0.0,
-                               void (*init)(pm::State&) = nullptr) {
+                               double compression = 0.0, void (*init)(pm::State&) = nullptr) {
   pm::BuiltModel b = pm::build_model(spec);
-  const pm::StableStep st = pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles,
-                                                 b.model.motion, compression,
-                                                 b.model.contacts.mode == pm::ContactMode::Off
-                                                     ? 0.0
-                                                     : b.model.contacts.law.stiffness);
+  const pm::StableStep st = pm::stable_time_step(
+      b.state.slots, b.model.classes, b.state.particles, b.model.motion, compression,
+      b.model.contacts.mode == pm::ContactMode::Off ? 0.0 : b.model.contacts.law.stiffness);
   b.model.dt = safety * st.bound;
-  if (init) init(b.state);
+  if (init)
+    init(b.state);
   return pm::Simulation(std::move(b.model), std::move(b.state));
 }
 
@@ -77,7 +75,8 @@ inline void random_velocities(pm::State& s, double v_rms, unsigned seed) {
       mean += v;
     }
     mean /= double(p.size());
-    for (auto& v : p.v[d]) v -= mean; // zero net momentum (equal masses)
+    for (auto& v : p.v[d])
+      v -= mean; // zero net momentum (equal masses)
   }
 }
 
