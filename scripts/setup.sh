@@ -5,7 +5,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libhdf5-dev hdf5-tools
-  libtomlplusplus-dev libgtest-dev googletest
+  libtomlplusplus-dev libgtest-dev googletest clang-format
   libdeal.ii-dev
   python3 python3-numpy python3-h5py python3-matplotlib
 )

@@ -21,3 +21,15 @@ pmfrag_add_test(test_bridge_dynamics
   SOURCES bridge/test_wave_pulse.cpp
   LIBS pmfrag::bridge)
 target_compile_options(test_bridge_dynamics PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
+
+# Every C++ file follows the committed .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  file(GLOB_RECURSE PMFRAG_FORMATTED_SOURCES CONFIGURE_DEPENDS
+    ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
+    ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
+    ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
+    ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp)
+  add_test(NAME format.clang_format
+           COMMAND ${CLANG_FORMAT} --dry-run --Werror ${PMFRAG_FORMATTED_SOURCES})
+endif()
