@@ -18,20 +18,9 @@
 namespace pm {
 namespace {
 
-// 1/m per component and motion class, as flat tables: the vectoriser gathers from a double
-// array but not from the MotionClass structs.
-struct InvMass {
-  std::vector<double> table[3]; // [component][motion class]; empty: no kick
-  InvMass(const MotionClass* mc, std::size_t count, int dim) {
-    for (int d = 0; d < dim && mc; ++d)
-      for (std::size_t c = 0; c < count; ++c)
-        table[d].push_back(mc[c].inv_mass[d]);
-  }
-};
-
 // The second half-kick for one block, v += h f / m: the expression of Simulation::kick.
 template <int D>
-void kick_block(Particles& p, std::size_t i0, std::size_t m, const InvMass& im, double h) {
+void kick_block(Particles& p, std::size_t i0, std::size_t m, const InverseMassTable& im, double h) {
   const std::uint8_t* mo = p.motion.data();
   for (int d = 0; d < D; ++d) {
     double* v = p.v[d].data();
@@ -112,8 +101,8 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
 
 template <int D, class Exponents>
 void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
-                    std::vector<std::uint8_t>& over_break, const MotionClass* kick_motion,
-                    std::size_t n_motion, double half_dt) {
+                    std::vector<std::uint8_t>& over_break,
+                    const InverseMassTable* kick_inverse_mass, double half_dt) {
   const std::size_t n = p.size();
   const int S = slots.stride;
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
@@ -122,8 +111,9 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const std::uint8_t* cls = slots.bond_class.data();
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
   double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
-  const bool kick = kick_motion != nullptr;
-  const InvMass im(kick_motion, n_motion, D);
+  const bool kick = kick_inverse_mass != nullptr;
+  const InverseMassTable no_kick(nullptr, 0, D);
+  const InverseMassTable& im = kick ? *kick_inverse_mass : no_kick;
 
 #pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
@@ -186,12 +176,13 @@ inline __m512d lookup(const LaneTable& t, __m512i c) {
 
 template <int D, class Exponents>
 void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p,
-                   std::vector<std::uint8_t>& over_break, const MotionClass* kick_motion,
-                   std::size_t n_motion, double half_dt) {
+                   std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
+                   double half_dt) {
   const std::size_t n = p.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   over_break.resize(nblocks); // every entry is written below
-  const InvMass inv_mass(kick_motion, n_motion, D);
+  const InverseMassTable no_kick(nullptr, 0, D);
+  const InverseMassTable& inv_mass = kick_inverse_mass ? *kick_inverse_mass : no_kick;
 
 #pragma omp parallel if (n >= kMinParallelItems)
   {
@@ -215,7 +206,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
     }
     const LaneTable G = lane_table(t.G.data(), t.size()), H = lane_table(t.H.data(), t.size()),
                     B2 = lane_table(t.break2.data(), t.size());
-    const bool kick = kick_motion != nullptr;
+    const bool kick = kick_inverse_mass != nullptr;
     const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
     const __m512d h = _mm512_set1_pd(half_dt);
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -338,19 +329,17 @@ template <int D, class Fn> void dispatch(const BondClassTable& t, Fn&& fn) {
 
 template <int D>
 void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
-         std::vector<std::uint8_t>& over_break, const std::vector<MotionClass>* motion,
+         std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
          double half_dt) {
-  const MotionClass* mc = motion ? motion->data() : nullptr;
   dispatch<D>(classes, [&](auto e) {
     using E = decltype(e);
 #ifdef PM_BOND_KERNEL_AVX512
     // The gathers take signed 32-bit indices.
     if constexpr (E::fixed)
       if (p.size() < (std::size_t(1) << 31))
-        return kernel_avx512<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0,
-                                   half_dt);
+        return kernel_avx512<D, E>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
 #endif
-    kernel_generic<D, E>(slots, classes, p, over_break, mc, motion ? motion->size() : 0, half_dt);
+    kernel_generic<D, E>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
   });
 }
 
@@ -366,11 +355,11 @@ void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, 
 
 void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
                                   Particles& p, std::vector<std::uint8_t>& over_break,
-                                  const std::vector<MotionClass>& motion, double half_dt) {
+                                  const InverseMassTable& inverse_mass, double half_dt) {
   if (p.dim == 2)
-    run<2>(slots, classes, p, over_break, &motion, half_dt);
+    run<2>(slots, classes, p, over_break, &inverse_mass, half_dt);
   else
-    run<3>(slots, classes, p, over_break, &motion, half_dt);
+    run<3>(slots, classes, p, over_break, &inverse_mass, half_dt);
 }
 
 const char* bond_kernel_name(const BondClassTable& classes) {

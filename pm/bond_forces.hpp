@@ -31,7 +31,7 @@ void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, 
 // not depend on the thread count.
 void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
                                   Particles& p, std::vector<std::uint8_t>& over_break,
-                                  const std::vector<MotionClass>& motion, double half_dt);
+                                  const InverseMassTable& inverse_mass, double half_dt);
 
 // Which kernel compute_bond_forces uses for this table: "fixed" or "runtime".
 const char* bond_kernel_name(const BondClassTable& classes);

@@ -45,4 +45,16 @@ struct MotionClass {
   std::uint8_t constrained_mask = 0; // bit c set: component c is prescribed
 };
 
+// 1/m of every motion class per component, as flat arrays [1/kg]: hot loops vectorise with a
+// gather from a double array but not from the MotionClass structs (mc[m[i]].inv_mass[d]).
+// count = 0 (or mc = nullptr) gives empty tables.
+struct InverseMassTable {
+  std::array<std::vector<double>, 3> table; // [component][motion class]
+  InverseMassTable(const MotionClass* mc, std::size_t count, int dim) {
+    for (int d = 0; d < dim && mc; ++d)
+      for (std::size_t c = 0; c < count; ++c)
+        table[d].push_back(mc[c].inv_mass[d]);
+  }
+};
+
 } // namespace pm

@@ -8,7 +8,8 @@
 namespace pm {
 
 Simulation::Simulation(Model model, State state)
-    : model_(std::move(model)), state_(std::move(state)) {
+    : model_(std::move(model)), state_(std::move(state)),
+      inverse_mass_(model_.motion.data(), model_.motion.size(), state_.particles.dim) {
   model_.classes.finalize();
   contacts_ = Contacts(model_.contacts, state_.particles, state_.slots);
   compute_forces();
@@ -44,21 +45,6 @@ void Simulation::apply_prescribed_velocities(double t) {
       }
 }
 
-namespace {
-
-// 1/m of component d per motion class, as a flat table: the vectoriser cannot gather from
-// the MotionClass structs (mc[m[i]].inv_mass[d]) but can from a double array. The builder
-// allows at most 255 motion classes.
-struct InvMassTable {
-  double value[256];
-  InvMassTable(const std::vector<MotionClass>& mc, int d) {
-    for (std::size_t c = 0; c < mc.size() && c < 256; ++c)
-      value[c] = mc[c].inv_mass[d];
-  }
-};
-
-} // namespace
-
 void Simulation::kick_and_drift() {
   Particles& p = state_.particles;
   const double dt = model_.dt, h = 0.5 * model_.dt;
@@ -68,13 +54,13 @@ void Simulation::kick_and_drift() {
   // particles in each component's loop, so no barrier is needed between them.
 #pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
-    const InvMassTable im(model_.motion, d);
+    const double* w = inverse_mass_.table[d].data();
     double* x = p.x[d].data();
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
 #pragma omp for simd schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i) {
-      v[i] += h * f[i] * im.value[m[i]];
+      v[i] += h * f[i] * w[m[i]];
       x[i] += dt * v[i];
     }
   }
@@ -87,12 +73,12 @@ void Simulation::kick() {
   const std::uint8_t* m = p.motion.data();
 #pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
-    const InvMassTable im(model_.motion, d);
+    const double* w = inverse_mass_.table[d].data();
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
 #pragma omp for simd schedule(static) nowait
     for (std::size_t i = 0; i < n; ++i)
-      v[i] += h * f[i] * im.value[m[i]];
+      v[i] += h * f[i] * w[m[i]];
   }
 }
 
@@ -101,7 +87,7 @@ void Simulation::kick() {
 void Simulation::compute_forces_and_kick() {
   if (contacts_.settings().mode == ContactMode::Off) {
     compute_bond_forces_and_kick(state_.slots, model_.classes, state_.particles, over_break_,
-                                 model_.motion, 0.5 * model_.dt);
+                                 inverse_mass_, 0.5 * model_.dt);
     return;
   }
   compute_forces();

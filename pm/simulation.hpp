@@ -69,6 +69,7 @@ public:
 private:
   Model model_;
   State state_;
+  InverseMassTable inverse_mass_; // from model_.motion, fixed after set-up
   Contacts contacts_;
   std::vector<std::uint8_t> over_break_;
   std::vector<BreakEvent> events_;

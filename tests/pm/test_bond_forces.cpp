@@ -112,7 +112,8 @@ void check_against_reference(const pm::ModelSpec& spec) {
   const pm::Particles q0 = q;
   const double h = 1e-8;
   std::vector<std::uint8_t> over2;
-  pm::compute_bond_forces_and_kick(st.slots, b.model.classes, q, over2, b.model.motion, h);
+  const pm::InverseMassTable inverse_mass(b.model.motion.data(), b.model.motion.size(), q.dim);
+  pm::compute_bond_forces_and_kick(st.slots, b.model.classes, q, over2, inverse_mass, h);
   EXPECT_EQ(over2, over);
   for (int d = 0; d < q.dim; ++d)
     for (std::size_t i = 0; i < n; ++i) {
