@@ -65,6 +65,6 @@ echo "uptime after: $(uptime)" | tee -a "$OUT/machine.txt"
 
 # 4. Table.
 T_END=$(date +%s)
-python3 "$ROOT/bench/summarize_bench.py" "$OUT/pmfrag.txt" "$OUT/lammps_runs.txt" | tee "$OUT/summary.md"
+/usr/bin/python3 "$ROOT/bench/summarize_bench.py" "$OUT/pmfrag.txt" "$OUT/lammps_runs.txt" | tee "$OUT/summary.md"
 echo
 echo "run_bench: $((T_END - T_START)) s in all; results in $OUT"
