@@ -1,5 +1,6 @@
 // The pmfrag command line: run a case file, or use the lattice <-> continuum bridge.
 #include <cstdlib>
+#include <unistd.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@ const char* kUsage = R"(pmfrag - particle modeling of dynamic fragmentation
 
 Usage:
   pmfrag run CASE.toml [--out DIR] [--threads N] [--no-progress] [--overwrite]
+      (the progress line is shown when standard error is a terminal)
       Run a case file (TOML, SI units; keys in doc/case_file.md). Writes DIR/NAME.h5 with an
       XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv.
   pmfrag check CASE.toml
@@ -38,6 +40,7 @@ int usage_error(const std::string& msg) {
 int cmd_run(const std::vector<std::string>& args, bool check_only) {
   std::string case_path;
   pm::RunOptions opt;
+  opt.progress = isatty(STDERR_FILENO) != 0; // no carriage-return redraws in logs and pipes
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&](const char* what) -> std::string {
