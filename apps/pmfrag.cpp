@@ -1,8 +1,8 @@
 // The pmfrag command line: run a case file, or use the lattice <-> continuum bridge.
 #include <cstdlib>
-#include <unistd.h>
 #include <iostream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "bridge/bridge_cli.hpp"
