@@ -32,17 +32,13 @@ void Simulation::step() {
 
 void Simulation::apply_prescribed_velocities(double t) {
   Particles& p = state_.particles;
-  for (const VelocityConstraint& c : model_.constraints)
-    for (std::uint32_t i : model_.groups[c.group].particles)
-      for (int d = 0; d < p.dim; ++d) {
-        if (!(c.mask >> d & 1))
-          continue;
-        const double v_new = c.velocity[d](t);
-        const double m = model_.motion[p.motion[i]].mass;
-        // The kinetic energy the constraint injects by changing the velocity.
-        state_.boundary_work += 0.5 * m * (v_new * v_new - p.v[d][i] * p.v[d][i]);
-        p.v[d][i] = v_new;
-      }
+  for_each_prescribed([&](const VelocityConstraint& c, std::uint32_t i, int d) {
+    const double v_new = c.velocity[d](t);
+    const double m = model_.motion[p.motion[i]].mass;
+    // The kinetic energy the constraint injects by changing the velocity.
+    state_.boundary_work += 0.5 * m * (v_new * v_new - p.v[d][i] * p.v[d][i]);
+    p.v[d][i] = v_new;
+  });
 }
 
 void Simulation::kick_and_drift() {
@@ -109,11 +105,8 @@ void Simulation::break_bonds() {
 void Simulation::record_constraint_forces(std::vector<double>& out) const {
   out.clear();
   const Particles& p = state_.particles;
-  for (const VelocityConstraint& c : model_.constraints)
-    for (std::uint32_t i : model_.groups[c.group].particles)
-      for (int d = 0; d < p.dim; ++d)
-        if (c.mask >> d & 1)
-          out.push_back(p.f[d][i]);
+  for_each_prescribed(
+      [&](const VelocityConstraint&, std::uint32_t i, int d) { out.push_back(p.f[d][i]); });
 }
 
 // The constraint force on a prescribed component is m a - f; its work over the step is
@@ -123,13 +116,9 @@ void Simulation::account_boundary_work() {
   const Particles& p = state_.particles;
   std::size_t k = 0;
   double w = 0.0;
-  for (const VelocityConstraint& c : model_.constraints)
-    for (std::uint32_t i : model_.groups[c.group].particles)
-      for (int d = 0; d < p.dim; ++d)
-        if (c.mask >> d & 1) {
-          w -= model_.dt * p.v[d][i] * 0.5 * (constrained_force_before_[k] + p.f[d][i]);
-          ++k;
-        }
+  for_each_prescribed([&](const VelocityConstraint&, std::uint32_t i, int d) {
+    w -= model_.dt * p.v[d][i] * 0.5 * (constrained_force_before_[k++] + p.f[d][i]);
+  });
   state_.boundary_work += w;
 }
 

@@ -83,6 +83,15 @@ private:
   void break_bonds();
   void kick();
   void record_constraint_forces(std::vector<double>& out) const;
+  // Calls fn(constraint, particle, component) for every prescribed component, always in the
+  // same order (constraints, then their group's particles, then components).
+  template <class Fn> void for_each_prescribed(Fn&& fn) const {
+    for (const VelocityConstraint& c : model_.constraints)
+      for (std::uint32_t i : model_.groups[c.group].particles)
+        for (int d = 0; d < state_.particles.dim; ++d)
+          if (c.mask >> d & 1)
+            fn(c, i, d);
+  }
   void account_boundary_work();
 };
 
