@@ -147,11 +147,12 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
     std::size_t next_frame = 0;
     double next_series = 0.0;
     const double half = 0.5 * sim.model().dt;
-    // Writes what is due; returns false if the energy balance shows a blow-up.
-    auto output_due = [&](bool last) {
+    // Writes what is due (a series row also when forced; the current state as a frame also
+    // when forced or on a blow-up); returns false if the energy balance shows a blow-up.
+    auto output_due = [&](bool force_series, bool force_frame) {
       const double t = sim.state().time;
       bool balanced = true;
-      if (t + half >= next_series || last) {
+      if (t + half >= next_series || force_series) {
         const EnergyLedger e = sim.energy();
         writer.append_series(series_row(sim, e, probes));
         if (std::abs(e.residual()) > 0.5 * energy_scale(e)) {
@@ -159,7 +160,8 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
           why << "energy blow-up at t = " << t << " s (step " << sim.state().step
               << "): the balance residual " << e.residual() << " J exceeds half the energy scale "
               << energy_scale(e) << " J";
-          failure = why.str();
+          if (failure.empty()) // keep the guard's reason when it stopped the run first
+            failure = why.str();
           balanced = false;
         }
         if (cf.output.breaks)
@@ -174,14 +176,14 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
         frame = true;
         ++next_frame;
       }
-      if (frame || !balanced) {
+      if (frame || force_frame || !balanced) {
         writer.write_frame(sim);
         writer.flush();
       }
       return balanced;
     };
     Progress progress(log, nsteps, opt.progress);
-    output_due(false);
+    output_due(false, false);
     // Series rows and break events also reach the disk at least every 10 s of wall time, so a
     // killed run loses little even when frames are far apart.
     double last_flush = 0.0;
@@ -194,15 +196,12 @@ int run_case(const CaseFile& cf, const RunOptions& opt, std::ostream& log) {
       if (sim.state().step % 100 == 0 || s + 1 == nsteps) {
         failure = sim.health_check();
         if (!failure.empty()) {
-          writer.append_series(series_row(sim, sim.energy(), probes));
-          writer.append_break_events(sim.take_break_events());
-          writer.write_frame(sim);
-          writer.flush();
+          output_due(true, true); // the last state
           code = kExitUnstable;
           break;
         }
       }
-      if (!output_due(s + 1 == nsteps)) {
+      if (!output_due(s + 1 == nsteps, false)) {
         code = kExitUnstable;
         break;
       }
