@@ -12,13 +12,9 @@
 
 #include <toml++/toml.h>
 
-namespace pm {
+#include "pm/errors.hpp"
 
-// A case-file error: "file:line:column: where: what was expected".
-class CaseError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
+namespace pm {
 
 class TomlReader {
 public:

@@ -6,17 +6,9 @@
 #include <string>
 
 #include "pm/case/case_file.hpp"
+#include "pm/errors.hpp"
 
 namespace pm {
-
-// Exit codes scripts can rely on.
-enum ExitCode : int {
-  kExitOk = 0,
-  kExitUsage = 1,    // bad command line
-  kExitCase = 2,     // bad case file (message names file, line and key)
-  kExitUnstable = 3, // the run went unstable; the last state was written
-  kExitIo = 4,       // output could not be written
-};
 
 struct RunOptions {
   std::string out_dir = ".";
