@@ -1,6 +1,9 @@
-// The pmfrag command line: run a case file, or use the lattice <-> continuum bridge.
+// The pmfrag command line: run or check a case file, or use the lattice <-> continuum bridge.
+// Every failure is a pm::Error caught once here (pm/errors.hpp); its exit code is the table
+// in kUsage, the same for every subcommand.
 #include <cstdlib>
 #include <iostream>
+#include <new>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -8,9 +11,10 @@
 #include "bridge/bridge_cli.hpp"
 #include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
-#include "pm/case/case_file.hpp"
-#include "pm/case/toml_reader.hpp"
+#include "pm/errors.hpp"
+#include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
+#include "pm/run/threads.hpp"
 
 namespace {
 
@@ -18,84 +22,96 @@ const char* kUsage = R"(pmfrag - particle modeling of dynamic fragmentation
 
 Usage:
   pmfrag run CASE.toml [--out DIR] [--threads N] [--no-progress] [--overwrite]
-      (the progress line is shown when standard error is a terminal)
       Run a case file (TOML, SI units; keys in doc/case_file.md). Writes DIR/NAME.h5 with an
-      XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv.
+      XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv. The progress line
+      is shown when standard error is a terminal.
   pmfrag check CASE.toml
-      Read and validate a case file, print the resolved case, run nothing.
+      Dry run: build the model, choose dt, report everything `run` would reject (with file and
+      line) and what the case resolves to (counts per phase, bond type and group, dt, bound,
+      margin, memory); then print the resolved case. Runs nothing, writes nothing.
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
   pmfrag --help | --version
 
-Exit codes:
-  0 success   1 bad command line   2 bad case file   3 run went unstable   4 output error
+Threads:
+  --threads N (default: the number of cores) sets the OpenMP threads of the run. Unless you
+  set OMP_WAIT_POLICY or GOMP_SPINCOUNT yourself, pmfrag makes idle threads spin only
+  briefly before sleeping, so a run on a machine busy with other work is not slowed by its
+  own waiting threads. Results are bitwise the same for every thread count.
+
+Exit codes (every subcommand):
+  0 success            1 bad command line     2 bad case file or model
+  3 run went unstable (the last state is written)       4 file could not be read or written
+  5 not enough memory  6 internal error (a defect in pmfrag; please report it)
 )";
 
-int usage_error(const std::string& msg) {
-  std::cerr << "pmfrag: " << msg << "\n(see pmfrag --help)\n";
-  return pm::kExitUsage;
-}
-
-int cmd_run(const std::vector<std::string>& args, bool check_only) {
+struct RunArgs {
   std::string case_path;
-  pm::RunOptions opt;
-  opt.progress = isatty(STDERR_FILENO) != 0; // no carriage-return redraws in logs and pipes
+  pm::RunOptions options;
+  int threads = 0;
+};
+
+RunArgs parse_run_args(const std::vector<std::string>& args) {
+  RunArgs r;
+  r.options.progress = isatty(STDERR_FILENO) != 0; // no carriage-return redraws in logs
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    auto value = [&](const char* what) -> std::string {
+    auto value = [&]() -> std::string {
       if (k + 1 >= args.size())
-        throw std::invalid_argument(std::string(what) + " needs a value");
+        throw pm::UsageError(a + " needs a value");
       return args[++k];
     };
-    try {
-      if (a == "--out")
-        opt.out_dir = value("--out");
-      else if (a == "--threads") {
-        const std::string v = value("--threads");
-        std::size_t used = 0;
-        opt.threads = std::stoi(v, &used);
-        if (used != v.size() || opt.threads < 1)
-          throw std::invalid_argument("--threads expects a positive integer, got '" + v + "'");
-      } else if (a == "--no-progress")
-        opt.progress = false;
-      else if (a == "--overwrite")
-        opt.overwrite = true;
-      else if (!a.empty() && a[0] == '-')
-        return usage_error("unknown option '" + a + "'");
-      else if (case_path.empty())
-        case_path = a;
-      else
-        return usage_error("more than one case file given");
-    } catch (const std::invalid_argument& e) {
-      return usage_error(e.what());
-    } catch (const std::out_of_range&) {
-      return usage_error("--threads value out of range");
+    if (a == "--out") {
+      r.options.out_dir = value();
+    } else if (a == "--threads") {
+      const std::string v = value();
+      std::size_t used = 0;
+      try {
+        r.threads = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || r.threads < 1)
+        throw pm::UsageError("--threads expects a positive integer, got '" + v + "'");
+    } else if (a == "--no-progress") {
+      r.options.progress = false;
+    } else if (a == "--overwrite") {
+      r.options.overwrite = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw pm::UsageError("unknown option '" + a + "'");
+    } else if (r.case_path.empty()) {
+      r.case_path = a;
+    } else {
+      throw pm::UsageError("more than one case file given ('" + r.case_path + "' and '" + a + "')");
     }
   }
-  if (case_path.empty())
-    return usage_error("no case file given");
-  pm::CaseFile cf;
-  try {
-    cf = pm::read_case_file(case_path);
-    bridge::resolve_bond_targets(cf); // bond types given by E and sigma_t
-  } catch (const pm::CaseError& e) {
-    std::cerr << "pmfrag: " << e.what() << "\n";
-    return pm::kExitCase;
-  }
-  if (check_only) {
-    std::cout << cf.resolved_toml << "\n";
-    return pm::kExitOk;
-  }
-  return pm::run_case(cf, opt, std::cerr);
+  if (r.case_path.empty())
+    throw pm::UsageError("no case file given");
+  return r;
 }
 
-} // namespace
+int cmd_run(const std::vector<std::string>& args) {
+  const RunArgs a = parse_run_args(args);
+  pm::set_thread_count(a.threads);
+  pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
+  pm::print_plan(plan, std::cerr);
+  pm::run(plan, a.options, std::cerr);
+  return pm::kExitOk;
+}
 
-int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+int cmd_check(const std::vector<std::string>& args) {
+  const RunArgs a = parse_run_args(args);
+  const pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
+  pm::print_plan(plan, std::cerr);
+  std::cerr << "check: the case is valid; `pmfrag run` would accept it\n";
+  std::cout << pm::resolved_case_toml(plan, pm::thread_count()) << "\n";
+  return pm::kExitOk;
+}
+
+int dispatch(std::vector<std::string> args) {
   if (args.empty())
-    return usage_error("no command given");
+    throw pm::UsageError("no command given");
   const std::string cmd = args[0];
   args.erase(args.begin());
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
@@ -107,12 +123,36 @@ int main(int argc, char** argv) {
     return pm::kExitOk;
   }
   if (cmd == "run")
-    return cmd_run(args, false);
+    return cmd_run(args);
   if (cmd == "check")
-    return cmd_run(args, true);
-  if (cmd == "bridge") {
-    const int code = bridge::run_bridge_command(args, std::cout, std::cerr);
-    return code == 0 ? pm::kExitOk : (code == 2 ? pm::kExitUsage : pm::kExitCase);
+    return cmd_check(args);
+  if (cmd == "bridge")
+    return bridge::run_bridge_command(args, std::cout, std::cerr);
+  throw pm::UsageError("unknown command '" + cmd + "'");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  pm::apply_default_wait_policy(argv); // may re-execute this program once (threads.hpp)
+  try {
+    return dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  } catch (const pm::UsageError& e) {
+    std::cerr << "pmfrag: " << e.what() << "\n(see pmfrag --help)\n";
+    return e.exit_code();
+  } catch (const pm::Error& e) {
+    std::cerr << "\npmfrag: " << e.kind() << ": " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "\npmfrag: resource error: not enough memory for this case (pmfrag check "
+                 "prints its memory estimate)\n";
+    return pm::kExitResources;
+  } catch (const std::exception& e) {
+    std::cerr << "\npmfrag: internal error: " << e.what()
+              << "\n  this is a defect in pmfrag; please report it with the case file\n";
+    return pm::kExitInternal;
+  } catch (...) {
+    std::cerr << "\npmfrag: internal error: unknown exception\n";
+    return pm::kExitInternal;
   }
-  return usage_error("unknown command '" + cmd + "'");
 }

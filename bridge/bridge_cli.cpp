@@ -15,15 +15,13 @@
 #include "calibration.hpp"
 #include "forward_report.hpp"
 #include "md_mapping.hpp"
+#include "pm/errors.hpp"
 #include "sweep.hpp"
 
 namespace bridge {
 namespace {
 
-// A bad command line: reported with exit code 2.
-struct UsageError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
-};
+using pm::UsageError; // a bad command line (exit code 1, like every subcommand)
 
 class Options {
 public:
@@ -317,10 +315,8 @@ std::string bridge_usage() {
 }
 
 int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  if (args.empty()) {
-    err << bridge_usage();
-    return 2;
-  }
+  if (args.empty())
+    throw UsageError("pmfrag bridge needs a command\n" + bridge_usage());
   const std::string& cmd = args[0];
   try {
     if (cmd == "forward")
@@ -335,14 +331,15 @@ int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, 
       out << bridge_usage();
       return 0;
     }
-    err << "pmfrag bridge: unknown command '" << cmd << "'\n" << bridge_usage();
-    return 2;
+    throw UsageError("pmfrag bridge: unknown command '" + cmd + "'\n" + bridge_usage());
+  } catch (const pm::Error&) {
+    throw;
   } catch (const std::invalid_argument& e) {
-    err << "pmfrag bridge " << cmd << ": " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    err << "pmfrag bridge " << cmd << ": error: " << e.what() << "\n";
-    return 1;
+    // The bridge's physics rejects the values given (E <= 0, sigma_t above the ideal
+    // strength, ...): the options parse but describe no lattice material (exit 2).
+    throw pm::ModelError("pmfrag bridge " + cmd + ": " + e.what());
+  } catch (const std::domain_error& e) {
+    throw pm::ModelError("pmfrag bridge " + cmd + ": " + e.what());
   }
 }
 

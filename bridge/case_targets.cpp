@@ -1,7 +1,9 @@
 #include "case_targets.hpp"
 
+#include <cmath>
 #include <iomanip>
 #include <map>
+#include <new>
 #include <sstream>
 
 #include "calibration.hpp"
@@ -50,12 +52,21 @@ void resolve_bond_targets(pm::CaseFile& cf) {
     t.name = b.name;
     t.phase = b.phase_a;
     Calibration c;
+    const std::string where = cf.location_of("bond." + b.name) + ": [[bond]] '" + b.name + "': ";
     try {
       c = calibrate(t);
-    } catch (const std::invalid_argument& e) {
-      throw pm::CaseError(cf.path + ": [[bond]] '" + b.name +
-                          "': the target cannot be met: " + e.what());
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw pm::CaseError(where + "the target cannot be met: " + e.what());
     }
+    const pm::ShellLawSpec& law = c.material.bond.nearest;
+    if (!(std::isfinite(c.k) && c.k > 0) || !(law.k ? std::isfinite(*law.k) : true) ||
+        !std::isfinite(c.k_next) || !std::isfinite(c.ideal_strength))
+      throw pm::CaseError(where + "the calibration gives no finite bond stiffness for E = " +
+                          std::to_string(b.target->E) +
+                          " Pa, sigma_t = " + std::to_string(b.target->sigma_t) +
+                          " Pa at this r0 and thickness; check the units (SI: Pa, m)");
     const pm::BondTargetSpec target = *b.target;
     const std::string name = b.name, pa = b.phase_a, pb = b.phase_b;
     b = c.material.bond;
@@ -79,15 +90,14 @@ void resolve_bond_targets(pm::CaseFile& cf) {
   cf.resolved_toml += record.str();
 }
 
-int forward_case(const std::string& path, std::ostream& out, std::ostream& err) {
-  pm::CaseFile cf;
-  try {
-    cf = pm::read_case_file(path);
-    resolve_bond_targets(cf);
-  } catch (const pm::CaseError& e) {
-    err << "pmfrag: " << e.what() << "\n";
-    return 2;
-  }
+pm::CaseFile read_resolved_case(const std::string& path) {
+  pm::CaseFile cf = pm::read_case_file(path);
+  resolve_bond_targets(cf);
+  return cf;
+}
+
+int forward_case(const std::string& path, std::ostream& out, std::ostream&) {
+  const pm::CaseFile cf = read_resolved_case(path); // CaseError: exit code 2, as for `run`
   for (const pm::BondTypeSpec& b : cf.model.bond_types) {
     out << "== bond type '" << b.name << "' (" << b.phase_a << " - " << b.phase_b << "), density "
         << density_of(cf, b) << " kg/m^3\n";

@@ -17,6 +17,10 @@ namespace bridge {
 // Throws pm::CaseError (file and bond named) when a target cannot be met.
 void resolve_bond_targets(pm::CaseFile& cf);
 
+// Reads a case file and resolves its bond targets: what `run`, `check`, the Python module and
+// the FEM adapter start from. Throws pm::CaseError.
+pm::CaseFile read_resolved_case(const std::string& path);
+
 // `pmfrag bridge forward CASE.toml`: the forward report of every bond type of the case.
 int forward_case(const std::string& path, std::ostream& out, std::ostream& err);
 

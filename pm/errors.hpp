@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace pm {
 
@@ -44,11 +45,18 @@ public:
 
 // The case reads fine but describes a model that cannot be built or run (no bonds, a phase
 // pair with no bond type, dt above the stable bound, ...). The message names the item.
+// subject names the case item responsible ("group.top", "bond.ore-ore", "time_step.dt",
+// "probe.F1"), so the case layer can point at its file:line; empty if no single item is.
 class ModelError : public Error {
 public:
-  using Error::Error;
+  explicit ModelError(const std::string& message, std::string subject = {})
+      : Error(message), subject_(std::move(subject)) {}
   int exit_code() const override { return kExitCase; }
   const char* kind() const override { return "model error"; }
+  const std::string& subject() const { return subject_; }
+
+private:
+  std::string subject_;
 };
 
 // The integration failed (non-finite state, runaway speed, energy blow-up).

@@ -4,18 +4,20 @@
 #include <map>
 #include <stdexcept>
 
+#include "errors.hpp"
+
 namespace pm {
 
 PowerLaw resolve_shell_law(const ShellLawSpec& s, double rest_length) {
   if (s.k.has_value() == s.G.has_value())
-    throw std::invalid_argument("give exactly one of k (stiffness) and G for a bond law");
+    throw ModelError("give exactly one of k (stiffness) and G for a bond law");
   if (s.k) {
     if (!(*s.k > 0))
-      throw std::invalid_argument("bond stiffness k must be positive");
+      throw ModelError("bond stiffness k must be positive");
     return PowerLaw::from_stiffness(s.p, s.q, *s.k, rest_length);
   }
   if (!(*s.G > 0))
-    throw std::invalid_argument("bond coefficient G must be positive");
+    throw ModelError("bond coefficient G must be positive");
   return PowerLaw::from_G(s.p, s.q, *s.G, rest_length);
 }
 
@@ -25,7 +27,8 @@ double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double r
     return law.peak_distance();
   case BreakRule::CriticalStretch:
     if (!(t.critical_stretch > 0))
-      throw std::invalid_argument("bond type '" + t.name + "': critical stretch must be positive");
+      throw ModelError("bond type '" + t.name + "': critical stretch must be positive",
+                       "bond." + t.name);
     return rest_length * (1.0 + t.critical_stretch);
   case BreakRule::Never:
     return 1e300;
@@ -33,27 +36,27 @@ double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double r
   return 1e300;
 }
 
-BuiltModel build_model(const ModelSpec& spec) {
+BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   const SpecimenSpec& sp = spec.specimen;
   if (!sp.shape)
-    throw std::invalid_argument("the specimen needs a shape");
+    throw ModelError("the specimen needs a shape");
   const int dim = lattice_dim(sp.lattice);
   if (dim == 2 && !(sp.thickness > 0))
-    throw std::invalid_argument("a 2-D specimen needs a positive plate thickness");
+    throw ModelError("a 2-D specimen needs a positive plate thickness");
   if (spec.phases.empty() || spec.phases.size() > 255)
-    throw std::invalid_argument("between 1 and 255 phases are needed");
+    throw ModelError("between 1 and 255 phases are needed");
 
   std::map<std::string, int> phase_id;
   for (std::size_t k = 0; k < spec.phases.size(); ++k) {
     if (!(spec.phases[k].density > 0))
-      throw std::invalid_argument("phase '" + spec.phases[k].name + "': density must be positive");
+      throw ModelError("phase '" + spec.phases[k].name + "': density must be positive");
     if (!phase_id.emplace(spec.phases[k].name, int(k)).second)
-      throw std::invalid_argument("phase '" + spec.phases[k].name + "' is defined twice");
+      throw ModelError("phase '" + spec.phases[k].name + "' is defined twice");
   }
   auto phase_of = [&](const std::string& name) {
     auto it = phase_id.find(name);
     if (it == phase_id.end())
-      throw std::invalid_argument("unknown phase '" + name + "'");
+      throw ModelError("unknown phase '" + name + "'");
     return it->second;
   };
 
@@ -78,7 +81,8 @@ BuiltModel build_model(const ModelSpec& spec) {
       new_id[i] = std::int64_t(n++);
   }
   if (n == 0)
-    throw std::invalid_argument("the specimen holds no particles");
+    throw ModelError("the specimen holds no particles (check the shape, r0 and the voids)",
+                     "specimen");
 
   BuiltModel out;
   Model& model = out.model;
@@ -106,17 +110,21 @@ BuiltModel build_model(const ModelSpec& spec) {
     const int a = phase_of(bt.phase_a), b = phase_of(bt.phase_b);
     for (int pair : {a * nphase + b, b * nphase + a}) {
       if (type_of_pair[pair] >= 0 && type_of_pair[pair] != int(t))
-        throw std::invalid_argument("phases '" + bt.phase_a + "' and '" + bt.phase_b +
-                                    "' have two bond types");
+        throw ModelError("phases '" + bt.phase_a + "' and '" + bt.phase_b +
+                             "' have two bond types ('" + spec.bond_types[type_of_pair[pair]].name +
+                             "' and '" + bt.name + "')",
+                         "bond." + bt.name);
       type_of_pair[pair] = int(t);
     }
     if (bt.target)
-      throw std::invalid_argument("bond type '" + bt.name +
-                                  "' is given by target properties (E, sigma_t): resolve it "
-                                  "through the bridge (bridge::resolve_bond_targets) first");
+      throw ModelError("bond type '" + bt.name +
+                           "' is given by target properties (E, sigma_t): resolve it "
+                           "through the bridge (bridge::resolve_bond_targets) first",
+                       "bond." + bt.name);
     if (lattice_shells(sp.lattice) == 2 && !bt.next)
-      throw std::invalid_argument("bond type '" + bt.name +
-                                  "': the bcc3d lattice needs a next-nearest law ([bond.next])");
+      throw ModelError("bond type '" + bt.name +
+                           "': the bcc3d lattice needs a next-nearest law ([bond.next])",
+                       "bond." + bt.name);
   }
   std::map<std::pair<int, int>, int> class_of; // (type, shell) -> class id
   auto class_for = [&](int type, int shell) {
@@ -128,16 +136,24 @@ BuiltModel build_model(const ModelSpec& spec) {
     BondClass c;
     c.type_name = bt.name;
     c.shell = shell;
-    c.law = resolve_shell_law(shell == 0 ? bt.nearest : *bt.next, rest);
-    c.rest_length = rest;
-    c.break_length = resolve_break_length(bt, c.law, rest);
+    try {
+      c.law = resolve_shell_law(shell == 0 ? bt.nearest : *bt.next, rest);
+      c.rest_length = rest;
+      c.break_length = resolve_break_length(bt, c.law, rest);
+    } catch (const ModelError& e) {
+      throw ModelError("bond type '" + bt.name + "': " + e.what(), "bond." + bt.name);
+    } catch (const std::invalid_argument& e) { // from PowerLaw: exponents, non-finite G or H
+      throw ModelError("bond type '" + bt.name + "': " + e.what(), "bond." + bt.name);
+    }
     if (model.classes.size() >= 255)
-      throw std::invalid_argument("more than 254 bond classes");
+      throw ModelError("more than 254 bond classes");
     const int id = model.classes.add(c);
     class_of[{type, shell}] = id;
     return id;
   };
 
+  // Touching phase pairs without a bond type, with how many bonds they would have (half list).
+  std::map<std::pair<int, int>, std::size_t> missing_pairs;
   BondSlots& slots = state.slots;
   slots.resize(n, sites.stride);
   for (std::size_t i = 0; i < n_all; ++i) {
@@ -152,14 +168,25 @@ BuiltModel build_model(const ModelSpec& spec) {
       if (sites.shell[s] == 0 || new_id[j] < 0)
         continue;
       const int type = type_of_pair[phase[i] * nphase + phase[j]];
-      if (type < 0)
-        throw std::invalid_argument("no bond type for phases '" + spec.phases[phase[i]].name +
-                                    "' and '" + spec.phases[phase[j]].name + "'");
+      if (type < 0) {
+        if (i < j)
+          ++missing_pairs[{std::min(phase[i], phase[j]), std::max(phase[i], phase[j])}];
+        continue;
+      }
       slots.neighbour[out_s] = std::uint32_t(new_id[j]);
       slots.bond_class[out_s] = std::uint8_t(class_for(type, sites.shell[s] - 1));
       ++count;
     }
     slots.initial_count[me] = std::uint8_t(count);
+  }
+
+  if (!missing_pairs.empty()) {
+    std::string what = "no bond type for touching phases:";
+    for (const auto& [pair, count] : missing_pairs)
+      what += " '" + spec.phases[pair.first].name + "' and '" + spec.phases[pair.second].name +
+              "' (" + std::to_string(count) + " neighbour pairs; add a [[bond]] with phases = ['" +
+              spec.phases[pair.first].name + "', '" + spec.phases[pair.second].name + "'])";
+    throw ModelError(what);
   }
 
   // 3. Groups by region.
@@ -170,16 +197,16 @@ BuiltModel build_model(const ModelSpec& spec) {
     for (std::size_t i = 0; i < n; ++i)
       if (g.region->contains(p.position(i), tol))
         grp.particles.push_back(std::uint32_t(i));
-    if (grp.particles.empty())
-      throw std::invalid_argument("group '" + g.name + "' selects no particles");
+    if (grp.particles.empty() && !options.allow_empty_groups)
+      throw ModelError("group '" + g.name + "' selects no particles", "group." + g.name);
     if (!group_id.emplace(g.name, model.groups.size()).second)
-      throw std::invalid_argument("group '" + g.name + "' is defined twice");
+      throw ModelError("group '" + g.name + "' is defined twice", "group." + g.name);
     model.groups.push_back(std::move(grp));
   }
   auto group_of = [&](const std::string& name) {
     auto it = group_id.find(name);
     if (it == group_id.end())
-      throw std::invalid_argument("unknown group '" + name + "'");
+      throw ModelError("unknown group '" + name + "'");
     return it->second;
   };
 
@@ -193,13 +220,13 @@ BuiltModel build_model(const ModelSpec& spec) {
     vc.mask = c.mask;
     vc.velocity = c.velocity;
     if (c.mask == 0 || (c.mask >> dim) != 0)
-      throw std::invalid_argument("boundary condition '" + c.name +
-                                  "' prescribes no valid component");
+      throw ModelError("boundary condition '" + c.name + "' prescribes no valid component",
+                       "boundary." + c.name);
     for (std::uint32_t i : model.groups[vc.group].particles) {
       if (mask[i] & c.mask)
-        throw std::invalid_argument(
-            "boundary condition '" + c.name +
-            "' prescribes a component another condition already prescribes");
+        throw ModelError("boundary condition '" + c.name +
+                             "' prescribes a component another condition already prescribes",
+                         "boundary." + c.name);
       mask[i] |= c.mask;
     }
     model.constraints.push_back(vc);
@@ -216,7 +243,7 @@ BuiltModel build_model(const ModelSpec& spec) {
       for (int d = 0; d < 3; ++d)
         mc.inv_mass[d] = (mask[i] >> d & 1) || d >= dim ? 0.0 : 1.0 / mc.mass;
       if (model.motion.size() >= 255)
-        throw std::invalid_argument("too many motion classes");
+        throw ModelError("too many motion classes");
       it = motion_of.emplace(key, int(model.motion.size())).first;
       model.motion.push_back(mc);
     }

@@ -98,8 +98,14 @@ struct BuiltModel {
   State state;
 };
 
-// Throws std::invalid_argument with a message naming the offending item.
-BuiltModel build_model(const ModelSpec& spec);
+struct BuildOptions {
+  // Keep a group that selects no particle (for `pmfrag check`, which reports every such
+  // group at once) instead of throwing.
+  bool allow_empty_groups = false;
+};
+
+// Throws ModelError with a message naming the offending item (and its subject, see errors.hpp).
+BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options = {});
 
 // The bond-class law of one shell: H from the shell's rest length.
 PowerLaw resolve_shell_law(const ShellLawSpec& s, double rest_length);

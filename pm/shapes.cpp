@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -22,6 +23,17 @@
 
 namespace pm {
 namespace {
+
+// "[x, y]" or "[x, y, z]" for error messages.
+std::string corner(const Vec3& p, int dim) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "[" << p[0] << ", " << p[1];
+  if (dim == 3)
+    s << ", " << p[2];
+  s << "]";
+  return s.str();
+}
 
 namespace bg = boost::geometry;
 using BPoint = bg::model::d2::point_xy<double>;
@@ -60,7 +72,9 @@ class Rectangle final : public Shape {
 public:
   Rectangle(const Point2& lo, const Point2& hi) : b_(bounds_2d(lo[0], lo[1], hi[0], hi[1])) {
     if (!(hi[0] > lo[0] && hi[1] > lo[1]))
-      throw std::invalid_argument("rectangle: upper corner must exceed lower corner");
+      throw std::invalid_argument(
+          "rectangle: expected hi > lo in x and y, got lo = " + corner({lo[0], lo[1], 0}, 2) +
+          ", hi = " + corner({hi[0], hi[1], 0}, 2));
     BPolygon poly;
     bg::append(poly.outer(), BPoint(lo[0], lo[1]));
     bg::append(poly.outer(), BPoint(hi[0], lo[1]));
@@ -231,7 +245,8 @@ public:
   Box(const Vec3& lo, const Vec3& hi) : b_{lo, hi} {
     for (int d = 0; d < 3; ++d)
       if (!(hi[d] > lo[d]))
-        throw std::invalid_argument("box: upper corner must exceed lower corner");
+        throw std::invalid_argument("box: expected hi > lo in x, y and z, got lo = " +
+                                    corner(lo, 3) + ", hi = " + corner(hi, 3));
   }
   bool contains(const Vec3& p, double tol) const override {
     for (int d = 0; d < 3; ++d)

@@ -12,6 +12,9 @@ Simulation::Simulation(Model model, State state)
       inverse_mass_(model_.motion.data(), model_.motion.size(), state_.particles.dim) {
   model_.classes.finalize();
   contacts_ = Contacts(model_.contacts, state_.particles, state_.slots);
+  force_sources_.push_back(ForceSource::Bonds);
+  if (contacts_.settings().mode != ContactMode::Off)
+    force_sources_.push_back(ForceSource::Contacts);
   compute_forces();
   record_constraint_forces(constrained_force_before_);
   const EnergyLedger e = energy();
@@ -78,10 +81,15 @@ void Simulation::kick() {
   }
 }
 
-// With contacts off the bond forces are final as soon as the bond kernel has them, so the
-// kernel applies the half-kick per block while f is in registers (saves a pass over f, v).
+bool Simulation::fused_kick() const {
+  return force_sources_.size() == 1 && force_sources_[0] == ForceSource::Bonds;
+}
+
+// When bonds are the only force source their forces are final as soon as the bond kernel has
+// them, so the kernel applies the half-kick per block while f is in registers (saves a pass
+// over f, v).
 void Simulation::compute_forces_and_kick() {
-  if (contacts_.settings().mode == ContactMode::Off) {
+  if (fused_kick()) {
     compute_bond_forces_and_kick(state_.slots, model_.classes, state_.particles, over_break_,
                                  inverse_mass_, 0.5 * model_.dt);
     return;
@@ -91,8 +99,15 @@ void Simulation::compute_forces_and_kick() {
 }
 
 void Simulation::compute_forces() {
-  compute_bond_forces(state_.slots, model_.classes, state_.particles, over_break_);
-  contacts_.add_forces(state_.particles, state_.slots);
+  for (ForceSource source : force_sources_)
+    switch (source) {
+    case ForceSource::Bonds: // overwrites f, so it comes first
+      compute_bond_forces(state_.slots, model_.classes, state_.particles, over_break_);
+      break;
+    case ForceSource::Contacts:
+      contacts_.add_forces(state_.particles, state_.slots);
+      break;
+    }
 }
 
 void Simulation::break_bonds() {

@@ -6,45 +6,16 @@
 #include <string>
 #include <vector>
 
-#include "bond_classes.hpp"
-#include "bond_slots.hpp"
-#include "boundary.hpp"
 #include "contacts.hpp"
 #include "fracture.hpp"
-#include "particles.hpp"
+#include "model.hpp"
 
 namespace pm {
 
-// Everything a run needs besides the evolving state; fixed after set-up.
-struct Model {
-  double r0 = 0;        // lattice spacing [m]
-  double thickness = 0; // plate thickness (2-D) [m]; 0 in 3-D
-  std::vector<std::string> phase_names;
-  BondClassTable classes;
-  std::vector<MotionClass> motion;
-  std::vector<Group> groups;
-  std::vector<VelocityConstraint> constraints;
-  ContactSettings contacts;
-  double dt = 0; // [s]
-};
-
-// The evolving state: everything a checkpoint must hold.
-struct State {
-  Particles particles;
-  BondSlots slots;
-  double time = 0; // [s]
-  std::uint64_t step = 0;
-  double broken_energy = 0; // bond energy carried off by broken bonds [J]
-  double boundary_work = 0; // work done by prescribed motion [J]
-  std::uint64_t broken_bonds = 0;
-};
-
-struct EnergyLedger {
-  double kinetic = 0, bond = 0, contact = 0, broken = 0, work = 0;
-  double initial = 0; // kinetic + bond + contact at t = 0
-  // kinetic + bond + contact + broken - work - initial: zero up to integration error.
-  double residual() const { return kinetic + bond + contact + broken - work - initial; }
-};
+// The contributions to the interparticle force f, in the order they are added. The fused
+// bond-force-and-kick kernel is used only when the list is exactly {Bonds}, so a new source
+// added here can never be skipped by it.
+enum class ForceSource { Bonds, Contacts };
 
 class Simulation {
 public:
@@ -65,12 +36,16 @@ public:
   // Empty string if the state is healthy; otherwise what went wrong (NaN, runaway speed).
   std::string health_check() const;
   const char* kernel_name() const;
+  const std::vector<ForceSource>& force_sources() const { return force_sources_; }
+  // True when the step applies the second half-kick inside the bond kernel.
+  bool fused_kick() const;
 
 private:
   Model model_;
   State state_;
   InverseMassTable inverse_mass_; // from model_.motion, fixed after set-up
   Contacts contacts_;
+  std::vector<ForceSource> force_sources_;
   std::vector<std::uint8_t> over_break_;
   std::vector<BreakEvent> events_;
   std::vector<double> constrained_force_before_; // f on prescribed components at step start

@@ -1,7 +1,7 @@
 #include "stable_time_step.hpp"
 
+#include "errors.hpp"
 #include <cmath>
-#include <stdexcept>
 
 namespace pm {
 
@@ -9,7 +9,7 @@ StableStep stable_time_step(const BondSlots& slots, const BondClassTable& classe
                             const Particles& p, const std::vector<MotionClass>& motion,
                             double max_compression, double contact_stiffness) {
   if (!(max_compression >= 0 && max_compression < 1))
-    throw std::invalid_argument("max_compression must lie in [0, 1)");
+    throw ModelError("max_compression must lie in [0, 1)");
   std::vector<double> k_min(classes.size(), 0.0);
   for (std::size_t c = 1; c < classes.size(); ++c) {
     const BondClass& b = classes.classes[c];
@@ -29,7 +29,7 @@ StableStep stable_time_step(const BondSlots& slots, const BondClassTable& classe
     }
   }
   if (!(w2_max > 0))
-    throw std::runtime_error("no bonds or contacts: the stable time step is unbounded");
+    throw ModelError("no bonds or contacts: the stable time step is unbounded");
   out.omega_max = std::sqrt(w2_max);
   out.bound = 2.0 / out.omega_max;
   return out;

@@ -15,7 +15,7 @@ pmfrag_add_test(test_bridge
           bridge/test_wave_speeds.cpp bridge/test_strength.cpp bridge/test_fracture_energy.cpp
           bridge/test_stable_step.cpp bridge/test_calibration.cpp bridge/test_mixture.cpp
           bridge/test_finite_specimen.cpp bridge/test_cli.cpp bridge/test_case_targets.cpp
-  LIBS pmfrag::bridge)
+  LIBS pmfrag::bridge_case)
 target_compile_options(test_bridge PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 pmfrag_add_test(test_bridge_dynamics
   SOURCES bridge/test_wave_pulse.cpp

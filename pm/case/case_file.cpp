@@ -1,5 +1,6 @@
 #include "case_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <sstream>
@@ -65,7 +66,18 @@ BondTypeSpec read_bond(TomlReader& t, int dim) {
   b.phase_a = phases[0];
   b.phase_b = phases[1];
   b.name = t.string_or("name", phases[0] + "-" + phases[1]);
-  if (t.has("E") || t.has("sigma_t")) {
+  const bool by_targets = t.has("E") || t.has("sigma_t");
+  const bool by_law = t.has("k") || t.has("G");
+  if (by_targets && by_law)
+    t.fail(t.has("k") ? "k" : "G",
+           "a bond type is given either by its law (p, q and k or G, with a break rule) or by "
+           "target properties (p, q, E and sigma_t), not both");
+  if (by_targets) {
+    for (const char* key : {"E", "sigma_t"})
+      if (!t.has(key))
+        t.fail_here(std::string("a bond type given by target properties needs both E (Young's "
+                                "modulus, Pa) and sigma_t (tensile strength, Pa); '") +
+                    key + "' is missing");
     read_bond_target(t, dim, b);
     t.finish();
     return b;
@@ -168,6 +180,11 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
 
 } // namespace
 
+std::string CaseFile::location_of(const std::string& subject) const {
+  auto it = locations.find(subject);
+  return it == locations.end() ? path : it->second;
+}
+
 CaseFile read_case_file(const std::string& path) {
   toml::table root = parse_toml_file(path);
   TomlReader top(root, path, "");
@@ -180,6 +197,7 @@ CaseFile read_case_file(const std::string& path) {
     TomlReader run = top.table("run");
     cf.name = run.string_or("name", std::filesystem::path(path).stem().string());
     cf.end_time = run.number("end_time", positive());
+    cf.locations["run.end_time"] = run.location_of("end_time");
     run.finish();
   }
   // [lattice]
@@ -191,6 +209,8 @@ CaseFile read_case_file(const std::string& path) {
     sp.lattice = lattice_kind_from_string(kind);
     dim = lattice_dim(sp.lattice);
     sp.r0 = lat.number("r0", positive());
+    cf.locations["lattice"] = lat.location_of("kind");
+    cf.locations["lattice.r0"] = lat.location_of("r0");
     if (dim == 2)
       sp.thickness = lat.number("thickness", positive());
     else if (lat.has("thickness"))
@@ -207,6 +227,8 @@ CaseFile read_case_file(const std::string& path) {
     cf.time_step.safety = t.number_or("safety", 0.5, in_range(1e-6, 1.0));
     cf.time_step.max_compression = t.number_or("max_compression", 0.1, in_range(0.0, 0.5));
     cf.time_step.dt = t.optional_number("dt", positive());
+    cf.locations["time_step.dt"] = t.location_of("dt");
+    cf.locations["time_step.safety"] = t.location_of("safety");
     t.finish();
   }
   // [[phase]]
@@ -225,10 +247,19 @@ CaseFile read_case_file(const std::string& path) {
       t.fail(key, "unknown phase '" + name + "' (define it in a [[phase]] table)");
   };
   // [[bond]]
+  std::map<std::pair<std::string, std::string>, std::string> bond_of_pair;
   for (TomlReader& b : top.table_array("bond")) {
     BondTypeSpec bt = read_bond(b, dim);
     check_phase(b, "phases", bt.phase_a);
     check_phase(b, "phases", bt.phase_b);
+    if (cf.locations.count("bond." + bt.name))
+      b.fail("name", "bond type '" + bt.name + "' is defined twice (bond names must be unique)");
+    const auto pair = std::minmax(bt.phase_a, bt.phase_b);
+    if (auto [it, fresh] = bond_of_pair.emplace(pair, bt.name); !fresh)
+      b.fail("phases", "phases '" + bt.phase_a + "' and '" + bt.phase_b +
+                           "' already have bond type '" + it->second +
+                           "': one phase pair has one bond type");
+    cf.locations["bond." + bt.name] = b.location_of("phases");
     if (lattice_shells(sp.lattice) == 2 && !bt.next && !bt.target)
       b.fail_here(
           "the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
@@ -237,6 +268,7 @@ CaseFile read_case_file(const std::string& path) {
   // [specimen]
   {
     TomlReader s = top.table("specimen");
+    cf.locations["specimen"] = s.location_of("shape");
     sp.base_phase = s.string("phase");
     check_phase(s, "phase", sp.base_phase);
     TomlReader shape = s.table("shape");
@@ -264,6 +296,7 @@ CaseFile read_case_file(const std::string& path) {
     gs.name = g.string("name");
     if (!groups.emplace(gs.name, 0).second)
       g.fail("name", "group '" + gs.name + "' is defined twice");
+    cf.locations["group." + gs.name] = g.location_of("region");
     TomlReader sh = g.table("region");
     gs.region = read_shape(sh, dim);
     g.finish();
@@ -296,6 +329,7 @@ CaseFile read_case_file(const std::string& path) {
   for (TomlReader& b : top.tables("boundary")) {
     ConstraintSpec c = read_boundary(b, dim, base_dir);
     check_group(b, c.group);
+    cf.locations["boundary." + c.name] = b.location_of("group");
     cf.model.constraints.push_back(c);
   }
   // [contacts]
@@ -324,6 +358,9 @@ CaseFile read_case_file(const std::string& path) {
   for (TomlReader& p : top.tables("probe")) {
     ProbeSpec ps;
     ps.name = p.string("name");
+    if (cf.locations.count("probe." + ps.name))
+      p.fail("name", "probe '" + ps.name + "' is defined twice (probe names must be unique)");
+    cf.locations["probe." + ps.name] = p.location_of("name");
     const std::string type = p.string("type", {"point", "group"});
     if (type == "point") {
       const auto at = p.numbers("at", std::size_t(dim));
@@ -351,10 +388,13 @@ CaseFile read_case_file(const std::string& path) {
           o.fail("frame_times", "expected increasing times within [0, run.end_time]");
     }
     cf.output.frame_interval = o.optional_number("frame_interval", positive());
+    cf.locations["output.frame_interval"] = o.location_of("frame_interval");
+    cf.locations["output.frame_times"] = o.location_of("frame_times");
     if (cf.output.frame_times.empty() && !cf.output.frame_interval) {
       cf.output.frame_interval = cf.end_time / 10;
       o.raw().insert("frame_interval", *cf.output.frame_interval);
     }
+    cf.locations["output.series_interval"] = o.location_of("series_interval");
     cf.output.series_interval = o.number_or("series_interval", cf.end_time / 1000, positive());
     cf.output.breaks = o.boolean_or("break_events", true);
     o.finish();

@@ -2,11 +2,13 @@
 // Every key is documented in doc/case_file.md.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "pm/model_builder.hpp"
+#include "pm/time_step.hpp"
 
 namespace pm {
 
@@ -16,12 +18,6 @@ struct ProbeSpec {
   Kind kind = Kind::Point;
   Vec3 at{0, 0, 0};  // point probe: the particle nearest to this point at t = 0 [m]
   std::string group; // group probe: resultant over the group
-};
-
-struct TimeStepSpec {
-  double safety = 0.5;          // dt = safety * bound
-  double max_compression = 0.1; // smallest expected bond length (1 - c) r_rest
-  std::optional<double> dt;     // explicit dt [s]; must not exceed the bound
 };
 
 struct OutputSpec {
@@ -40,6 +36,12 @@ struct CaseFile {
   std::vector<ProbeSpec> probes;
   OutputSpec output;
   std::string resolved_toml; // the case with every default written in
+  // "file:line:col" of the case items a later stage may reject, keyed by the subject names
+  // of ModelError ("group.NAME", "bond.NAME", "boundary.NAME", "probe.NAME", "time_step.dt",
+  // "specimen", "lattice", "run.end_time", "output.frame_interval", ...).
+  std::map<std::string, std::string> locations;
+  // Where a subject is declared; the file itself if it has no location.
+  std::string location_of(const std::string& subject) const;
 };
 
 // Reads and validates a case file. Throws CaseError ("file:line:col: [table] key: expected

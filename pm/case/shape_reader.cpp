@@ -98,7 +98,7 @@ RegionPtr read_shape(TomlReader& t, int dim) {
         r = make_difference(r, read_shape(s, dim));
     }
   } catch (const std::invalid_argument& e) {
-    t.fail_here(type + ": " + e.what());
+    t.fail_here(e.what()); // the message starts with the shape's name
   }
   t.finish();
   return r;

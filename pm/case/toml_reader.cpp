@@ -18,13 +18,68 @@ std::string TomlReader::location(const toml::node* n) const {
   return s.str();
 }
 
+std::string TomlReader::location_of(const std::string& key) const {
+  return location(table_->get(key));
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::optional<std::string> closest_match(const std::string& word,
+                                         const std::vector<std::string>& candidates) {
+  std::optional<std::string> best;
+  std::size_t best_d = 0;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (!best || d < best_d) {
+      best = c;
+      best_d = d;
+    }
+  }
+  // A likely misspelling: at most a third of the longer word differs (and at most 3 edits).
+  if (best && best_d <= std::min<std::size_t>(3, std::max(word.size(), best->size()) / 3 + 1) &&
+      best_d < std::max(word.size(), best->size()))
+    return best;
+  return std::nullopt;
+}
+
+void TomlReader::fail_missing(const std::string& key, const std::string& what,
+                              const std::string& hint) const {
+  for (const auto& [k, v] : *table_) {
+    const std::string present(k.str());
+    if (used_.count(present))
+      continue;
+    if (closest_match(present, {key}))
+      throw CaseError(location(&v) + ": " + scope() + ": unknown key '" + present +
+                      "' (did you mean '" + key + "'?)");
+  }
+  fail_here("missing required " + what + " '" + key + "'" + hint);
+}
+
 void TomlReader::fail(const std::string& key, const std::string& expected) const {
   const toml::node* n = table_->get(key);
-  throw CaseError(location(n) + ": [" + where_ + "] " + key + ": " + expected);
+  throw CaseError(location(n) + ": " + scope() + " " + key + ": " + expected);
 }
 
 void TomlReader::fail_here(const std::string& message) const {
-  throw CaseError(location(nullptr) + ": [" + where_ + "]: " + message);
+  throw CaseError(location(nullptr) + ": " + scope() + ": " + message);
+}
+
+std::string TomlReader::scope() const {
+  return where_.empty() ? "(top level)" : "[" + where_ + "]";
 }
 
 toml::node* TomlReader::node(const std::string& key) {
@@ -58,7 +113,7 @@ double TomlReader::as_number(const std::string& key, toml::node& n, const Check&
 double TomlReader::number(const std::string& key, const Check& check) {
   toml::node* n = node(key);
   if (!n)
-    fail_here("missing required key '" + key + "'");
+    fail_missing(key);
   return as_number(key, *n, check);
 }
 
@@ -91,8 +146,10 @@ std::optional<long long> TomlReader::optional_integer(const std::string& key, lo
 }
 
 long long TomlReader::integer(const std::string& key, long long lo, long long hi) {
-  if (!table_->contains(key))
-    fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key)) {
+    used_.insert(key);
+    fail_missing(key);
+  }
   return *optional_integer(key, lo, hi);
 }
 
@@ -128,8 +185,7 @@ static std::string one_of(const std::vector<std::string>& allowed) {
 std::string TomlReader::string(const std::string& key, const std::vector<std::string>& allowed) {
   if (!table_->contains(key)) {
     used_.insert(key);
-    fail_here("missing required key '" + key + "'" +
-              (allowed.empty() ? "" : " (one of " + one_of(allowed) + ")"));
+    fail_missing(key, "key", allowed.empty() ? "" : " (one of " + one_of(allowed) + ")");
   }
   const std::string s = *optional_string(key);
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end())
@@ -172,15 +228,17 @@ std::optional<std::vector<double>> TomlReader::optional_numbers(const std::strin
 }
 
 std::vector<double> TomlReader::numbers(const std::string& key, std::size_t size) {
-  if (!table_->contains(key))
-    fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key)) {
+    used_.insert(key);
+    fail_missing(key);
+  }
   return *optional_numbers(key, size);
 }
 
 std::vector<std::string> TomlReader::strings(const std::string& key, std::size_t size) {
   toml::node* n = node(key);
   if (!n)
-    fail_here("missing required key '" + key + "'");
+    fail_missing(key);
   toml::array* a = n->as_array();
   if (!a || (size && a->size() != size) || a->empty())
     fail(key, "expected an array of " + (size ? std::to_string(size) + " " : "") + "strings");
@@ -207,7 +265,7 @@ std::optional<TomlReader> TomlReader::optional_table(const std::string& key) {
 TomlReader TomlReader::table(const std::string& key) {
   if (!table_->contains(key)) {
     used_.insert(key);
-    fail_here("missing required table '" + key + "'");
+    fail_missing(key, "table");
   }
   return *optional_table(key);
 }
@@ -233,8 +291,10 @@ std::vector<TomlReader> TomlReader::tables(const std::string& key) {
 }
 
 std::vector<TomlReader> TomlReader::table_array(const std::string& key) {
-  if (!table_->contains(key))
-    fail_here("missing required key '" + key + "'");
+  if (!table_->contains(key)) {
+    used_.insert(key);
+    fail_missing(key);
+  }
   auto out = tables(key);
   if (out.empty())
     fail(key, "expected a non-empty array of tables");
@@ -244,8 +304,17 @@ std::vector<TomlReader> TomlReader::table_array(const std::string& key) {
 void TomlReader::finish() const {
   for (const auto& [k, v] : *table_) {
     const std::string key(k.str());
-    if (!used_.count(key))
-      throw CaseError(location(&v) + ": [" + where_ + "]: unknown key '" + key + "'");
+    if (used_.count(key))
+      continue;
+    const std::vector<std::string> known(used_.begin(), used_.end());
+    const auto guess = closest_match(key, known);
+    std::string known_list;
+    for (const std::string& k2 : known)
+      known_list += (known_list.empty() ? "" : ", ") + k2;
+    throw CaseError(location(&v) + ": " + scope() + ": unknown key '" + key + "'" +
+                    (guess           ? " (did you mean '" + *guess + "'?)"
+                     : known.empty() ? std::string()
+                                     : " (known keys here: " + known_list + ")"));
   }
 }
 

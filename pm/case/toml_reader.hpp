@@ -53,6 +53,9 @@ public:
   // Rejects every key that no read asked for.
   void finish() const;
 
+  // "file:line:col" of a key (or of this table if the key is absent).
+  std::string location_of(const std::string& key) const;
+
   [[noreturn]] void fail(const std::string& key, const std::string& expected) const;
   [[noreturn]] void fail_here(const std::string& message) const;
   toml::table& raw() { return *table_; }
@@ -63,6 +66,11 @@ private:
   mutable std::set<std::string> used_;
 
   toml::node* node(const std::string& key);
+  std::string scope() const; // "[table]" for messages
+  // Throws "missing required key", or "unknown key 'X' (did you mean 'key'?)" when the table
+  // holds an unasked-for key that is a likely misspelling of the missing one.
+  [[noreturn]] void fail_missing(const std::string& key, const std::string& what = "key",
+                                 const std::string& hint = {}) const;
   std::string location(const toml::node* n) const;
   double as_number(const std::string& key, toml::node& n, const Check& check);
 };
@@ -72,6 +80,12 @@ TomlReader::Check positive();
 TomlReader::Check non_negative();
 TomlReader::Check finite();
 TomlReader::Check in_range(double lo, double hi); // lo <= v <= hi
+
+// Levenshtein distance, for "did you mean" suggestions.
+std::size_t edit_distance(const std::string& a, const std::string& b);
+// The closest of `candidates` to `word` if it is close enough to be a likely misspelling.
+std::optional<std::string> closest_match(const std::string& word,
+                                         const std::vector<std::string>& candidates);
 
 // Parses a file; syntax errors become CaseError with file, line and column.
 toml::table parse_toml_file(const std::string& path);

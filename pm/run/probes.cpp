@@ -1,7 +1,9 @@
 #include "probes.hpp"
 
+#include "pm/errors.hpp"
+#include <cmath>
 #include <limits>
-#include <stdexcept>
+#include <sstream>
 
 namespace pm {
 
@@ -21,6 +23,14 @@ std::vector<ResolvedProbe> resolve_probes(const std::vector<ProbeSpec>& specs, c
           arg = std::uint32_t(i);
         }
       }
+      if (!(std::sqrt(best) <= 2 * model.r0)) {
+        std::ostringstream m;
+        m.precision(6);
+        m << "probe '" << s.name << "': the point (" << s.at[0] << ", " << s.at[1] << ", "
+          << s.at[2] << ") is " << std::sqrt(best) / model.r0
+          << " r0 from the nearest particle; a point probe must lie on the specimen";
+        throw ModelError(m.str(), "probe." + s.name);
+      }
       r.particles = {arg};
     } else {
       bool found = false;
@@ -30,7 +40,8 @@ std::vector<ResolvedProbe> resolve_probes(const std::vector<ProbeSpec>& specs, c
           found = true;
         }
       if (!found)
-        throw std::invalid_argument("probe '" + s.name + "': unknown group '" + s.group + "'");
+        throw ModelError("probe '" + s.name + "': unknown group '" + s.group + "'",
+                         "probe." + s.name);
     }
     out.push_back(std::move(r));
   }

@@ -1,22 +1,41 @@
-// Runs a case end to end: build, choose dt, integrate to end_time, write frames, breaks,
-// probe and energy series, print progress and a summary. Returns a process exit code.
+// Runs a plan to its end time: steps, writes output when due, guards against instability,
+// prints a header, a progress line and a summary. The loop a newcomer reads first.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <ostream>
 #include <string>
 
-#include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace pm {
 
 struct RunOptions {
   std::string out_dir = ".";
-  int threads = 0;        // 0: OpenMP default
-  bool progress = true;   // progress bar on the log stream
+  bool progress = true;   // progress line on the log stream
   bool overwrite = false; // replace an existing run file
+  // Called every callback_every steps (0: never) after the step's output; returning false
+  // stops the run there (its last state is written as a frame).
+  std::uint64_t callback_every = 0;
+  std::function<bool(const Simulation&)> callback;
 };
 
-int run_case(const CaseFile& cf, const RunOptions& options, std::ostream& log);
+struct RunSummary {
+  std::uint64_t steps = 0; // steps taken
+  double wall_seconds = 0;
+  EnergyLedger energy;
+  std::string output_path; // the run file
+  bool stopped_by_callback = false;
+};
+
+// Advances plan.simulation to end_time (from wherever it stands). Throws OutputError if the
+// run file cannot be written, InstabilityError (after writing the last state) if the run
+// goes unstable.
+RunSummary run(RunPlan& plan, const RunOptions& options, std::ostream& log);
+
+// The header `pmfrag run` and `pmfrag check` print: counts, dt, bound and margin, warnings.
+void print_plan(const RunPlan& plan, std::ostream& log);
 
 } // namespace pm

@@ -33,7 +33,7 @@ TEST(CaseTargets, TargetBondIsCalibratedAndForwardReturnsTheTargets) {
   const std::string path = write_case("p = 7\nq = 14\nE = 30e9\nsigma_t = 15e6\n", "targets");
   pm::CaseFile cf = pm::read_case_file(path);
   ASSERT_TRUE(cf.model.bond_types[0].target.has_value());
-  EXPECT_THROW(pm::build_model(cf.model), std::invalid_argument); // unresolved
+  EXPECT_THROW(pm::build_model(cf.model), pm::ModelError); // unresolved
   bridge::resolve_bond_targets(cf);
   const pm::BondTypeSpec& b = cf.model.bond_types[0];
   EXPECT_FALSE(b.target.has_value());

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bridge/bridge_cli.hpp"
+#include "pm/errors.hpp"
 
 namespace {
 
@@ -14,9 +15,16 @@ struct CliRun {
   std::string out, err;
 };
 
+// Runs a subcommand as apps/pmfrag.cpp does: a pm::Error becomes its exit code and message.
 CliRun run(std::vector<std::string> args) {
   std::ostringstream out, err;
-  const int code = bridge::run_bridge_command(args, out, err);
+  int code = 0;
+  try {
+    code = bridge::run_bridge_command(args, out, err);
+  } catch (const pm::Error& e) {
+    code = e.exit_code();
+    err << e.what() << "\n";
+  }
   if (std::getenv("PMFRAG_SHOW_CLI"))
     std::printf("%s%s", out.str().c_str(), err.str().c_str());
   return {code, out.str(), err.str()};
@@ -85,28 +93,30 @@ TEST(BridgeCli, TargetsThatCannotBeMetExitWith2) {
   EXPECT_TRUE(has(r.err, "(0, 1/2)"));
 }
 
-TEST(BridgeCli, BadArgumentsExitWith2) {
-  EXPECT_EQ(run({}).code, 2);
-  EXPECT_EQ(run({"frobnicate"}).code, 2);
+// Malformed command lines exit 1 (usage), values the physics rejects and bad case files 2,
+// as for every pmfrag subcommand.
+TEST(BridgeCli, BadArgumentsExitWith1AndBadValuesWith2) {
+  EXPECT_EQ(run({}).code, 1);             // usage error
+  EXPECT_EQ(run({"frobnicate"}).code, 1); // usage error
   CliRun r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1); // usage error
   EXPECT_TRUE(has(r.err, "--rho"));
   r = run(
       {"forward", "--lattice", "hex2d", "--k", "1e8", "--G", "1", "--r0", "0.002", "--rho", "1"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1); // usage error
   EXPECT_TRUE(has(r.err, "exactly one"));
   r = run({"forward", "--lattice", "hex2d", "--k", "abc", "--r0", "0.002", "--rho", "1"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1); // usage error
   EXPECT_TRUE(has(r.err, "not a number"));
   r = run({"forward", "--lattice", "square", "--k", "1", "--r0", "0.002", "--rho", "1"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1); // usage error
   r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--pq",
            "14,7"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "exponents"));
   r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--bogus",
            "1"});
-  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.code, 1); // usage error
   EXPECT_TRUE(has(r.err, "unknown option --bogus"));
   r = run({"forward", "no_such_case.toml"});
   EXPECT_EQ(r.code, 2);
@@ -148,7 +158,7 @@ TEST(BridgeCli, SweepWritesCsv) {
   EXPECT_GE(rows, 20);
   EXPECT_GE(size_rows, 8);
   std::remove(path.c_str());
-  EXPECT_EQ(run({"sweep", "--lattice", "bcc3d"}).code, 2);
+  EXPECT_EQ(run({"sweep", "--lattice", "bcc3d"}).code, 1); // usage error
 }
 
 } // namespace

@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "pm/case/case_file.hpp"
-#include "pm/stable_time_step.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace {
 
@@ -22,15 +22,11 @@ struct Summary {
 };
 
 Summary run_case() {
-  const pm::CaseFile cf = pm::read_case_file(kCase);
-  pm::BuiltModel b = pm::build_model(cf.model);
-  const auto st =
-      pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles, b.model.motion,
-                           cf.time_step.max_compression, b.model.contacts.law.stiffness);
-  b.model.dt = cf.time_step.safety * st.bound;
-  pm::Simulation sim(std::move(b.model), std::move(b.state));
+  // The same plan `pmfrag run` makes: one place decides dt and the contact stiffness.
+  pm::RunPlan plan = pm::make_run_plan(pm::read_case_file(kCase));
+  pm::Simulation& sim = *plan.simulation;
   Summary s;
-  while (sim.state().time < cf.end_time) {
+  while (sim.state().step < plan.steps) {
     sim.step();
     for (const pm::BreakEvent& e : sim.take_break_events())
       s.events.push_back(std::to_string(e.step) + " " + std::to_string(e.i) + " " +

@@ -1,0 +1,48 @@
+// The model (fixed after set-up) and the state it evolves: the data a Simulation advances,
+// a checkpoint stores and the output layers read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bond_classes.hpp"
+#include "bond_slots.hpp"
+#include "boundary.hpp"
+#include "contacts.hpp"
+#include "particles.hpp"
+
+namespace pm {
+
+// Everything a run needs besides the evolving state; fixed after set-up.
+struct Model {
+  double r0 = 0;        // lattice spacing [m]
+  double thickness = 0; // plate thickness (2-D) [m]; 0 in 3-D
+  std::vector<std::string> phase_names;
+  BondClassTable classes;
+  std::vector<MotionClass> motion;
+  std::vector<Group> groups;
+  std::vector<VelocityConstraint> constraints;
+  ContactSettings contacts;
+  double dt = 0; // [s]
+};
+
+// The evolving state: everything a checkpoint must hold.
+struct State {
+  Particles particles;
+  BondSlots slots;
+  double time = 0; // [s]
+  std::uint64_t step = 0;
+  double broken_energy = 0; // bond energy carried off by broken bonds [J]
+  double boundary_work = 0; // work done by prescribed motion [J]
+  std::uint64_t broken_bonds = 0;
+};
+
+struct EnergyLedger {
+  double kinetic = 0, bond = 0, contact = 0, broken = 0, work = 0;
+  double initial = 0; // kinetic + bond + contact at t = 0
+  // kinetic + bond + contact + broken - work - initial: zero up to integration error.
+  double residual() const { return kinetic + bond + contact + broken - work - initial; }
+};
+
+} // namespace pm

@@ -1,0 +1,37 @@
+// Writes a run's output when it is due: series rows (energies, probes) every series
+// interval, break events with them, frames at the plan's frame times. Owns the run file.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "pm/output/run_writer.hpp"
+#include "pm/run/run_plan.hpp"
+
+namespace pm {
+
+class ScheduledOutput {
+public:
+  // Creates the run file (OutputError if it exists and !overwrite, or cannot be written).
+  ScheduledOutput(const std::string& h5_path, const RunPlan& plan, const std::string& case_toml,
+                  bool overwrite);
+
+  // Writes what is due at the simulation's current time: a series row when one is due (or
+  // force_series), a frame when one is due (or force_frame). Returns the energy-balance
+  // failure if the row shows a blow-up (residual above half the energy scale), else "".
+  // A blow-up also writes the current state as a frame.
+  std::string write_due(Simulation& sim, bool force_series, bool force_frame);
+  void flush();
+  const std::string& path() const { return writer_->path(); }
+
+private:
+  const RunPlan& plan_;
+  std::unique_ptr<RunWriter> writer_;
+  std::size_t next_frame_ = 0;        // index into plan_.schedule.frame_times
+  std::uint64_t next_series_row_ = 0; // row k is due at k * series_interval
+};
+
+// The magnitude the energy balance is judged against [J].
+double energy_scale(const EnergyLedger& e);
+
+} // namespace pm
