@@ -186,7 +186,23 @@ std::string CaseFile::location_of(const std::string& subject) const {
 }
 
 CaseFile read_case_file(const std::string& path) {
-  toml::table root = parse_toml_file(path);
+  return read_case_table(parse_toml_file(path), path);
+}
+
+CaseFile read_case_text(const std::string& text, const std::string& path) {
+  try {
+    return read_case_table(toml::parse(text, path), path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << path;
+    if (e.source().begin.line > 0)
+      s << ":" << e.source().begin.line << ":" << e.source().begin.column;
+    s << ": TOML syntax error: " << e.description();
+    throw CaseError(s.str());
+  }
+}
+
+CaseFile read_case_table(toml::table root, const std::string& path) {
   TomlReader top(root, path, "");
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   CaseFile cf;

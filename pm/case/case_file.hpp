@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <toml++/toml.h>
+
 #include "pm/model_builder.hpp"
 #include "pm/time_step.hpp"
 
@@ -47,5 +49,10 @@ struct CaseFile {
 // Reads and validates a case file. Throws CaseError ("file:line:col: [table] key: expected
 // ...") for syntax errors, unknown keys, missing required keys and bad values.
 CaseFile read_case_file(const std::string& path);
+// The same from TOML text (path names it in messages and resolves relative CSV paths).
+CaseFile read_case_text(const std::string& text, const std::string& path);
+// The same from a parsed table (e.g. built or overridden in code; keys without a source
+// position are reported by path and key only).
+CaseFile read_case_table(toml::table root, const std::string& path);
 
 } // namespace pm
