@@ -10,7 +10,10 @@
 namespace pm::run_layout {
 
 inline constexpr const char* format_name = "pmfrag-run";
-inline constexpr int format_version = 1;
+// Version 2 added /lattice/vertex_cells and /frames/NNNNNN/intact_bonds (the cells of the
+// XDMF sidecar). The reader also accepts version 1 files, which lack both.
+inline constexpr int format_version = 2;
+inline constexpr int oldest_readable_format_version = 1;
 
 inline constexpr const char* meta = "/meta";
 inline constexpr const char* lattice = "/lattice";
@@ -21,6 +24,9 @@ inline constexpr const char* breaks = "/breaks";
 inline constexpr const char* series = "/series";
 inline constexpr const char* series_values = "/series/values";
 inline constexpr const char* series_columns = "/series/columns";
+// Dataset names inside /lattice and inside each frame group.
+inline constexpr const char* vertex_cells = "vertex_cells"; // /lattice: (n) u32 0..n-1
+inline constexpr const char* intact_bonds = "intact_bonds"; // per frame: (k, 2) u32 (i, j)
 
 // Frame k lives in /frames/NNNNNN (six digits, zero padded; wider past 999999).
 inline std::string frame_name(std::size_t k) {

@@ -91,9 +91,13 @@ RunReader::RunReader(const std::string& path) : path_(path), h5_(std::make_uniqu
     throw std::runtime_error(path_ + ": not a pmfrag run file (/meta format tag)");
   const std::uint64_t version =
       h5::read_uint64_attribute(meta.get(), "format_version", path_, run_layout::meta);
-  if (version != std::uint64_t(run_layout::format_version))
+  if (version < std::uint64_t(run_layout::oldest_readable_format_version) ||
+      version > std::uint64_t(run_layout::format_version))
     throw std::runtime_error(path_ + ": unsupported run file format version " +
-                             std::to_string(version));
+                             std::to_string(version) + " (this reader reads " +
+                             std::to_string(run_layout::oldest_readable_format_version) + " to " +
+                             std::to_string(run_layout::format_version) + ")");
+  format_version_ = int(version);
 
   h5::Handle lattice = h5::open_group(f, run_layout::lattice, path_);
   h5::Handle positions = h5::open_dataset(lattice.get(), "positions", path_);
@@ -172,6 +176,14 @@ LatticeRecord RunReader::lattice() const {
   L.step = h5::read_uint64_attribute(g, "step", f, where);
   L.positions = read_vectors(g, "positions", n, dim_, f);
   L.phase = read_1d<std::uint8_t>(g, "phase", count, f);
+  if (format_version_ >= 2) {
+    const auto vertices = read_1d<std::uint32_t>(g, run_layout::vertex_cells, count, f);
+    for (std::size_t i = 0; i < n; ++i)
+      if (vertices[i] != i)
+        malformed(f, "/lattice/vertex_cells",
+                  "entry " + std::to_string(i) + " = " + std::to_string(vertices[i]) +
+                      ", expected " + std::to_string(i));
+  }
   L.motion_class = read_1d<std::uint8_t>(g, "motion_class", count, f);
   L.initial_bond_count = read_1d<std::uint8_t>(g, "initial_bond_count", count, f);
   L.phase_names = h5::read_strings(g, "phase_names", f);
@@ -248,6 +260,21 @@ FrameRecord RunReader::frame(std::size_t k) const {
   r.forces = read_vectors(g, "forces", particle_count_, dim_, path_ + ":" + object);
   r.damage =
       read_1d<double>(g, "damage", static_cast<long long>(particle_count_), path_ + ":" + object);
+  if (format_version_ >= 2) {
+    const std::string where = object + "/" + run_layout::intact_bonds;
+    std::vector<hsize_t> dims;
+    const auto flat =
+        h5::read_numeric<std::uint32_t>(g, run_layout::intact_bonds, 2, dims, path_ + ":" + object);
+    if (dims[1] != 2)
+      malformed(path_, where, "shape " + shape_text(dims) + ", expected (k, 2)");
+    r.intact_bonds.resize(std::size_t(dims[0]));
+    for (std::size_t b = 0; b < r.intact_bonds.size(); ++b) {
+      const std::uint32_t i = flat[2 * b], j = flat[2 * b + 1];
+      if (!(i < j && j < particle_count_))
+        malformed(path_, where, "row " + std::to_string(b) + " is not (i < j < n)");
+      r.intact_bonds[b] = {i, j};
+    }
+  }
   return r;
 }
 

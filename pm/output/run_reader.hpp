@@ -53,6 +53,9 @@ struct FrameRecord {
   std::uint64_t step = 0;
   std::array<std::vector<double>, 3> positions, velocities, forces; // SoA, as in Particles
   std::vector<double> damage;                                       // [-]
+  // Bonds intact at this frame as (i, j), i < j, in /lattice/bonds order (format version 2;
+  // empty for a version 1 file, which does not store them).
+  std::vector<std::array<std::uint32_t, 2>> intact_bonds;
 };
 
 struct SeriesRecord {
@@ -66,7 +69,7 @@ struct SeriesRecord {
 
 class RunReader {
 public:
-  // Opens read-only; checks the format tag and version and lists the frames.
+  // Opens read-only; checks the format tag and version (1 or 2) and lists the frames.
   explicit RunReader(const std::string& path);
   ~RunReader();
   RunReader(const RunReader&) = delete;
@@ -75,6 +78,7 @@ public:
   const std::string& path() const { return path_; }
   std::size_t particle_count() const { return particle_count_; }
   int dim() const { return dim_; }
+  int format_version() const { return format_version_; }
 
   RunMetaStrings meta() const;
   LatticeRecord lattice() const;
@@ -94,6 +98,7 @@ private:
   std::unique_ptr<Hdf5State> h5_;
   std::size_t particle_count_ = 0;
   int dim_ = 2;
+  int format_version_ = 0;
   std::vector<FrameInfo> frames_;
 
   void list_frames();

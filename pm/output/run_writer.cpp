@@ -229,6 +229,11 @@ void RunWriter::write_lattice(const Simulation& sim) {
   h5::write_dataset(g, "positions", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n), hsize_t(dim_)},
                     scratch_.data(), f);
   write_vector(g, "phase", H5T_STD_U8LE, H5T_NATIVE_UINT8, p.phase, f);
+  // The XDMF particles grid's connectivity: vertex cell i holds particle i.
+  std::vector<std::uint32_t> vertices(n);
+  for (std::size_t i = 0; i < n; ++i)
+    vertices[i] = std::uint32_t(i);
+  write_vector(g, run_layout::vertex_cells, H5T_STD_U32LE, H5T_NATIVE_UINT32, vertices, f);
   write_vector(g, "motion_class", H5T_STD_U8LE, H5T_NATIVE_UINT8, p.motion, f);
   h5::write_strings(g, "phase_names", model.phase_names, f);
 
@@ -321,7 +326,7 @@ void RunWriter::write_frame(const Simulation& sim) {
       state.slots.bond_class.size() != state.slots.storage_size(n))
     throw std::invalid_argument(path_ + ": write_frame: bond slots do not match the particles");
 
-  const std::size_t k = frame_times_.size();
+  const std::size_t k = xdmf_frames_.size();
   const std::string name = run_layout::frame_name(k);
   h5::Handle group = h5::create_group(h5_->frames.get(), name, path_);
   const hid_t g = group.get();
@@ -343,8 +348,35 @@ void RunWriter::write_frame(const Simulation& sim) {
     scratch_[i] = state.slots.damage(i);
   h5::write_dataset(g, "damage", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {hsize_t(n)}, scratch_.data(),
                     path_, dcpl);
+
+  // Intact bonds as (i, j) rows, i < j, in the order of /lattice/bonds. Bonds only break, so
+  // an unchanged count and checksum mean the previous frame's list: hard-link it (no bytes).
+  const BondSlots& slots = state.slots;
+  bond_scratch_.clear();
+  std::uint64_t checksum = 1469598103934665603ull; // FNV-1a over the (i, j) values
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < slots.stride; ++c) {
+      const std::size_t s = slots.slot(i, c);
+      if (slots.bond_class[s] != 0 && i < slots.neighbour[s]) {
+        for (const std::uint32_t v : {std::uint32_t(i), slots.neighbour[s]}) {
+          bond_scratch_.push_back(v);
+          checksum = (checksum ^ v) * 1099511628211ull;
+        }
+      }
+    }
+  const std::size_t intact = bond_scratch_.size() / 2;
+  if (k > 0 && intact == xdmf_frames_.back().intact_bonds && checksum == last_bonds_checksum_) {
+    const std::string previous = run_layout::frame_name(k - 1) + "/" + run_layout::intact_bonds;
+    h5::check(H5Lcreate_hard(h5_->frames.get(), previous.c_str(), g, run_layout::intact_bonds,
+                             H5P_DEFAULT, H5P_DEFAULT),
+              path_, "cannot link " + name + "/" + run_layout::intact_bonds + " to " + previous);
+  } else {
+    h5::write_dataset(g, run_layout::intact_bonds, H5T_STD_U32LE, H5T_NATIVE_UINT32,
+                      {hsize_t(intact), 2}, bond_scratch_.data(), path_, dcpl);
+  }
+  last_bonds_checksum_ = checksum;
   h5::check(group.close(), path_, "cannot close frame group " + name);
-  frame_times_.push_back(state.time);
+  xdmf_frames_.push_back(XdmfFrame{state.time, intact});
 }
 
 void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
@@ -421,7 +453,7 @@ void RunWriter::flush() {
 
 void RunWriter::write_xdmf() const {
   const std::string h5_name = std::filesystem::path(path_).filename().string();
-  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, frame_times_));
+  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, xdmf_frames_));
 }
 
 void RunWriter::close() {
@@ -432,7 +464,7 @@ void RunWriter::close() {
   std::unique_ptr<std::FILE, CloseFile> csv = std::move(csv_);
   h5::check(H5Fflush(state->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
   const std::string h5_name = std::filesystem::path(path_).filename().string();
-  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, frame_times_));
+  write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, xdmf_frames_));
   for (auto& dataset : state->breaks)
     h5::check(dataset.close(), path_, "cannot close a /breaks dataset");
   h5::check(state->series_values.close(), path_, "cannot close /series/values");

@@ -10,6 +10,7 @@
 
 #include "pm/fracture.hpp"
 #include "pm/simulation.hpp"
+#include "xdmf.hpp"
 
 namespace pm {
 
@@ -34,7 +35,9 @@ public:
   RunWriter(const RunWriter&) = delete;
   RunWriter& operator=(const RunWriter&) = delete;
 
-  // /frames/NNNNNN: positions, velocities, forces (n x dim), damage (n), time and step.
+  // /frames/NNNNNN: positions, velocities, forces (n x dim), damage (n), time and step, and
+  // intact_bonds (k x 2): a new dataset when bonds broke since the previous frame, otherwise
+  // a hard link to the previous frame's (no bytes).
   void write_frame(const Simulation& sim);
   // Appends to the extendible datasets under /breaks.
   void append_break_events(const std::vector<BreakEvent>& events);
@@ -47,7 +50,7 @@ public:
   void close();
 
   const std::string& path() const { return path_; }
-  std::size_t frame_count() const { return frame_times_.size(); }
+  std::size_t frame_count() const { return xdmf_frames_.size(); }
 
 private:
   struct Hdf5State; // HDF5 handles (kept out of this header)
@@ -59,8 +62,10 @@ private:
   std::size_t particle_count_ = 0;
   int dim_ = 2;
   std::size_t series_columns_ = 0;
-  std::vector<double> frame_times_;
-  std::vector<double> scratch_; // interleaving buffer, reused between frames
+  std::vector<XdmfFrame> xdmf_frames_;      // time and intact-bond count of every written frame
+  std::vector<double> scratch_;             // interleaving buffer, reused between frames
+  std::vector<std::uint32_t> bond_scratch_; // intact-bond list buffer, reused between frames
+  std::uint64_t last_bonds_checksum_ = 0;   // of the last frame's intact-bond list
   std::unique_ptr<Hdf5State> h5_;
   std::unique_ptr<std::FILE, CloseFile> csv_;
 

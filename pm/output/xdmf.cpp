@@ -55,32 +55,54 @@ std::string data_item(const std::string& dims, const char* number_type, int prec
 } // namespace
 
 std::string xdmf_document(const std::string& h5_file_name, std::size_t particle_count, int dim,
-                          const std::vector<double>& frame_times) {
+                          const std::vector<XdmfFrame>& frames) {
   const std::string h5 = xml_escape(h5_file_name);
   const std::string n = std::to_string(particle_count);
   const std::string vector_dims = n + " " + std::to_string(dim);
+  const std::string lattice = run_layout::lattice;
   std::string x;
   x += "<?xml version=\"1.0\" ?>\n";
   x += "<Xdmf Version=\"3.0\">\n <Domain>\n";
   x += "  <Grid Name=\"run\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::size_t k = 0; k < frame_times.size(); ++k) {
+  for (std::size_t k = 0; k < frames.size(); ++k) {
     const std::string frame = run_layout::frame_path(k);
-    x += "   <Grid Name=\"frame_" + run_layout::frame_name(k) + "\" GridType=\"Uniform\">\n";
-    x += "    <Time Value=\"" + number(frame_times[k]) + "\"/>\n";
-    x += "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
-         "\" NodesPerElement=\"1\"/>\n";
-    x += std::string("    <Geometry GeometryType=\"") + (dim == 2 ? "XY" : "XYZ") + "\">\n     " +
-         data_item(vector_dims, "Float", 8, h5, frame + "/positions") + "\n    </Geometry>\n";
-    auto attribute = [&](const char* name, const char* type, const std::string& dims,
-                         const char* number_type, int precision, const std::string& dataset) {
-      x += std::string("    <Attribute Name=\"") + name + "\" AttributeType=\"" + type +
-           "\" Center=\"Node\">\n     " + data_item(dims, number_type, precision, h5, dataset) +
-           "\n    </Attribute>\n";
+    // Geometry and node arrays, shared by both grids of the frame (the same HDF5 datasets).
+    auto geometry_and_arrays = [&](const std::string& indent) {
+      x += indent + "<Geometry GeometryType=\"" + (dim == 2 ? "XY" : "XYZ") + "\">\n" + indent +
+           " " + data_item(vector_dims, "Float", 8, h5, frame + "/positions") + "\n" + indent +
+           "</Geometry>\n";
+      auto attribute = [&](const char* name, const char* type, const std::string& dims,
+                           const char* number_type, int precision, const std::string& dataset) {
+        x += indent + "<Attribute Name=\"" + name + "\" AttributeType=\"" + type +
+             "\" Center=\"Node\">\n" + indent + " " +
+             data_item(dims, number_type, precision, h5, dataset) + "\n" + indent +
+             "</Attribute>\n";
+      };
+      attribute("velocity", "Vector", vector_dims, "Float", 8, frame + "/velocities");
+      attribute("force", "Vector", vector_dims, "Float", 8, frame + "/forces");
+      attribute("damage", "Scalar", n, "Float", 8, frame + "/damage");
+      attribute("phase", "Scalar", n, "UChar", 1, lattice + "/phase");
     };
-    attribute("velocity", "Vector", vector_dims, "Float", 8, frame + "/velocities");
-    attribute("force", "Vector", vector_dims, "Float", 8, frame + "/forces");
-    attribute("damage", "Scalar", n, "Float", 8, frame + "/damage");
-    attribute("phase", "Scalar", n, "UChar", 1, std::string(run_layout::lattice) + "/phase");
+    x += "   <Grid Name=\"frame_" + run_layout::frame_name(k) +
+         "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+    x += "    <Time Value=\"" + number(frames[k].time) + "\"/>\n";
+    x += "    <Grid Name=\"particles\" GridType=\"Uniform\">\n";
+    x += "     <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + n +
+         "\" NodesPerElement=\"1\">\n      " +
+         data_item(n, "UInt", 4, h5, lattice + "/" + run_layout::vertex_cells) +
+         "\n     </Topology>\n";
+    geometry_and_arrays("     ");
+    x += "    </Grid>\n";
+    if (frames[k].intact_bonds > 0) {
+      const std::string bonds = std::to_string(frames[k].intact_bonds);
+      x += "    <Grid Name=\"bonds\" GridType=\"Uniform\">\n";
+      x += "     <Topology TopologyType=\"Polyline\" NumberOfElements=\"" + bonds +
+           "\" NodesPerElement=\"2\">\n      " +
+           data_item(bonds + " 2", "UInt", 4, h5, frame + "/" + run_layout::intact_bonds) +
+           "\n     </Topology>\n";
+      geometry_and_arrays("     ");
+      x += "    </Grid>\n";
+    }
     x += "   </Grid>\n";
   }
   x += "  </Grid>\n </Domain>\n</Xdmf>\n";

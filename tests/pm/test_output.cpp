@@ -79,11 +79,25 @@ struct FrameCopy {
   std::uint64_t step;
   std::array<std::vector<double>, 3> x, v, f;
   std::vector<double> damage;
+  std::vector<std::array<std::uint32_t, 2>> intact_bonds;
 };
+
+// The intact bonds (i, j), i < j, in ascending (i, slot) order: the /lattice/bonds order.
+std::vector<std::array<std::uint32_t, 2>> intact_bonds(const pm::State& s) {
+  std::vector<std::array<std::uint32_t, 2>> bonds;
+  const auto& sl = s.slots;
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    for (int k = 0; k < sl.stride; ++k) {
+      const std::size_t slot = sl.slot(i, k);
+      if (sl.bond_class[slot] && i < sl.neighbour[slot])
+        bonds.push_back({std::uint32_t(i), sl.neighbour[slot]});
+    }
+  return bonds;
+}
 
 FrameCopy copy_frame(const pm::Simulation& sim) {
   const auto& s = sim.state();
-  FrameCopy c{s.time, s.step, s.particles.x, s.particles.v, s.particles.f, {}};
+  FrameCopy c{s.time, s.step, s.particles.x, s.particles.v, s.particles.f, {}, intact_bonds(s)};
   for (std::size_t i = 0; i < s.particles.size(); ++i)
     c.damage.push_back(s.slots.damage(i));
   return c;
@@ -98,6 +112,7 @@ void expect_frame_equal(const pm::FrameRecord& r, const FrameCopy& c) {
     EXPECT_TRUE(bitwise_equal(r.forces[d], c.f[d])) << "forces component " << d;
   }
   EXPECT_TRUE(bitwise_equal(r.damage, c.damage));
+  EXPECT_EQ(r.intact_bonds, c.intact_bonds);
 }
 
 void expect_events_equal(const pm::BreakEvent& a, const pm::BreakEvent& b) {
@@ -208,7 +223,10 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
     EXPECT_FALSE(L.groups[g].particles.empty());
   }
 
+  EXPECT_EQ(reader.format_version(), 2);
   ASSERT_EQ(reader.frames().size(), frames.size());
+  EXPECT_EQ(frames.front().intact_bonds.size(), L.bonds.size());
+  EXPECT_LT(frames.back().intact_bonds.size(), L.bonds.size()); // the frames see the breaks
   for (std::size_t k = 0; k < frames.size(); ++k) {
     EXPECT_EQ(reader.frames()[k].time, frames[k].time);
     expect_frame_equal(reader.frame(k), frames[k]);
@@ -271,32 +289,43 @@ bool tags_balanced(const std::string& xml) {
   return open.empty();
 }
 
-// Checks the sidecar against the file: between `min_frames` and `max_frames` frame grids,
-// every DataItem names this HDF5 file and an existing dataset whose shape equals the
-// declared Dimensions.
+// Checks the sidecar against the file: between `min_frames` and `max_frames` frame
+// collections, each with a "particles" grid (Polyvertex over /lattice/vertex_cells) and, when
+// the frame has intact bonds, a "bonds" grid (Polyline over the frame's intact_bonds); every
+// DataItem names this HDF5 file and an existing dataset whose shape equals the declared
+// Dimensions, and every NumberOfElements matches its connectivity.
 void check_xdmf(const std::string& xmf_path, const std::string& h5_path, std::size_t min_frames,
                 std::size_t max_frames, int dim) {
   const std::string xml = read_text(xmf_path);
   ASSERT_TRUE(tags_balanced(xml)) << xml;
   EXPECT_NE(xml.find("CollectionType=\"Temporal\""), std::string::npos);
-  std::size_t grids = 0;
-  for (std::size_t pos = 0; (pos = xml.find("<Grid Name=\"frame_", pos)) != std::string::npos;
-       ++pos)
-    ++grids;
-  EXPECT_GE(grids, min_frames);
-  EXPECT_LE(grids, max_frames);
-  const std::size_t frames = grids;
-  std::size_t times = 0;
-  for (std::size_t pos = 0; (pos = xml.find("<Time Value=", pos)) != std::string::npos; ++pos)
-    ++times;
-  EXPECT_EQ(times, frames);
-  std::size_t geometries = 0;
-  const std::string geometry = dim == 2 ? "GeometryType=\"XY\"" : "GeometryType=\"XYZ\"";
-  for (std::size_t pos = 0; (pos = xml.find(geometry, pos)) != std::string::npos; ++pos)
-    ++geometries;
-  EXPECT_EQ(geometries, frames);
+  auto count = [&](const std::string& what) {
+    std::size_t c = 0;
+    for (std::size_t pos = 0; (pos = xml.find(what, pos)) != std::string::npos; ++pos)
+      ++c;
+    return c;
+  };
+  const std::size_t frames = count("<Grid Name=\"frame_");
+  EXPECT_GE(frames, min_frames);
+  EXPECT_LE(frames, max_frames);
+  EXPECT_EQ(count("CollectionType=\"Spatial\""), frames);
+  EXPECT_EQ(count("<Time Value="), frames);
+  EXPECT_EQ(count("<Grid Name=\"particles\""), frames);
 
   pm::RunReader reader(h5_path);
+  ASSERT_LE(frames, reader.frames().size());
+  const std::size_t n = reader.particle_count();
+  std::size_t bond_grids = 0;
+  for (std::size_t k = 0; k < frames; ++k)
+    bond_grids += !reader.frame(k).intact_bonds.empty();
+  EXPECT_EQ(count("<Grid Name=\"bonds\""), bond_grids);
+  const std::size_t grids = frames + bond_grids;
+  EXPECT_EQ(count(dim == 2 ? "GeometryType=\"XY\"" : "GeometryType=\"XYZ\""), grids);
+  EXPECT_EQ(count("TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(n) +
+                  "\" NodesPerElement=\"1\">"),
+            frames);
+  EXPECT_EQ(count("TopologyType=\"Polyline\""), bond_grids);
+
   const std::regex item(
       R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*Format="HDF">([^:<]+):([^<]+)</DataItem>)re");
   std::size_t items = 0;
@@ -314,7 +343,15 @@ void check_xdmf(const std::string& xmf_path, const std::string& h5_path, std::si
     }
     EXPECT_EQ(shape, dims) << dataset;
   }
-  EXPECT_EQ(items, 5 * frames); // positions, velocity, force, damage, phase
+  // Per grid: connectivity, positions, velocity, force, damage, phase.
+  EXPECT_EQ(items, 6 * grids);
+  const std::regex polyline(
+      R"re(TopologyType="Polyline" NumberOfElements="([0-9]+)" NodesPerElement="2">\s*<DataItem Dimensions="([0-9]+) 2")re");
+  std::size_t lines = 0;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), polyline);
+       it != std::sregex_iterator(); ++it, ++lines)
+    EXPECT_EQ((*it)[1], (*it)[2]);
+  EXPECT_EQ(lines, bond_grids);
 }
 
 TEST_F(RunFile, XdmfListsExactlyTheFlushedFrames) {
@@ -335,6 +372,41 @@ TEST_F(RunFile, XdmfListsExactlyTheFlushedFrames) {
   writer.flush();
   check_xdmf(file("run.xmf"), path, 5, 5, 2);
   EXPECT_FALSE(fs::exists(file("run.xmf.tmp")));
+  writer.close();
+
+  // The vertex connectivity is 0..n-1, once; frames 2, 3 and 4 hold the same state, so
+  // frames 3 and 4 hard-link frame 2's intact-bond list instead of storing it again.
+  pm::RunReader reader(path);
+  EXPECT_EQ(reader.dataset_shape("/lattice/vertex_cells"),
+            std::vector<std::size_t>{reader.particle_count()});
+  EXPECT_EQ(reader.frame(4).intact_bonds, intact_bonds(sim.state()));
+  EXPECT_EQ(reader.frame(3).intact_bonds, reader.frame(2).intact_bonds);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  auto links = [&](const char* dataset) {
+    H5O_info_t info{};
+    EXPECT_GE(H5Oget_info_by_name(f, dataset, &info, H5P_DEFAULT), 0) << dataset;
+    return info.rc;
+  };
+  EXPECT_EQ(links("/frames/000002/intact_bonds"), 3u);
+  EXPECT_EQ(links("/frames/000004/intact_bonds"), 3u);
+  H5Fclose(f);
+}
+
+TEST_F(RunFile, FrameWithoutIntactBondsHasNoBondsGrid) {
+  pm::Simulation sim = breaking_sim();
+  const std::string path = file("loose.h5");
+  pm::RunWriter writer(path, sim, sample_meta());
+  writer.write_frame(sim);
+  auto& slots = sim.mutable_state().slots;
+  std::fill(slots.bond_class.begin(), slots.bond_class.end(), std::uint8_t(0)); // all broken
+  writer.write_frame(sim);
+  writer.close();
+  pm::RunReader reader(path);
+  EXPECT_FALSE(reader.frame(0).intact_bonds.empty());
+  EXPECT_TRUE(reader.frame(1).intact_bonds.empty());
+  EXPECT_EQ(reader.dataset_shape("/frames/000001/intact_bonds"), (std::vector<std::size_t>{0, 2}));
+  check_xdmf(file("loose.xmf"), path, 2, 2, 2);
 }
 
 TEST_F(RunFile, XdmfOf3DRunUsesXYZ) {
@@ -691,6 +763,65 @@ TEST_F(MalformedRunFile, EachDefectIsReported) {
                   "case_toml");
 }
 
+TEST_F(MalformedRunFile, CellDatasetsAreValidated) {
+  std::vector<std::uint32_t> shuffled(n_);
+  for (std::size_t i = 0; i < n_; ++i)
+    shuffled[i] = std::uint32_t(n_ - 1 - i);
+  expect_rejected(edited("vertices.h5",
+                         [&](hid_t f) {
+                           replace(f, "/lattice/vertex_cells", H5T_NATIVE_UINT32, {hsize_t(n_)},
+                                   shuffled.data());
+                         }),
+                  "vertex_cells");
+  const std::uint32_t outside[2] = {0, std::uint32_t(n_)};
+  expect_rejected(
+      edited("intact.h5",
+             [&](hid_t f) {
+               replace(f, "/frames/000000/intact_bonds", H5T_NATIVE_UINT32, {1, 2}, outside);
+             }),
+      "intact_bonds");
+  const std::uint32_t three[3] = {0, 1, 1};
+  expect_rejected(
+      edited("intact_wide.h5",
+             [&](hid_t f) {
+               replace(f, "/frames/000000/intact_bonds", H5T_NATIVE_UINT32, {1, 3}, three);
+             }),
+      "intact_bonds");
+  expect_rejected(
+      edited("no_intact.h5",
+             [&](hid_t f) { H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT); }),
+      "intact_bonds");
+  auto set_version = [](hid_t f, int version) {
+    const hid_t meta = H5Gopen2(f, "/meta", H5P_DEFAULT);
+    const hid_t attr = H5Aopen(meta, "format_version", H5P_DEFAULT);
+    H5Awrite(attr, H5T_NATIVE_INT, &version);
+    H5Aclose(attr);
+    H5Gclose(meta);
+  };
+  expect_rejected(edited("future.h5", [&](hid_t f) { set_version(f, 3); }),
+                  "unsupported run file format version 3");
+}
+
+// Version 1 files (before the XDMF cells) lack vertex_cells and intact_bonds; still readable.
+TEST_F(MalformedRunFile, Version1FilesAreStillRead) {
+  const std::string v1 = edited("v1.h5", [&](hid_t f) {
+    H5Ldelete(f, "/lattice/vertex_cells", H5P_DEFAULT);
+    H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT);
+    const hid_t meta = H5Gopen2(f, "/meta", H5P_DEFAULT);
+    const hid_t attr = H5Aopen(meta, "format_version", H5P_DEFAULT);
+    const int version = 1;
+    H5Awrite(attr, H5T_NATIVE_INT, &version);
+    H5Aclose(attr);
+    H5Gclose(meta);
+  });
+  pm::RunReader reader(v1);
+  EXPECT_EQ(reader.format_version(), 1);
+  EXPECT_EQ(reader.lattice().particle_count, n_);
+  const pm::FrameRecord frame = reader.frame(0);
+  EXPECT_EQ(frame.damage.size(), n_);
+  EXPECT_TRUE(frame.intact_bonds.empty());
+}
+
 TEST_F(MalformedRunFile, NonRunFilesAreReported) {
   const std::string text = file("text.h5");
   std::ofstream(text) << "not hdf5\n";
@@ -727,7 +858,12 @@ TEST_F(RunFile, ReadableWithH5pyWhenAvailable) {
          "assert list(f['series/columns'].asstr()[:]) == ['t', 'kinetic', 'bond', 'broken']\n"
          "assert f['series/values'].shape == (1, 4)\n"
          "assert f['meta/case_path'][()].decode() == 'cases/brazilian.toml'\n"
-         "assert f['frames/000000'].attrs['step'] == 0\n";
+         "assert f['frames/000000'].attrs['step'] == 0\n"
+         "assert f['meta'].attrs['format_version'] == 2\n"
+         "import numpy; assert (f['lattice/vertex_cells'][:] == numpy.arange(n)).all()\n"
+         "b = f['frames/000000/intact_bonds'][:]\n"
+         "assert b.dtype == 'uint32' and b.shape == (f['lattice/bonds'].shape[0], 2)\n"
+         "assert (b == f['lattice/bonds'][:, :2]).all()\n";
   EXPECT_EQ(std::system((python + " " + script + " " + path).c_str()), 0);
 }
 
