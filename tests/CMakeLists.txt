@@ -22,6 +22,20 @@ pmfrag_add_test(test_bridge_dynamics
   LIBS pmfrag::bridge)
 target_compile_options(test_bridge_dynamics PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 
+# ParaView (Debian's pvbatch, under xvfb-run) opens the .xmf of a tiny 2-D and 3-D run and
+# checks cells, arrays, time steps, a Threshold on damage and a rendered image
+# (tests/paraview/). Skipped (exit 77) only when pvbatch/pvpython are not installed;
+# scripts/setup.sh installs them.
+find_program(PMFRAG_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(PMFRAG_SYSTEM_PYTHON)
+  add_test(NAME paraview.xdmf
+           COMMAND ${PMFRAG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_paraview.py
+                   $<TARGET_FILE:pmfrag> ${CMAKE_CURRENT_SOURCE_DIR}/data/cases
+                   ${CMAKE_CURRENT_BINARY_DIR}/paraview_runs)
+  set_tests_properties(paraview.xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endif()
+
 # Every C++ file follows the committed .clang-format.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
