@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # ctest "paraview.xdmf": runs the tiny 2-D and 3-D cases with the built pmfrag, computes
 # what ParaView must show from the HDF5 file with h5py, then opens each run's .xmf with
-# ParaView's own Python (pv_check.py under pvbatch, inside xvfb-run when there is no
+# ParaView's own Python (pv_check.py under pvbatch, with a private Xvfb when there is no
 # display) and checks counts, arrays, time steps, a Threshold on damage and a rendered PNG.
 #
 #   test_paraview.py PMFRAG_EXE CASES_DIR WORK_DIR
@@ -51,14 +51,37 @@ def main():
         print("SKIP: neither pvbatch nor pvpython found (Debian: apt-get install paraview "
               "python3-paraview xvfb; scripts/setup.sh installs them)")
         return SKIP
-    command = [pv]
-    if not os.environ.get("DISPLAY"):
-        # Debian's ParaView renders through X only (no EGL/OSMesa build).
-        xvfb = shutil.which("xvfb-run")
-        if xvfb is None:
-            print("FAIL: no DISPLAY and no xvfb-run (apt-get install xvfb xauth)")
+    env = dict(os.environ)
+    xvfb = None
+    if not env.get("DISPLAY"):
+        # Debian's ParaView renders through X only (no EGL/OSMesa build): start a private
+        # Xvfb. -displayfd lets the server pick a free display and report it once it accepts
+        # connections (xvfb-run -a races with other X servers starting on the machine).
+        exe = shutil.which("Xvfb")
+        if exe is None:
+            print("FAIL: no DISPLAY and no Xvfb (apt-get install xvfb; scripts/setup.sh)")
             return 1
-        command = [xvfb, "-a", "-s", "-screen 0 1024x768x24"] + command
+        read_end, write_end = os.pipe()
+        xvfb = subprocess.Popen([exe, "-displayfd", str(write_end), "-screen", "0",
+                                 "1024x768x24", "-nolisten", "tcp"], pass_fds=(write_end,),
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(write_end)
+        with os.fdopen(read_end) as f:
+            display = f.readline().strip()
+        if not display:
+            print("FAIL: Xvfb did not start")
+            xvfb.kill()
+            return 1
+        env["DISPLAY"] = ":" + display
+    try:
+        return run_cases(pmfrag, cases, work, [pv], env)
+    finally:
+        if xvfb is not None:
+            xvfb.terminate()
+            xvfb.wait(timeout=30)
+
+
+def run_cases(pmfrag, cases, work, command, env):
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     failed = []
@@ -86,7 +109,7 @@ def main():
         check = subprocess.run(command + [os.path.join(HERE, "pv_check.py"), expected_json,
                                           os.path.join(work, case + ".xmf"),
                                           os.path.join(work, case + ".png")],
-                               capture_output=True, text=True, timeout=600)
+                               capture_output=True, text=True, timeout=600, env=env)
         # ParaView's own chatter (e.g. MPI or X warnings) goes to stderr; show it on failure.
         print(check.stdout, end="")
         if check.returncode != 0 or "all checks passed" not in check.stdout:
