@@ -9,7 +9,7 @@ PACKAGES=(
   libdeal.ii-dev
   python3 python3-numpy python3-h5py python3-matplotlib
   # the ParaView test (tests/paraview/): pvbatch, and an X server for its rendering
-  paraview python3-paraview xvfb xauth
+  paraview python3-paraview xvfb
 )
 # Peer benchmark only (bench/run_bench.sh); not needed by the build or tests.
 if [[ "${PMFRAG_WITH_PEERS:-0}" == "1" ]]; then
