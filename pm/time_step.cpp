@@ -24,8 +24,9 @@ TimeStepChoice choose_time_step(const Model& model, const State& state, const Ti
     any_bond = state.slots.initial_count[i] > 0;
   if (!any_bond && c.contact_stiffness == 0)
     throw ModelError("the specimen has " + std::to_string(p.size()) +
-                     " particle(s) and no bond: nothing bounds the time step (a specimen "
-                     "needs at least two neighbouring particles)");
+                         " particle(s) and no bond: nothing bounds the time step (a specimen "
+                         "needs at least two neighbouring particles)",
+                     "specimen");
   c.stable = stable_time_step(state.slots, model.classes, p, model.motion, spec.max_compression,
                               c.contact_stiffness);
   if (!(std::isfinite(c.stable.bound) && c.stable.bound > 0)) {

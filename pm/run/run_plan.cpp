@@ -176,8 +176,9 @@ RunPlan make_run_plan(const CaseFile& cf) {
     else
       plan.steps = std::uint64_t(std::max(steps, 1.0));
   } catch (const ModelError& e) {
-    problems.add(e.subject().empty() && cf.time_step.dt ? "time_step.dt" : e.subject(),
-                 std::string("[time_step] ") + e.what());
+    problems.add(e.subject(),
+                 (e.subject() == "time_step.dt" ? std::string("[time_step] ") : std::string()) +
+                     e.what());
   }
 
   // Probes.

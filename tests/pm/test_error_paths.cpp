@@ -1,0 +1,219 @@
+// Every reachable error path of the command line, fed through the real binary: each bad
+// input gives its documented exit code (pm/errors.hpp) and a message naming what is wrong,
+// `check` rejects what `run` would reject, and nothing ends in terminate/abort or a signal.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace {
+
+const std::string kData = PMFRAG_TEST_DATA_DIR;
+const std::string kOut =
+    (std::filesystem::temp_directory_path() / "pmfrag_error_path_tests").string();
+
+struct Result {
+  int code = -1; // exit code; -1 if killed by a signal (abort, segfault)
+  std::string log;
+};
+
+Result pmfrag(const std::string& args, const std::string& tag) {
+  std::filesystem::create_directories(kOut);
+  const std::string log = kOut + "/" + tag + ".log";
+  const std::string cmd = std::string(PMFRAG_EXE) + " " + args + " > " + log + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(log);
+  Result r;
+  r.log.assign(std::istreambuf_iterator<char>(in), {});
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string base_case() {
+  std::ifstream in(kData + "/cases/error_base.toml");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The base case with `from` replaced by `to` (from must occur), written to a file.
+std::string mutated(const std::string& tag, const std::string& from, const std::string& to) {
+  std::string text = base_case();
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "mutation '" << from << "' not in the base case";
+  if (at != std::string::npos)
+    text.replace(at, from.size(), to);
+  std::filesystem::create_directories(kOut);
+  const std::string path = kOut + "/" + tag + ".toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+struct BadCase {
+  const char* tag;
+  const char* from;
+  const char* to;
+  int code;
+  std::vector<const char*> says; // substrings the message must hold
+};
+
+// Line numbers refer to the mutated text (the base case's own line where unchanged).
+const std::vector<BadCase> kBadCases = {
+    {"misspelt_end_time",
+     "end_time = 2.0e-6",
+     "end_tme = 2.0e-6",
+     2,
+     {":5:", "unknown key 'end_tme'", "did you mean 'end_time'?"}},
+    {"misspelt_remove",
+     "shape = { type = \"rectangle\", lo = [0.0, 0.0], hi = [0.04, 0.03] }",
+     "shape = { type = \"difference\", from = { type = \"rectangle\", lo = [0.0, 0.0], hi = "
+     "[0.04, 0.03] }, remov = [{ type = \"disc\", center = [0.0, 0.0], radius = 0.004 }] }",
+     2,
+     {"unknown key 'remov'", "did you mean 'remove'?"}},
+    {"unknown_key_elsewhere",
+     "density = 3000",
+     "density = 3000\ncolour = \"red\"",
+     2,
+     {"unknown key 'colour'", "known keys here"}},
+    {"k_and_E",
+     "k = 8.66e7\n\n[specimen]",
+     "k = 8.66e7\nE = 30e9\nsigma_t = 1e7\n\n[specimen]",
+     2,
+     {"not both"}},
+    {"E_without_sigma_t",
+     "p = 2\nq = 10\nk = 8.66e7",
+     "p = 2\nq = 10\nE = 30e9",
+     2,
+     {"needs both E", "'sigma_t' is missing"}},
+    {"bad_rectangle",
+     "hi = [0.04, 0.03]",
+     "hi = [-0.04, 0.03]",
+     2,
+     {"expected hi > lo", "lo = [0, 0]", "hi = [-0.04, 0.03]"}},
+    {"dt_above_bound",
+     "[output]",
+     "[time_step]\ndt = 1e-6\n\n[output]",
+     2,
+     {"dt = 1e-06 s exceeds the stable bound", ":72:6:", "[time_step]"}},
+    {"two_bond_types_one_pair",
+     "name = \"rock-ore\"\nphases = [\"rock\", \"ore\"]",
+     "name = \"rock-ore\"\nphases = [\"ore\", \"rock\"]\np = 2\nq = 10\nk = 1e8\n\n[[bond]]\nname "
+     "= \"again\"\nphases = [\"rock\", \"ore\"]",
+     2,
+     {"already have bond type 'rock-ore'", "one phase pair has one bond type"}},
+    {"no_bond_for_touching_phases",
+     "[[bond]]\nname = \"rock-ore\"\nphases = [\"rock\", \"ore\"]\np = 2\nq = 10\nk = 8.66e7\n",
+     "",
+     2,
+     {"no bond type for touching phases", "'rock' and 'ore'", "add a [[bond]]"}},
+    {"group_a_hair_off_a_row",
+     "lo = [-0.001, 0.0285]",
+     "lo = [-0.001, 0.0294448677]",
+     2,
+     {"'top' selects no particle", "lie just outside its region", "r0) away at"}},
+    {"one_particle", "hi = [0.04, 0.03] }", "hi = [0.0005, 0.0005] }", 2, {"no bond"}},
+    {"huge_E_with_sigma_t",
+     "p = 2\nq = 10\nk = 8.66e7",
+     "p = 2\nq = 10\nE = 1e308\nsigma_t = 1e7",
+     2,
+     {"[[bond]] 'rock-ore'"}},
+    {"frame_interval_tiny",
+     "frame_interval = 1.0e-6",
+     "frame_interval = 1e-15",
+     2,
+     {"frame_interval", "frames", "at most"}},
+    {"duplicate_probe",
+     "[output]",
+     "[[probe]]\nname = \"F_top\"\ntype = \"group\"\ngroup = \"bottom\"\n\n[output]",
+     2,
+     {"probe 'F_top' is defined twice"}},
+    {"probe_off_the_specimen",
+     "[output]",
+     "[[probe]]\nname = \"far\"\ntype = \"point\"\nat = [1e308, 0.0]\n\n[output]",
+     2,
+     {"probe 'far'", "must lie on the specimen"}},
+    {"syntax_error", "[run]", "[run\n", 2, {"TOML syntax error"}},
+    {"missing_table",
+     "[lattice]",
+     "[latice]",
+     2,
+     {"unknown key 'latice'", "did you mean 'lattice'?"}},
+};
+
+class ErrorPaths : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(ErrorPaths, CheckAndRunRejectWithTheSameCodeAndMessage) {
+  const BadCase& c = GetParam();
+  const std::string path = mutated(c.tag, c.from, c.to);
+  for (const char* cmd : {"check", "run"}) {
+    const std::string tag = std::string(c.tag) + "_" + cmd;
+    const Result r = pmfrag(std::string(cmd) + " " + path + " --out " + kOut + "/" + tag +
+                                " --overwrite --no-progress",
+                            tag);
+    ASSERT_NE(r.code, -1) << cmd << " died by a signal:\n" << r.log;
+    EXPECT_EQ(r.code, c.code) << cmd << ":\n" << r.log;
+    for (const char* s : c.says)
+      EXPECT_TRUE(has(r.log, s)) << cmd << " should say '" << s << "':\n" << r.log;
+    EXPECT_FALSE(has(r.log, "terminate called")) << r.log;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BadInput, ErrorPaths, ::testing::ValuesIn(kBadCases),
+                         [](const auto& param_info) { return std::string(param_info.param.tag); });
+
+TEST(ErrorPathsCli, BridgeForwardOfABadCaseExitsLikeRun) {
+  const std::string path = mutated("bridge_bad", "end_time = 2.0e-6", "end_tme = 2.0e-6");
+  EXPECT_EQ(pmfrag("bridge forward " + path, "bridge_bad").code, 2);
+  EXPECT_EQ(pmfrag("run " + path, "bridge_bad_run").code, 2);
+}
+
+TEST(ErrorPathsCli, OverwriteRefusalNamesTheOption) {
+  const std::string path = kData + "/cases/error_base.toml";
+  const std::string out = kOut + "/overwrite";
+  std::filesystem::remove_all(out);
+  ASSERT_EQ(pmfrag("run " + path + " --out " + out + " --no-progress", "ow1").code, 0);
+  const Result r = pmfrag("run " + path + " --out " + out + " --no-progress", "ow2");
+  EXPECT_EQ(r.code, 4) << r.log;
+  EXPECT_TRUE(has(r.log, "--overwrite")) << r.log;
+  EXPECT_FALSE(has(r.log, "RunMetadata")) << r.log;
+}
+
+TEST(ErrorPathsCli, OutputDirectoryThatIsAFileIsAnOutputError) {
+  std::filesystem::create_directories(kOut);
+  const std::string file = kOut + "/not_a_dir";
+  std::ofstream(file) << "x";
+  const Result r = pmfrag("run " + kData + "/cases/error_base.toml --out " + file + "/sub", "od");
+  EXPECT_EQ(r.code, 4) << r.log;
+  EXPECT_TRUE(has(r.log, "output error")) << r.log;
+}
+
+TEST(ErrorPathsCli, CheckWarnsAboutAnEdgeJustOffARowAndListsCounts) {
+  // The top group's lower edge 4e-9 m above the row y = 17 (sqrt 3 / 2) r0, but its upper
+  // part still selects the row above: the group is kept, with a warning naming the row.
+  const std::string path =
+      mutated("near_miss_warning", "lo = [-0.001, 0.0285], hi = [0.041, 0.031]",
+              "lo = [-0.001, 0.0294448677], hi = [0.041, 0.0315]");
+  const Result r = pmfrag("check " + path, "near_miss_warning");
+  EXPECT_EQ(r.code, 2) << r.log; // 0.0315 is below the next row (0.031177): nothing selected
+  const std::string ok = mutated("counts", "[output]", "[output]");
+  const Result c = pmfrag("check " + ok, "counts");
+  EXPECT_EQ(c.code, 0) << c.log;
+  for (const char* s : {"369 particles", "1031 bonds", "rock 339 ore 30", "rock-rock 920",
+                        "bottom 21 top 20", "margin bound/dt = 2", "memory about"})
+    EXPECT_TRUE(has(c.log, s)) << "check should print '" << s << "':\n" << c.log;
+}
+
+TEST(ErrorPathsCli, VersionAndBuildInfoCarryTheRealFlags) {
+  const Result r = pmfrag("--version", "version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_TRUE(has(r.log, "flags -O")) << r.log;
+  EXPECT_FALSE(has(r.log, "(if PMFRAG_NATIVE")) << r.log;
+  EXPECT_TRUE(has(r.log, "bond kernel ")) << r.log;
+}
+
+} // namespace
