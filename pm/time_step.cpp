@@ -13,7 +13,7 @@ double contact_stiffness_in_bound(const Model& model) {
 
 TimeStepChoice choose_time_step(const Model& model, const State& state, const TimeStepSpec& spec) {
   if (!(spec.safety > 0 && spec.safety <= 1))
-    throw ModelError("time step safety factor must lie in (0, 1]");
+    throw ModelError("time step safety factor must lie in (0, 1]", "time_step.safety");
   if (!(spec.max_compression >= 0 && spec.max_compression < 1))
     throw ModelError("max_compression must lie in [0, 1)");
   TimeStepChoice c;
@@ -39,7 +39,7 @@ TimeStepChoice choose_time_step(const Model& model, const State& state, const Ti
   if (!(std::isfinite(c.dt) && c.dt > 0)) {
     std::ostringstream s;
     s << "dt = " << c.dt << " s: expected a positive finite time step";
-    throw ModelError(s.str());
+    throw ModelError(s.str(), "time_step.dt");
   }
   if (c.dt > c.stable.bound) {
     std::ostringstream s;
@@ -48,7 +48,7 @@ TimeStepChoice choose_time_step(const Model& model, const State& state, const Ti
       << " s (Gershgorin, bonds at " << 1 - spec.max_compression << " r_rest"
       << (c.contact_stiffness > 0 ? ", contacts included" : "") << "); use dt <= " << c.stable.bound
       << " s or drop dt to get safety * bound";
-    throw ModelError(s.str());
+    throw ModelError(s.str(), "time_step.dt");
   }
   return c;
 }
