@@ -1,5 +1,10 @@
 #include "lattice.hpp"
 
+#include <sstream>
+#include <unistd.h>
+
+#include "errors.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -113,6 +118,36 @@ LatticeSites build(int dim, int stride, int ni, int nj, int nk, int ns, double r
   return out;
 }
 
+// Refuses a lattice grid that cannot be indexed or would not fit in memory, before anything
+// is allocated. The grid holds 8 B per grid site (id map) and each kept site about
+// 24 B (position) + 5 B per slot (neighbour, shell), plus the model built from it.
+void check_grid_size(LatticeKind kind, double r0, const Bounds& b) {
+  const int dim = lattice_dim(kind);
+  const double h =
+      kind == LatticeKind::Hex2D ? std::sqrt(3.0) / 2.0 * r0 : 2.0 * r0 / std::sqrt(3.0);
+  const double w = kind == LatticeKind::Hex2D ? r0 : h;
+  double grid = kind == LatticeKind::Hex2D ? 1.0 : 2.0;
+  double per_axis_max = 0;
+  for (int d = 0; d < dim; ++d) {
+    const double cells = (b.hi[d] - b.lo[d]) / (d == 0 ? w : h) + 2;
+    per_axis_max = std::max(per_axis_max, cells);
+    grid *= cells;
+  }
+  const double bytes = grid * (8.0 + 24.0 + 5.0 * lattice_stride(kind)) * 2.0;
+  const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE));
+  if (!(per_axis_max < 1e9 && grid < 4e9 && bytes < memory)) {
+    std::ostringstream m;
+    m.precision(3);
+    m << "the specimen's bounding box (" << b.hi[0] - b.lo[0] << " x " << b.hi[1] - b.lo[1];
+    if (dim == 3)
+      m << " x " << b.hi[2] - b.lo[2];
+    m << " m) at r0 = " << r0 << " m spans " << grid << " lattice sites, about " << bytes / 1e9
+      << " GB to build; this machine has " << memory / 1e9
+      << " GB (and particle indices are 32-bit): use a larger r0 or a smaller specimen";
+    throw ResourceError(m.str());
+  }
+}
+
 } // namespace
 
 LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region) {
@@ -122,6 +157,7 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region)
     throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +
                                 to_string(kind) + " lattice");
   const Bounds b = region.bounds();
+  check_grid_size(kind, r0, b);
   if (kind == LatticeKind::Hex2D) {
     const double h = std::sqrt(3.0) / 2.0 * r0; // row spacing
     const int ni = int(std::floor((b.hi[0] - b.lo[0]) / r0 + 1e-9)) + 2;

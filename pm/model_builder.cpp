@@ -61,7 +61,12 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   };
 
   // 1. Lattice sites in the shape, phases by region, voids removed.
-  LatticeSites sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+  LatticeSites sites;
+  try {
+    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+  } catch (const std::invalid_argument& e) {
+    throw ModelError(std::string("specimen: ") + e.what(), "specimen");
+  }
   const double tol = 1e-6 * sp.r0;
   const std::size_t n_all = sites.size();
   std::vector<int> phase(n_all, phase_of(sp.base_phase));

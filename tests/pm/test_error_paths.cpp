@@ -137,6 +137,8 @@ const std::vector<BadCase> kBadCases = {
      "[[probe]]\nname = \"far\"\ntype = \"point\"\nat = [1e308, 0.0]\n\n[output]",
      2,
      {"probe 'far'", "must lie on the specimen"}},
+    {"r0_tiny", "r0 = 0.002", "r0 = 1e-12", 5, {"lattice sites", "use a larger r0"}},
+    {"specimen_huge", "hi = [0.04, 0.03] }", "hi = [1e12, 0.03] }", 5, {"GB to build"}},
     {"syntax_error", "[run]", "[run\n", 2, {"TOML syntax error"}},
     {"missing_table",
      "[lattice]",
@@ -165,6 +167,21 @@ TEST_P(ErrorPaths, CheckAndRunRejectWithTheSameCodeAndMessage) {
 
 INSTANTIATE_TEST_SUITE_P(BadInput, ErrorPaths, ::testing::ValuesIn(kBadCases),
                          [](const auto& param_info) { return std::string(param_info.param.tag); });
+
+TEST(ErrorPathsCli, HugeThreeDimensionalBoxIsAResourceErrorNotACrash) {
+  // A bcc3d_nearest box of edge 9686 m used to wrap the grid's cell count and segfault.
+  std::filesystem::create_directories(kOut);
+  const std::string path = kOut + "/huge_box.toml";
+  std::ofstream(path) << "[run]\nend_time = 1e-6\n[lattice]\nkind = \"bcc3d_nearest\"\nr0 = "
+                         "0.002\n[[phase]]\nname = \"r\"\ndensity = 2700\n[[bond]]\nphases = "
+                         "[\"r\", \"r\"]\np = 7\nq = 14\nk = 1e8\n[specimen]\nphase = \"r\"\n"
+                         "shape = { type = \"box\", lo = [0, 0, 0], hi = [9686, 9686, 9686] }\n";
+  for (const char* cmd : {"check", "run"}) {
+    const Result r = pmfrag(std::string(cmd) + " " + path + " --out " + kOut, "huge_box");
+    EXPECT_EQ(r.code, 5) << r.log;
+    EXPECT_TRUE(has(r.log, "resource error")) << r.log;
+  }
+}
 
 TEST(ErrorPathsCli, BridgeForwardOfABadCaseExitsLikeRun) {
   const std::string path = mutated("bridge_bad", "end_time = 2.0e-6", "end_tme = 2.0e-6");
