@@ -53,17 +53,20 @@ def main():
         return SKIP
     env = dict(os.environ)
     xvfb = None
-    if not env.get("DISPLAY"):
+    if shutil.which("Xvfb") or not env.get("DISPLAY"):
         # Debian's ParaView renders through X only (no EGL/OSMesa build): start a private
-        # Xvfb. -displayfd lets the server pick a free display and report it once it accepts
+        # Xvfb, also when DISPLAY is set (it may name a server that is gone, or someone's
+        # desktop the test should not draw on). -displayfd lets the server pick a free display and report it once it accepts
         # connections (xvfb-run -a races with other X servers starting on the machine).
+        # -noreset: by default the server resets when its last client disconnects, and a
+        # pvbatch connecting during that reset fails ("bad X server connection").
         exe = shutil.which("Xvfb")
         if exe is None:
             print("FAIL: no DISPLAY and no Xvfb (apt-get install xvfb; scripts/setup.sh)")
             return 1
         read_end, write_end = os.pipe()
         xvfb = subprocess.Popen([exe, "-displayfd", str(write_end), "-screen", "0",
-                                 "1024x768x24", "-nolisten", "tcp"], pass_fds=(write_end,),
+                                 "1024x768x24", "-nolisten", "tcp", "-noreset"], pass_fds=(write_end,),
                                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         os.close(write_end)
         with os.fdopen(read_end) as f:

@@ -2,6 +2,8 @@
 // on perturbed lattices with mixed bond classes, broken bonds and the fused half-kick.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <random>
 
 #include "pm/bond_forces.hpp"
@@ -121,6 +123,17 @@ void check_against_reference(const pm::ModelSpec& spec) {
       const double im = b.model.motion[q.motion[i]].inv_mass[d];
       ASSERT_NEAR(q.v[d][i], q0.v[d][i] + h * p.f[d][i] * im, 1e-15 * std::abs(q0.v[d][i]));
     }
+}
+
+// Which kernel the tests above exercised; a build without -march=native must run the generic
+// one (CI builds both, so both kernels are held to the same reference and tolerance).
+TEST(BondForces, KernelIsaMatchesTheBuild) {
+  const std::string isa = pm::bond_kernel_isa();
+  std::printf("bond kernel: %s\n", isa.c_str());
+  if (!PMFRAG_NATIVE_BUILD)
+    EXPECT_EQ(isa, "generic");
+  else
+    EXPECT_TRUE(isa == "generic" || isa == "avx512") << isa;
 }
 
 TEST(BondForces, HexMatchesReferenceFewClasses) {

@@ -7,6 +7,7 @@
 #include "pm/shapes.hpp"
 #include "pm/simulation.hpp"
 #include "pm/stable_time_step.hpp"
+#include "pm/time_step.hpp"
 
 namespace pmtest {
 
@@ -55,10 +56,10 @@ inline pm::ModelSpec bcc_spec(double edge) {
 inline pm::Simulation make_sim(const pm::ModelSpec& spec, double safety = 0.3,
                                double compression = 0.0, void (*init)(pm::State&) = nullptr) {
   pm::BuiltModel b = pm::build_model(spec);
-  const pm::StableStep st = pm::stable_time_step(
-      b.state.slots, b.model.classes, b.state.particles, b.model.motion, compression,
-      b.model.contacts.mode == pm::ContactMode::Off ? 0.0 : b.model.contacts.law.stiffness);
-  b.model.dt = safety * st.bound;
+  pm::TimeStepSpec ts; // the engine's one dt rule (pm/time_step.hpp)
+  ts.safety = safety;
+  ts.max_compression = compression;
+  b.model.dt = pm::choose_time_step(b.model, b.state, ts).dt;
   if (init)
     init(b.state);
   return pm::Simulation(std::move(b.model), std::move(b.state));
