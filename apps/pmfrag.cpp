@@ -14,6 +14,7 @@
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
+#include "pm/run/stop_request.hpp"
 #include "pm/run/threads.hpp"
 
 namespace {
@@ -44,6 +45,8 @@ Exit codes (every subcommand):
   0 success            1 bad command line     2 bad case file or model
   3 run went unstable (the last state is written)       4 file could not be read or written
   5 not enough memory  6 internal error (a defect in pmfrag; please report it)
+  7 stopped by SIGINT or SIGTERM after a step, the last state written (a second signal
+    stops at once)
 )";
 
 struct RunArgs {
@@ -96,6 +99,7 @@ int cmd_run(const std::vector<std::string>& args) {
   pm::set_thread_count(a.threads);
   pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
   pm::print_plan(plan, std::cerr);
+  pm::install_stop_handlers(); // SIGINT/SIGTERM: finish the step, write, exit 7
   pm::run(plan, a.options, std::cerr);
   return pm::kExitOk;
 }

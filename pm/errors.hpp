@@ -18,6 +18,7 @@ enum ExitCode : int {
   kExitIo = 4,        // a file could not be read or written
   kExitResources = 5, // not enough memory for what the case asks
   kExitInternal = 6,  // a defect in pmfrag (please report it)
+  kExitStopped = 7,   // stopped by SIGINT/SIGTERM; the last state was written
 };
 
 class Error : public std::runtime_error {
@@ -65,6 +66,14 @@ public:
   using Error::Error;
   int exit_code() const override { return kExitUnstable; }
   const char* kind() const override { return "run unstable"; }
+};
+
+// The run was asked to stop (SIGINT, SIGTERM) and did so cleanly: last state written.
+class StoppedError : public Error {
+public:
+  using Error::Error;
+  int exit_code() const override { return kExitStopped; }
+  const char* kind() const override { return "stopped"; }
 };
 
 // A file could not be read or written (output directory, HDF5, CSV tables).

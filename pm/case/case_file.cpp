@@ -212,6 +212,11 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   {
     TomlReader run = top.table("run");
     cf.name = run.string_or("name", std::filesystem::path(path).stem().string());
+    // The run file is <out>/<name>.h5: a plain file name, never a path out of --out.
+    if (cf.name.empty() || cf.name == "." || cf.name == ".." ||
+        cf.name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+      run.fail("name", "expected a plain file name (no '/', not empty, not '.' or '..'), got '" +
+                           cf.name + "'");
     cf.end_time = run.number("end_time", positive());
     cf.locations["run.end_time"] = run.location_of("end_time");
     run.finish();

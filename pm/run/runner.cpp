@@ -9,6 +9,7 @@
 #include "pm/build_info.hpp"
 #include "pm/run/progress.hpp"
 #include "pm/run/scheduled_output.hpp"
+#include "pm/run/stop_request.hpp"
 
 namespace pm {
 namespace {
@@ -104,6 +105,11 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
       r.stopped_by_callback = true;
       break;
     }
+    if (failure.empty() && stop_requested()) {
+      out.write_due(sim, true, true); // the last state
+      r.stopped_by_signal = true;
+      break;
+    }
     progress.update(step, sim.state().time, sim.state().broken_bonds);
   }
   progress.finish(sim.state().step, sim.state().time, sim.state().broken_bonds);
@@ -111,10 +117,15 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   r.steps = sim.state().step - first;
   r.wall_seconds = progress.elapsed();
   r.energy = sim.energy();
-  log << (failure.empty() ? "done" : "STOPPED") << ":\n";
+  log << (failure.empty() && !r.stopped_by_signal ? "done" : "STOPPED") << ":\n";
   print_summary(plan, r, log);
   if (!failure.empty())
     throw InstabilityError(failure + "; the last state was written to " + r.output_path);
+  if (r.stopped_by_signal)
+    throw StoppedError("stopped on request (signal " + std::to_string(stop_signal()) +
+                       ") at t = " + std::to_string(sim.state().time) + " s, step " +
+                       std::to_string(sim.state().step) + "; the last state was written to " +
+                       r.output_path);
   return r;
 }
 

@@ -28,11 +28,13 @@ struct RunSummary {
   EnergyLedger energy;
   std::string output_path; // the run file
   bool stopped_by_callback = false;
+  bool stopped_by_signal = false; // (run() then throws StoppedError)
 };
 
 // Advances plan.simulation to end_time (from wherever it stands). Throws OutputError if the
 // run file cannot be written, InstabilityError (after writing the last state) if the run
-// goes unstable.
+// goes unstable, StoppedError (after writing the last state) if a stop was requested
+// (pm/run/stop_request.hpp).
 RunSummary run(RunPlan& plan, const RunOptions& options, std::ostream& log);
 
 // The header `pmfrag run` and `pmfrag check` print: counts, dt, bound and margin, warnings.

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "pm/output/run_reader.hpp"
+
 namespace {
 
 const std::string kData = PMFRAG_TEST_DATA_DIR;
@@ -139,6 +141,12 @@ const std::vector<BadCase> kBadCases = {
      {"probe 'far'", "must lie on the specimen"}},
     {"r0_tiny", "r0 = 0.002", "r0 = 1e-12", 5, {"lattice sites", "use a larger r0"}},
     {"specimen_huge", "hi = [0.04, 0.03] }", "hi = [1e12, 0.03] }", 5, {"GB to build"}},
+    {"name_is_a_path",
+     "name = \"error_base\"",
+     "name = \"../escaped\"",
+     2,
+     {"expected a plain file name"}},
+    {"name_empty", "name = \"error_base\"", "name = \"\"", 2, {"expected a plain file name"}},
     {"syntax_error", "[run]", "[run\n", 2, {"TOML syntax error"}},
     {"missing_table",
      "[lattice]",
@@ -223,6 +231,35 @@ TEST(ErrorPathsCli, CheckWarnsAboutAnEdgeJustOffARowAndListsCounts) {
   for (const char* s : {"369 particles", "1031 bonds", "rock 339 ore 30", "rock-rock 920",
                         "bottom 21 top 20", "margin bound/dt = 2", "memory about"})
     EXPECT_TRUE(has(c.log, s)) << "check should print '" << s << "':\n" << c.log;
+}
+
+TEST(ErrorPathsCli, SigtermFinishesTheStepWritesTheLastStateAndExits7) {
+  // A run long enough to be interrupted: the base case for 2 ms of simulated time.
+  const std::string path = mutated("sigterm", "end_time = 2.0e-6", "end_time = 2.0e-3");
+  const std::string out = kOut + "/sigterm_out";
+  std::filesystem::remove_all(out);
+  const std::string code_file = kOut + "/sigterm.code";
+  const std::string cmd = "(" + std::string(PMFRAG_EXE) + " run " + path + " --out " + out +
+                          " --no-progress > " + kOut +
+                          "/sigterm.log 2>&1 & pid=$!; sleep 1.5; "
+                          "kill -TERM $pid; wait $pid; echo $? > " +
+                          code_file + ")";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  std::ifstream in(code_file);
+  int code = -1;
+  in >> code;
+  std::ifstream log_in(kOut + "/sigterm.log");
+  const std::string log(std::istreambuf_iterator<char>(log_in), {});
+  ASSERT_EQ(code, 7) << log;
+  EXPECT_TRUE(has(log, "stopped on request (signal 15)")) << log;
+  const pm::RunReader r(out + "/error_base.h5");
+  ASSERT_GE(r.frames().size(), 2u);
+  const double last = r.frames().back().time;
+  EXPECT_GT(last, 0.0);
+  EXPECT_LT(last, 2.0e-3); // stopped early, and the state at the stop is the last frame
+  const pm::SeriesRecord s = r.series();
+  ASSERT_GT(s.rows, 0u);
+  EXPECT_DOUBLE_EQ(s.at(s.rows - 1, 0), last) << "the last series row is the stop's";
 }
 
 TEST(ErrorPathsCli, VersionAndBuildInfoCarryTheRealFlags) {

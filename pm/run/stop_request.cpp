@@ -1,0 +1,47 @@
+#include "stop_request.hpp"
+
+#include <atomic>
+#include <csignal>
+
+namespace pm {
+namespace {
+
+// Written by the signal handler: lock-free atomics are async-signal-safe.
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_requested{false};
+static_assert(std::atomic<int>::is_always_lock_free && std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig);
+  g_requested.store(true);
+}
+
+} // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND; // the second signal takes the default action: stop at once
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool stop_requested() {
+  return g_requested.load(std::memory_order_relaxed);
+}
+
+int stop_signal() {
+  return g_signal.load();
+}
+
+void request_stop() {
+  g_requested.store(true);
+}
+
+void clear_stop_request() {
+  g_requested.store(false);
+  g_signal.store(0);
+}
+
+} // namespace pm

@@ -1,0 +1,18 @@
+// Clean stops: SIGINT and SIGTERM ask the run to stop after the current step; the runner
+// then writes the last state as a frame, flushes, and exits with kExitStopped. A second
+// signal ends the process at once (the handler is one-shot: SA_RESETHAND).
+#pragma once
+
+namespace pm {
+
+// Installs the one-shot handlers for SIGINT and SIGTERM (idempotent). The command line calls
+// it; a library user (Python) may leave its own handlers in place and call request_stop().
+void install_stop_handlers();
+// True once a stop was requested (by a signal or request_stop()).
+bool stop_requested();
+// The signal that asked for the stop (0 if none, or if request_stop() did).
+int stop_signal();
+void request_stop();
+void clear_stop_request();
+
+} // namespace pm
