@@ -1,9 +1,13 @@
 // The pmfrag command line: run or check a case file, or use the lattice <-> continuum bridge.
 // Every failure is a pm::Error caught once here (pm/errors.hpp); its exit code is the table
 // in kUsage, the same for every subcommand.
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <new>
+#include <optional>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -12,6 +16,7 @@
 #include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/run_fragments.hpp"
 #include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
 #include "pm/run/stop_request.hpp"
@@ -30,6 +35,11 @@ Usage:
       Dry run: build the model, choose dt, report everything `run` would reject (with file and
       line) and what the case resolves to (counts per phase, bond type and group, dt, bound,
       margin, memory); then print the resolved case. Runs nothing, writes nothing.
+  pmfrag fragments RUN.h5 [--at T] [--rule two-edge|connected] [--debris-below N]
+                   [--phase NAME]... [--out DIR]
+      Fragments of a run at its last frame (or the last frame at or before T): counts,
+      masses, sizes, P50/P80, t10, specific energy, Rosin-Rammler and GGS fits; writes
+      DIR/NAME_fragments.csv and DIR/NAME_passing.csv (DIR: beside the run file).
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
@@ -113,6 +123,92 @@ int cmd_check(const std::vector<std::string>& args) {
   return pm::kExitOk;
 }
 
+double parse_number(const std::string& option, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(x))
+    throw pm::UsageError(option + " expects a number, got '" + v + "'");
+  return x;
+}
+
+int cmd_fragments(const std::vector<std::string>& args) {
+  std::string run_path, out_dir;
+  std::optional<double> at;
+  pm::FragmentOptions options;
+  std::vector<std::string> phases;
+  for (std::size_t k = 0; k < args.size(); ++k) {
+    const std::string& a = args[k];
+    auto value = [&]() -> std::string {
+      if (k + 1 >= args.size())
+        throw pm::UsageError(a + " needs a value");
+      return args[++k];
+    };
+    if (a == "--at") {
+      at = parse_number(a, value());
+    } else if (a == "--rule") {
+      const std::string r = value();
+      if (r == "two-edge")
+        options.rule = pm::FragmentRule::TwoEdgeConnected;
+      else if (r == "connected")
+        options.rule = pm::FragmentRule::Connected;
+      else
+        throw pm::UsageError("--rule expects two-edge or connected, got '" + r + "'");
+    } else if (a == "--debris-below") {
+      const double d = parse_number(a, value());
+      if (!(d >= 1 && d == std::floor(d) && d < 1e9))
+        throw pm::UsageError("--debris-below expects a whole number of particles >= 1");
+      options.debris_below = std::size_t(d);
+    } else if (a == "--phase") {
+      phases.push_back(value());
+    } else if (a == "--out") {
+      out_dir = value();
+    } else if (!a.empty() && a[0] == '-') {
+      throw pm::UsageError("unknown option '" + a + "'");
+    } else if (run_path.empty()) {
+      run_path = a;
+    } else {
+      throw pm::UsageError("more than one run file given");
+    }
+  }
+  if (run_path.empty())
+    throw pm::UsageError("no run file given");
+  pm::RunReader run = [&] {
+    try {
+      return pm::RunReader(run_path);
+    } catch (const pm::Error&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw pm::OutputError(e.what());
+    }
+  }();
+  const pm::RunFragments f = pm::fragments_of_run(run, at, options, phases);
+  pm::print_fragment_summary(f, std::cout);
+  const std::filesystem::path stem = std::filesystem::path(run_path).stem();
+  const std::filesystem::path dir = out_dir.empty() ? std::filesystem::path(run_path).parent_path()
+                                                    : std::filesystem::path(out_dir);
+  std::error_code ec;
+  if (!dir.empty())
+    std::filesystem::create_directories(dir, ec);
+  const std::string frag_csv = (dir / (stem.string() + "_fragments.csv")).string();
+  const std::string pass_csv = (dir / (stem.string() + "_passing.csv")).string();
+  std::ofstream a(frag_csv), b(pass_csv);
+  if (!a || !b)
+    throw pm::OutputError("cannot write " + frag_csv + " or " + pass_csv);
+  pm::write_fragments_csv(f, run.dim(), a);
+  pm::write_passing_csv(f, b);
+  a.close();
+  b.close();
+  if (!a || !b)
+    throw pm::OutputError("writing " + frag_csv + " or " + pass_csv + " failed");
+  std::cout << "  written: " << frag_csv << ", " << pass_csv << "\n";
+  return pm::kExitOk;
+}
+
 int dispatch(std::vector<std::string> args) {
   if (args.empty())
     throw pm::UsageError("no command given");
@@ -130,6 +226,8 @@ int dispatch(std::vector<std::string> args) {
     return cmd_run(args);
   if (cmd == "check")
     return cmd_check(args);
+  if (cmd == "fragments")
+    return cmd_fragments(args);
   if (cmd == "bridge")
     return bridge::run_bridge_command(args, std::cout, std::cerr);
   throw pm::UsageError("unknown command '" + cmd + "'");

@@ -9,6 +9,7 @@ add_library(pm_core
   build_info.cpp
   contacts.cpp
   fracture.cpp
+  fragments.cpp
   lattice.cpp
   model_builder.cpp
   shapes.cpp
@@ -27,7 +28,7 @@ add_library(pm_output
   output/hdf5_support.cpp output/run_reader.cpp output/run_writer.cpp output/xdmf.cpp)
 target_link_libraries(pm_output PUBLIC pm_core PRIVATE pmfrag_options hdf5::hdf5)
 
-add_library(pm_run run/probes.cpp run/progress.cpp run/run_plan.cpp run/runner.cpp
+add_library(pm_run run/probes.cpp run/progress.cpp run/run_fragments.cpp run/run_plan.cpp run/runner.cpp
                    run/scheduled_output.cpp run/stop_request.cpp run/threads.cpp)
 target_link_libraries(pm_run PUBLIC pm_case pm_output PRIVATE pmfrag_options)
 

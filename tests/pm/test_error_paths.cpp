@@ -155,6 +155,11 @@ const std::vector<BadCase> kBadCases = {
      {"unknown key 'latice'", "did you mean 'lattice'?"}},
 };
 
+// Test names and failure messages show the tag, not the struct's bytes.
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.tag;
+}
+
 class ErrorPaths : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(ErrorPaths, CheckAndRunRejectWithTheSameCodeAndMessage) {
@@ -260,6 +265,19 @@ TEST(ErrorPathsCli, SigtermFinishesTheStepWritesTheLastStateAndExits7) {
   const pm::SeriesRecord s = r.series();
   ASSERT_GT(s.rows, 0u);
   EXPECT_DOUBLE_EQ(s.at(s.rows - 1, 0), last) << "the last series row is the stop's";
+}
+
+TEST(ErrorPathsCli, FragmentsOfAMissingOrForeignFileIsAFileError) {
+  Result r = pmfrag("fragments " + kOut + "/no_such_run.h5", "frag_missing");
+  EXPECT_EQ(r.code, 4) << r.log;
+  std::filesystem::create_directories(kOut);
+  std::ofstream(kOut + "/not_hdf5.h5") << "plain text";
+  r = pmfrag("fragments " + kOut + "/not_hdf5.h5", "frag_foreign");
+  EXPECT_EQ(r.code, 4) << r.log;
+  r = pmfrag("fragments", "frag_none");
+  EXPECT_EQ(r.code, 1) << r.log;
+  r = pmfrag("fragments x.h5 --rule sometimes", "frag_rule");
+  EXPECT_EQ(r.code, 1) << r.log;
 }
 
 TEST(ErrorPathsCli, VersionAndBuildInfoCarryTheRealFlags) {

@@ -1,0 +1,145 @@
+#include "run_fragments.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+
+#include "pm/errors.hpp"
+
+namespace pm {
+
+RunFragments fragments_of_run(const RunReader& run, std::optional<double> at,
+                              const FragmentOptions& options,
+                              const std::vector<std::string>& phases) {
+  const auto& frames = run.frames();
+  if (frames.empty())
+    throw OutputError(run.path() + ": the run file holds no frame");
+  RunFragments out;
+  out.frame = frames.size() - 1;
+  if (at) {
+    const double tol = 1e-9 * std::max(std::abs(*at), 1e-30);
+    if (*at + tol < frames.front().time)
+      throw UsageError("--at " + std::to_string(*at) + " s precedes the first frame (t = " +
+                       std::to_string(frames.front().time) + " s)");
+    for (std::size_t k = 0; k < frames.size(); ++k)
+      if (frames[k].time <= *at + tol)
+        out.frame = k;
+  }
+  const FrameRecord fr = run.frame(out.frame);
+  const LatticeRecord lat = run.lattice();
+  out.time = fr.time;
+  out.step = fr.step;
+
+  // The analysed particles and their compact indices.
+  std::vector<std::uint8_t> keep_phase(lat.phase_names.size(), phases.empty() ? 1 : 0);
+  for (const std::string& name : phases) {
+    const auto it = std::find(lat.phase_names.begin(), lat.phase_names.end(), name);
+    if (it == lat.phase_names.end())
+      throw UsageError("--phase " + name + ": the run has no such phase");
+    keep_phase[std::size_t(it - lat.phase_names.begin())] = 1;
+  }
+  constexpr std::uint32_t none = 0xFFFFFFFFu;
+  std::vector<std::uint32_t> compact(lat.particle_count, none);
+  for (std::uint32_t i = 0; i < lat.particle_count; ++i)
+    if (keep_phase[lat.phase[i]]) {
+      compact[i] = std::uint32_t(out.particles.size());
+      out.particles.push_back(i);
+    }
+  const std::size_t n = out.particles.size();
+  if (n == 0)
+    throw UsageError("no particle of the requested phases in the run");
+
+  FragmentInput in;
+  in.dim = lat.dim;
+  // Site area (hex) or volume (BCC: two sites per cubic cell of edge 2 r0 / sqrt 3).
+  const double a = 2.0 * lat.r0 / std::sqrt(3.0);
+  in.site_measure = lat.dim == 2 ? std::sqrt(3.0) / 2.0 * lat.r0 * lat.r0 : a * a * a / 2.0;
+  std::array<std::vector<double>, 3> x, v;
+  for (int d = 0; d < lat.dim; ++d) {
+    x[d].resize(n);
+    v[d].resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      x[d][k] = fr.positions[d][out.particles[k]];
+      v[d][k] = fr.velocities[d][out.particles[k]];
+    }
+    in.x[d] = x[d].data();
+    in.v[d] = v[d].data();
+  }
+  in.mass.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    in.mass[k] = lat.motion_class_mass[lat.motion_class[out.particles[k]]];
+  // Intact = initial minus broken by the frame's step (bonds only ever break).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;
+  for (const BreakEvent& e : run.break_events())
+    if (e.step <= fr.step)
+      broken.emplace_back(e.i, e.j);
+  std::sort(broken.begin(), broken.end());
+  for (const BondRecord& b : lat.bonds)
+    if (compact[b.i] != none && compact[b.j] != none &&
+        !std::binary_search(broken.begin(), broken.end(), std::make_pair(b.i, b.j)))
+      in.bonds.emplace_back(compact[b.i], compact[b.j]);
+  out.analysis = analyse_fragments(in, options);
+  out.specimen_mass = out.analysis.total_mass;
+
+  // Ecs from the series: kinetic energy at t = 0 plus the boundary work up to the frame.
+  const SeriesRecord s = run.series();
+  const auto col = [&](const char* name) {
+    const auto it = std::find(s.columns.begin(), s.columns.end(), name);
+    return it == s.columns.end() ? s.columns.size() : std::size_t(it - s.columns.begin());
+  };
+  const std::size_t t_col = col("time"), k_col = col("kinetic"), w_col = col("work");
+  if (s.rows > 0 && k_col < s.columns.size() && w_col < s.columns.size()) {
+    std::size_t row = 0;
+    for (std::size_t r = 0; r < s.rows; ++r)
+      if (s.at(r, t_col) <= fr.time * (1 + 1e-12))
+        row = r;
+    out.specific_energy = (s.at(0, k_col) + s.at(row, w_col)) / out.specimen_mass;
+  }
+  return out;
+}
+
+void write_fragments_csv(const RunFragments& f, int dim, std::ostream& out) {
+  out << "rank,particles,mass_kg,size_m,x_m,y_m" << (dim == 3 ? ",z_m" : "") << ",vx_m_s,vy_m_s"
+      << (dim == 3 ? ",vz_m_s" : "") << ",debris\n";
+  out << std::setprecision(10);
+  for (std::size_t k = 0; k < f.analysis.fragments.size(); ++k) {
+    const Fragment& g = f.analysis.fragments[k];
+    out << k << "," << g.particles << "," << g.mass << "," << g.size;
+    for (int d = 0; d < dim; ++d)
+      out << "," << g.centre[d];
+    for (int d = 0; d < dim; ++d)
+      out << "," << g.velocity[d];
+    out << "," << (g.debris ? 1 : 0) << "\n";
+  }
+}
+
+void write_passing_csv(const RunFragments& f, std::ostream& out) {
+  out << "size_m,passing_mass_fraction\n" << std::setprecision(10);
+  for (const auto& [d, p] : f.analysis.passing)
+    out << d << "," << p << "\n";
+}
+
+void print_fragment_summary(const RunFragments& f, std::ostream& out) {
+  const FragmentAnalysis& a = f.analysis;
+  out << std::setprecision(4) << "fragments at t = " << f.time << " s (frame " << f.frame
+      << ", step " << f.step << "):\n"
+      << "  " << a.count << " fragments and " << a.debris_count << " debris pieces ("
+      << 100 * a.debris_mass_fraction << " % of the mass) of " << a.fragment_of.size()
+      << " particles, specimen mass " << f.specimen_mass << " kg\n"
+      << "  largest fragment " << 100 * a.largest_mass_fraction << " % of the mass\n"
+      << "  sizes (equivalent diameter): original " << a.original_size << " m, P50 " << a.p50
+      << " m, P80 " << a.p80 << " m; t10 = " << a.t10 << " %\n"
+      << "  specific input energy Ecs = " << f.specific_energy << " J/kg ("
+      << f.specific_energy / 3600 << " kWh/t)\n";
+  if (a.rosin_rammler.points)
+    out << "  Rosin-Rammler: d63 = " << a.rosin_rammler.scale
+        << " m, n = " << a.rosin_rammler.exponent << " (r^2 " << a.rosin_rammler.r2 << ", "
+        << a.rosin_rammler.points << " points)\n"
+        << "  Gates-Gaudin-Schuhmann: dmax = " << a.gates_gaudin_schuhmann.scale
+        << " m, m = " << a.gates_gaudin_schuhmann.exponent << " (r^2 "
+        << a.gates_gaudin_schuhmann.r2 << ")\n";
+  else
+    out << "  (too few distinct fragment sizes to fit a distribution)\n";
+}
+
+} // namespace pm
