@@ -25,7 +25,8 @@ add_library(pm_case case/case_file.cpp case/shape_reader.cpp case/toml_reader.cp
 target_link_libraries(pm_case PUBLIC pm_core PkgConfig::TOMLPP PRIVATE pmfrag_options)
 
 add_library(pm_output
-  output/hdf5_support.cpp output/run_reader.cpp output/run_writer.cpp output/xdmf.cpp)
+  output/checkpoint_file.cpp output/hdf5_support.cpp output/run_reader.cpp output/run_writer.cpp
+  output/xdmf.cpp)
 target_link_libraries(pm_output PUBLIC pm_core PRIVATE pmfrag_options hdf5::hdf5)
 
 add_library(pm_run run/probes.cpp run/progress.cpp run/run_fragments.cpp run/run_plan.cpp run/runner.cpp

@@ -212,4 +212,30 @@ double Contacts::energy(const Particles& p, const BondSlots& slots) const {
   return u;
 }
 
+ContactsState Contacts::save() const {
+  ContactsState s;
+  s.candidate_start = candidate_start_;
+  s.candidate = candidate_;
+  s.pair_i = pair_i_;
+  s.pair_j = pair_j_;
+  s.pair_slot = pair_slot_;
+  for (int d = 0; d < 3; ++d)
+    s.reference[d] = reference_[d];
+  s.active = active_;
+  s.rebuilds = rebuilds_;
+  return s;
+}
+
+void Contacts::restore(const ContactsState& s) {
+  candidate_start_ = s.candidate_start;
+  candidate_ = s.candidate;
+  pair_i_ = s.pair_i;
+  pair_j_ = s.pair_j;
+  pair_slot_ = s.pair_slot;
+  for (int d = 0; d < 3; ++d)
+    reference_[d] = s.reference[d];
+  active_ = std::size_t(s.active);
+  rebuilds_ = std::size_t(s.rebuilds);
+}
+
 } // namespace pm

@@ -26,6 +26,14 @@ struct ContactSettings {
   double skin = 0;             // Verlet skin [m]
 };
 
+// Everything a Contacts object holds between steps (checkpoints; restored bitwise).
+struct ContactsState {
+  std::vector<std::uint32_t> candidate_start, candidate; // paper mode, from t = 0
+  std::vector<std::uint32_t> pair_i, pair_j, pair_slot;
+  std::vector<double> reference[3];
+  std::uint64_t active = 0, rebuilds = 0;
+};
+
 class Contacts {
 public:
   Contacts() = default;
@@ -42,6 +50,9 @@ public:
   std::size_t listed_pairs() const { return pair_i_.size(); }
   std::size_t active_pairs() const { return active_; }
   std::size_t rebuilds() const { return rebuilds_; }
+
+  ContactsState save() const;
+  void restore(const ContactsState& s);
 
 private:
   ContactSettings settings_;

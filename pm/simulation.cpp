@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "bond_forces.hpp"
+#include "errors.hpp"
 
 namespace pm {
 
@@ -201,6 +202,39 @@ std::string Simulation::health_check() const {
 
 const char* Simulation::kernel_name() const {
   return bond_kernel_name(model_.classes);
+}
+
+SimulationSnapshot Simulation::snapshot() const {
+  SimulationSnapshot s;
+  s.state = state_;
+  s.initial_energy = initial_energy_;
+  s.constrained_force_before = constrained_force_before_;
+  s.over_break = over_break_;
+  s.contacts = contacts_.save();
+  return s;
+}
+
+void Simulation::restore(SimulationSnapshot s) {
+  const Particles& now = state_.particles;
+  const Particles& p = s.state.particles;
+  if (p.dim != now.dim || p.size() != now.size() || s.state.slots.stride != state_.slots.stride ||
+      s.state.slots.neighbour.size() != state_.slots.neighbour.size())
+    throw ModelError("the checkpoint does not fit this model: " + std::to_string(p.size()) +
+                     " particles in " + std::to_string(p.dim) + "-D against " +
+                     std::to_string(now.size()) + " in " + std::to_string(now.dim) + "-D");
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.motion[i] >= model_.motion.size() || p.phase[i] >= model_.phase_names.size())
+      throw ModelError("the checkpoint's particle " + std::to_string(i) +
+                       " has a motion class or phase this model does not have");
+  for (std::uint8_t c : s.state.slots.bond_class)
+    if (c >= model_.classes.size())
+      throw ModelError("the checkpoint holds a bond class this model does not have");
+  state_ = std::move(s.state);
+  initial_energy_ = s.initial_energy;
+  constrained_force_before_ = std::move(s.constrained_force_before);
+  over_break_ = std::move(s.over_break);
+  contacts_.restore(s.contacts);
+  events_.clear();
 }
 
 } // namespace pm

@@ -12,6 +12,16 @@
 
 namespace pm {
 
+// Everything a Simulation holds between steps besides its (rebuildable) Model: a restart
+// from it continues bitwise as the uninterrupted run would.
+struct SimulationSnapshot {
+  State state;
+  double initial_energy = 0;                    // [J]
+  std::vector<double> constrained_force_before; // [N], prescribed components
+  std::vector<std::uint8_t> over_break;
+  ContactsState contacts;
+};
+
 // The contributions to the interparticle force f, in the order they are added. The fused
 // bond-force-and-kick kernel is used only when the list is exactly {Bonds}, so a new source
 // added here can never be skipped by it.
@@ -36,6 +46,11 @@ public:
   // Empty string if the state is healthy; otherwise what went wrong (NaN, runaway speed).
   std::string health_check() const;
   const char* kernel_name() const;
+
+  // Checkpoints: take everything that evolves, and put it back into a Simulation built from
+  // the same model (ModelError if the snapshot does not fit it: counts, dimension, stride).
+  SimulationSnapshot snapshot() const;
+  void restore(SimulationSnapshot snapshot);
   const std::vector<ForceSource>& force_sources() const { return force_sources_; }
   // True when the step applies the second half-kick inside the bond kernel.
   bool fused_kick() const;

@@ -1,0 +1,240 @@
+#include "checkpoint_file.hpp"
+
+#include <cstdio>
+#include <filesystem>
+
+#include "hdf5_support.hpp"
+#include "pm/errors.hpp"
+
+namespace pm {
+namespace {
+
+using h5::Handle;
+
+template <class T> struct H5Type;
+template <> struct H5Type<double> {
+  static hid_t file() { return H5T_IEEE_F64LE; }
+  static hid_t memory() { return H5T_NATIVE_DOUBLE; }
+};
+template <> struct H5Type<std::uint32_t> {
+  static hid_t file() { return H5T_STD_U32LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT32; }
+};
+template <> struct H5Type<std::uint8_t> {
+  static hid_t file() { return H5T_STD_U8LE; }
+  static hid_t memory() { return H5T_NATIVE_UINT8; }
+};
+
+template <class T>
+void put(hid_t group, const std::string& name, const std::vector<T>& v, const std::string& f) {
+  h5::write_dataset(group, name, H5Type<T>::file(), H5Type<T>::memory(), {hsize_t(v.size())},
+                    v.data(), f);
+}
+
+template <class T> std::vector<T> get(hid_t group, const std::string& name, const std::string& f) {
+  std::vector<hsize_t> dims;
+  return h5::read_numeric<T>(group, name, 1, dims, f);
+}
+
+void put_u64(hid_t object, const std::string& name, std::uint64_t v, const std::string& f) {
+  h5::write_scalar_attribute(object, name, H5T_STD_U64LE, H5T_NATIVE_UINT64, &v, f);
+}
+void put_f64(hid_t object, const std::string& name, double v, const std::string& f) {
+  h5::write_scalar_attribute(object, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &v, f);
+}
+
+const char* kXyz[3] = {"x", "y", "z"};
+
+void write_all(const std::string& tmp, const std::string& path, const CheckpointData& c) {
+  h5::QuietErrors quiet;
+  Handle file(h5::check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), path,
+                           "cannot create the checkpoint"),
+              H5Fclose);
+  {
+    Handle meta = h5::create_group(file.get(), "meta", path);
+    h5::write_string_attribute(meta.get(), "format", kCheckpointFormat, path);
+    put_u64(meta.get(), "format_version", kCheckpointVersion, path);
+    h5::write_string(meta.get(), "case_toml", c.case_toml, path);
+    h5::write_string(meta.get(), "case_path", c.case_path, path);
+    h5::write_string(meta.get(), "build_info", c.build_info, path);
+    h5::write_string(meta.get(), "run_file", c.run_file, path);
+    put_u64(meta.get(), "next_frame", c.next_frame, path);
+    put_u64(meta.get(), "next_series_row", c.next_series_row, path);
+  }
+  const State& s = c.simulation.state;
+  const Particles& p = s.particles;
+  {
+    Handle g = h5::create_group(file.get(), "state", path);
+    put_u64(g.get(), "dim", std::uint64_t(p.dim), path);
+    put_u64(g.get(), "particle_count", p.size(), path);
+    put_u64(g.get(), "stride", std::uint64_t(s.slots.stride), path);
+    put_f64(g.get(), "time", s.time, path);
+    put_u64(g.get(), "step", s.step, path);
+    put_f64(g.get(), "broken_energy", s.broken_energy, path);
+    put_f64(g.get(), "boundary_work", s.boundary_work, path);
+    put_u64(g.get(), "broken_bonds", s.broken_bonds, path);
+    for (int d = 0; d < p.dim; ++d) {
+      put(g.get(), std::string("position_") + kXyz[d], p.x[d], path);
+      put(g.get(), std::string("velocity_") + kXyz[d], p.v[d], path);
+      put(g.get(), std::string("force_") + kXyz[d], p.f[d], path);
+    }
+    put(g.get(), "phase", p.phase, path);
+    put(g.get(), "motion", p.motion, path);
+    put(g.get(), "slot_neighbour", s.slots.neighbour, path);
+    put(g.get(), "slot_bond_class", s.slots.bond_class, path);
+    put(g.get(), "initial_bond_count", s.slots.initial_count, path);
+  }
+  {
+    Handle g = h5::create_group(file.get(), "simulation", path);
+    put_f64(g.get(), "initial_energy", c.simulation.initial_energy, path);
+    put(g.get(), "constrained_force_before", c.simulation.constrained_force_before, path);
+    put(g.get(), "over_break", c.simulation.over_break, path);
+  }
+  {
+    const ContactsState& k = c.simulation.contacts;
+    Handle g = h5::create_group(file.get(), "contacts", path);
+    put(g.get(), "candidate_start", k.candidate_start, path);
+    put(g.get(), "candidate", k.candidate, path);
+    put(g.get(), "pair_i", k.pair_i, path);
+    put(g.get(), "pair_j", k.pair_j, path);
+    put(g.get(), "pair_slot", k.pair_slot, path);
+    for (int d = 0; d < 3; ++d)
+      put(g.get(), std::string("reference_") + kXyz[d], k.reference[d], path);
+    put_u64(g.get(), "active", k.active, path);
+    put_u64(g.get(), "rebuilds", k.rebuilds, path);
+  }
+  h5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "cannot flush the checkpoint");
+  h5::check(file.close(), path, "cannot close the checkpoint");
+}
+
+} // namespace
+
+void write_checkpoint(const std::string& path, const CheckpointData& data) {
+  const std::string tmp = path + ".tmp";
+  try {
+    write_all(tmp, path, data);
+  } catch (const std::runtime_error& e) {
+    std::remove(tmp.c_str());
+    throw OutputError(e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw OutputError(path + ": cannot rename the new checkpoint into place: " + ec.message());
+  }
+}
+
+CheckpointData read_checkpoint(const std::string& path) {
+  CheckpointData c;
+  try {
+    h5::QuietErrors quiet;
+    if (H5Fis_hdf5(path.c_str()) <= 0)
+      throw std::runtime_error(path + ": not an HDF5 file (a pmfrag checkpoint was expected)");
+    Handle file(h5::check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
+                             "cannot open the checkpoint"),
+                H5Fclose);
+    if (!h5::link_exists(file.get(), "meta"))
+      throw std::runtime_error(path + ": not a pmfrag checkpoint (no /meta)");
+    Handle meta = h5::open_group(file.get(), "meta", path);
+    const std::string format = h5::read_string_attribute(meta.get(), "format", path, "/meta");
+    if (format != kCheckpointFormat)
+      throw std::runtime_error(path + ": format '" + format + "', not a pmfrag checkpoint");
+    const std::uint64_t version =
+        h5::read_uint64_attribute(meta.get(), "format_version", path, "/meta");
+    if (version != std::uint64_t(kCheckpointVersion))
+      throw std::runtime_error(path + ": checkpoint format version " + std::to_string(version) +
+                               "; this pmfrag reads version " + std::to_string(kCheckpointVersion) +
+                               " only");
+    c.case_toml = h5::read_string(meta.get(), "case_toml", path);
+    c.case_path = h5::read_string(meta.get(), "case_path", path);
+    c.build_info = h5::read_string(meta.get(), "build_info", path);
+    c.run_file = h5::read_string(meta.get(), "run_file", path);
+    c.next_frame = h5::read_uint64_attribute(meta.get(), "next_frame", path, "/meta");
+    c.next_series_row = h5::read_uint64_attribute(meta.get(), "next_series_row", path, "/meta");
+
+    State& s = c.simulation.state;
+    Particles& p = s.particles;
+    Handle g = h5::open_group(file.get(), "state", path);
+    const auto u64 = [&](const char* name) {
+      return h5::read_uint64_attribute(g.get(), name, path, "/state");
+    };
+    const std::uint64_t dim = u64("dim"), n = u64("particle_count"), stride = u64("stride");
+    if (!(dim == 2 || dim == 3) || stride == 0 || stride > 64)
+      throw std::runtime_error(path + ": /state: dim " + std::to_string(dim) + ", stride " +
+                               std::to_string(stride) + " out of range");
+    s.time = h5::read_double_attribute(g.get(), "time", path, "/state");
+    s.step = u64("step");
+    s.broken_energy = h5::read_double_attribute(g.get(), "broken_energy", path, "/state");
+    s.boundary_work = h5::read_double_attribute(g.get(), "boundary_work", path, "/state");
+    s.broken_bonds = u64("broken_bonds");
+    p.dim = int(dim);
+    const auto expect = [&](std::size_t got, std::size_t want, const std::string& what) {
+      if (got != want)
+        throw std::runtime_error(path + ": " + what + " holds " + std::to_string(got) +
+                                 " values, expected " + std::to_string(want));
+    };
+    for (int d = 0; d < p.dim; ++d) {
+      p.x[d] = get<double>(g.get(), std::string("position_") + kXyz[d], path);
+      p.v[d] = get<double>(g.get(), std::string("velocity_") + kXyz[d], path);
+      p.f[d] = get<double>(g.get(), std::string("force_") + kXyz[d], path);
+      expect(p.x[d].size(), n, "/state/position");
+      expect(p.v[d].size(), n, "/state/velocity");
+      expect(p.f[d].size(), n, "/state/force");
+    }
+    p.phase = get<std::uint8_t>(g.get(), "phase", path);
+    p.motion = get<std::uint8_t>(g.get(), "motion", path);
+    expect(p.phase.size(), n, "/state/phase");
+    expect(p.motion.size(), n, "/state/motion");
+    s.slots.stride = int(stride);
+    s.slots.neighbour = get<std::uint32_t>(g.get(), "slot_neighbour", path);
+    s.slots.bond_class = get<std::uint8_t>(g.get(), "slot_bond_class", path);
+    s.slots.initial_count = get<std::uint8_t>(g.get(), "initial_bond_count", path);
+    expect(s.slots.neighbour.size(), s.slots.storage_size(n), "/state/slot_neighbour");
+    expect(s.slots.bond_class.size(), s.slots.storage_size(n), "/state/slot_bond_class");
+    expect(s.slots.initial_count.size(), n, "/state/initial_bond_count");
+    for (std::uint32_t j : s.slots.neighbour)
+      if (j >= n)
+        throw std::runtime_error(path + ": /state/slot_neighbour names particle " +
+                                 std::to_string(j) + " of " + std::to_string(n));
+
+    Handle sim = h5::open_group(file.get(), "simulation", path);
+    c.simulation.initial_energy =
+        h5::read_double_attribute(sim.get(), "initial_energy", path, "/simulation");
+    c.simulation.constrained_force_before =
+        get<double>(sim.get(), "constrained_force_before", path);
+    c.simulation.over_break = get<std::uint8_t>(sim.get(), "over_break", path);
+
+    Handle k = h5::open_group(file.get(), "contacts", path);
+    ContactsState& cs = c.simulation.contacts;
+    cs.candidate_start = get<std::uint32_t>(k.get(), "candidate_start", path);
+    cs.candidate = get<std::uint32_t>(k.get(), "candidate", path);
+    cs.pair_i = get<std::uint32_t>(k.get(), "pair_i", path);
+    cs.pair_j = get<std::uint32_t>(k.get(), "pair_j", path);
+    cs.pair_slot = get<std::uint32_t>(k.get(), "pair_slot", path);
+    for (int d = 0; d < 3; ++d)
+      cs.reference[d] = get<double>(k.get(), std::string("reference_") + kXyz[d], path);
+    cs.active = h5::read_uint64_attribute(k.get(), "active", path, "/contacts");
+    cs.rebuilds = h5::read_uint64_attribute(k.get(), "rebuilds", path, "/contacts");
+    if (cs.pair_j.size() != cs.pair_i.size() || cs.pair_slot.size() != cs.pair_i.size())
+      throw std::runtime_error(path + ": /contacts pair lists differ in length");
+    if (!cs.candidate_start.empty() && cs.candidate_start.size() != n + 1)
+      throw std::runtime_error(path + ": /contacts/candidate_start has the wrong length");
+    for (std::size_t q = 0; q < cs.pair_i.size(); ++q)
+      if (cs.pair_i[q] >= n || cs.pair_j[q] >= n)
+        throw std::runtime_error(path + ": /contacts pair names a particle out of range");
+    for (std::uint32_t q : cs.candidate_start)
+      if (q > cs.candidate.size())
+        throw std::runtime_error(path + ": /contacts/candidate_start out of range");
+    for (std::uint32_t q : cs.candidate)
+      if (q >= n)
+        throw std::runtime_error(path + ": /contacts/candidate names a particle out of range");
+  } catch (const Error&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw OutputError(e.what());
+  }
+  return c;
+}
+
+} // namespace pm
