@@ -22,6 +22,18 @@ pmfrag_add_test(test_bridge_dynamics
   LIBS pmfrag::bridge)
 target_compile_options(test_bridge_dynamics PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 
+# The Python module (python/, doc/python.md): unittest suites run by the interpreter the module
+# is built for, against the package directory in the build tree.
+if(PMFRAG_BUILD_PYTHON)
+  foreach(_suite test_pmfrag test_sweep_example)
+    add_test(NAME python.${_suite}
+             COMMAND ${PMFRAG_PYTHON_EXECUTABLE} -m unittest -v ${_suite}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python.${_suite} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PMFRAG_PYTHON_DIR};PMFRAG_SOURCE_DIR=${PROJECT_SOURCE_DIR};PMFRAG_EXE=$<TARGET_FILE:pmfrag>;OMP_NUM_THREADS=2;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # Every C++ file follows the committed .clang-format.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
@@ -29,7 +41,8 @@ if(CLANG_FORMAT)
     ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
     ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
     ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
-    ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp)
+    ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
+    ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp)
   add_test(NAME format.clang_format
            COMMAND ${CLANG_FORMAT} --dry-run --Werror ${PMFRAG_FORMATTED_SOURCES})
 endif()

@@ -1,0 +1,178 @@
+// Run files (pm::RunReader): metadata, the lattice, frames as numpy arrays, the series as a
+// dict of columns, break events. Malformed or missing files raise pmfrag.OutputError with the
+// reader's message.
+#include <memory>
+#include <stdexcept>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "convert.hpp"
+#include "pm/errors.hpp"
+#include "pm/output/run_reader.hpp"
+
+namespace pmpy {
+namespace {
+
+// The reader reports a bad file as std::runtime_error; to Python that is an OutputError.
+template <class F> auto reading(F&& f) {
+  try {
+    return f();
+  } catch (const pm::Error&) {
+    throw;
+  } catch (const std::out_of_range&) {
+    throw; // IndexError
+  } catch (const std::runtime_error& e) {
+    throw pm::OutputError(e.what());
+  }
+}
+
+struct RunFile {
+  std::unique_ptr<pm::RunReader> reader;
+};
+
+py::dict frame_to_dict(const pm::RunReader& r, std::size_t k) {
+  const pm::FrameRecord f = r.frame(k);
+  const std::size_t n = r.particle_count();
+  py::dict d;
+  d["time"] = f.time;
+  d["step"] = f.step;
+  d["positions"] = soa_to_array(f.positions, r.dim(), n);
+  d["velocities"] = soa_to_array(f.velocities, r.dim(), n);
+  d["forces"] = soa_to_array(f.forces, r.dim(), n);
+  d["damage"] = vector_to_array(f.damage);
+  return d;
+}
+
+py::dict lattice_to_dict(const pm::LatticeRecord& l) {
+  py::dict d;
+  d["dim"] = l.dim;
+  d["particle_count"] = l.particle_count;
+  d["r0"] = l.r0;
+  d["thickness"] = l.thickness;
+  d["dt"] = l.dt;
+  d["time"] = l.time;
+  d["step"] = l.step;
+  d["positions"] = soa_to_array(l.positions, l.dim, l.particle_count);
+  d["phase"] = vector_to_array(l.phase);
+  d["phase_names"] = l.phase_names;
+  d["motion_class"] = vector_to_array(l.motion_class);
+  d["initial_bond_count"] = vector_to_array(l.initial_bond_count);
+  d["motion_class_mass"] = vector_to_array(l.motion_class_mass);
+  py::array_t<std::uint32_t> bonds({static_cast<py::ssize_t>(l.bonds.size()), py::ssize_t(3)});
+  for (std::size_t b = 0; b < l.bonds.size(); ++b) {
+    bonds.mutable_data()[3 * b] = l.bonds[b].i;
+    bonds.mutable_data()[3 * b + 1] = l.bonds[b].j;
+    bonds.mutable_data()[3 * b + 2] = l.bonds[b].bond_class;
+  }
+  d["bonds"] = bonds;
+  py::list classes;
+  for (const pm::BondClass& c : l.bond_classes) {
+    py::dict e;
+    e["type_name"] = c.type_name;
+    e["shell"] = c.shell;
+    e["p"] = c.law.p;
+    e["q"] = c.law.q;
+    e["G"] = c.law.G;
+    e["H"] = c.law.H;
+    e["rest_length"] = c.rest_length;
+    e["break_length"] = c.break_length;
+    classes.append(e);
+  }
+  d["bond_classes"] = classes;
+  py::dict groups;
+  for (const pm::Group& g : l.groups)
+    groups[py::str(g.name)] = vector_to_array(g.particles);
+  d["groups"] = groups;
+  return d;
+}
+
+py::dict series_to_dict(const pm::SeriesRecord& s) {
+  py::dict d;
+  for (std::size_t c = 0; c < s.columns.size(); ++c) {
+    py::array_t<double> col(static_cast<py::ssize_t>(s.rows));
+    for (std::size_t r = 0; r < s.rows; ++r)
+      col.mutable_data()[r] = s.at(r, c);
+    d[py::str(s.columns[c])] = col;
+  }
+  return d;
+}
+
+} // namespace
+
+void bind_run_file(py::module_& m) {
+  py::class_<RunFile>(m, "RunFile", "A run file opened read-only (pm::RunReader).")
+      .def_property_readonly("path", [](const RunFile& f) { return f.reader->path(); })
+      .def_property_readonly("dim", [](const RunFile& f) { return f.reader->dim(); })
+      .def_property_readonly("particle_count",
+                             [](const RunFile& f) { return f.reader->particle_count(); })
+      .def(
+          "meta",
+          [](const RunFile& f) {
+            const pm::RunMetaStrings s = reading([&] { return f.reader->meta(); });
+            py::dict d;
+            d["case_toml"] = s.case_toml;
+            d["case_path"] = s.case_path;
+            d["build_info"] = s.build_info;
+            d["pmfrag_version"] = s.pmfrag_version;
+            d["created"] = s.created;
+            return d;
+          },
+          "Provenance: case_toml (the resolved case), case_path, build_info, pmfrag_version, "
+          "created.")
+      .def(
+          "lattice",
+          [](const RunFile& f) { return lattice_to_dict(reading([&] { return f.reader->lattice(); })); },
+          "The model at creation: positions (n, dim), bonds (b, 3), phase, groups, ...")
+      .def_property_readonly("frames",
+                             [](const RunFile& f) {
+                               py::list l;
+                               for (const pm::FrameInfo& i : f.reader->frames()) {
+                                 py::dict d;
+                                 d["name"] = i.name;
+                                 d["time"] = i.time;
+                                 d["step"] = i.step;
+                                 l.append(d);
+                               }
+                               return l;
+                             })
+      .def("__len__", [](const RunFile& f) { return f.reader->frames().size(); })
+      .def(
+          "frame",
+          [](const RunFile& f, long long k) {
+            const long long n = static_cast<long long>(f.reader->frames().size());
+            const long long j = k < 0 ? k + n : k;
+            if (j < 0)
+              throw std::out_of_range(f.reader->path() + ": frame " + std::to_string(k) +
+                                      " requested, the file has " + std::to_string(n));
+            return reading([&] { return frame_to_dict(*f.reader, std::size_t(j)); });
+          },
+          py::arg("k"),
+          "Frame k (negative counts from the end): time, step, positions, velocities, forces "
+          "(n, dim), damage (n,); new arrays.")
+      .def(
+          "series",
+          [](const RunFile& f) { return series_to_dict(reading([&] { return f.reader->series(); })); },
+          "The time series as {column: float64 array}, in the file's column order.")
+      .def(
+          "breaks",
+          [](const RunFile& f) {
+            return break_events_to_dict(reading([&] { return f.reader->break_events(); }));
+          },
+          "Break events as numpy columns: time, step, i, j, slot, class, midpoint (k, 3), "
+          "stretch, energy.")
+      .def("__repr__", [](const RunFile& f) {
+        return "<pmfrag.RunFile " + f.reader->path() + ": " +
+               std::to_string(f.reader->frames().size()) + " frames>";
+      });
+
+  m.def(
+      "open_run",
+      [](py::object path) {
+        const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
+        return RunFile{reading([&] { return std::make_unique<pm::RunReader>(p); })};
+      },
+      py::arg("path"), "Opens a run file (NAME.h5) written by a run.");
+}
+
+} // namespace pmpy
