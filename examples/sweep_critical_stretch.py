@@ -57,13 +57,29 @@ ROW = math.sqrt(3) / 2 * R0
 
 
 def tension_case(p, q, k, s, columns, rows, speed, expected_strain):
-    """A hex strip of `columns` sites per even row and `rows` rows, pulled along x."""
+    """A hex strip of `columns` sites per row and `rows` rows, pulled along x.
+
+    Even rows run from x = 0 to L = (columns - 1) r0, odd rows (shifted by r0/2) from r0/2 to
+    L + r0/2, so every row is a chain of the same length. The four row ends are held or pulled
+    along x with the velocity of the homogeneous stretch, v(x) = speed(t) x / L, so the strip
+    deforms affinely from the first step; y is free everywhere (uniaxial stress).
+    """
     length = (columns - 1) * R0
-    c_l = math.sqrt(9 / 8 * k * R0 ** 2 / (DENSITY * math.sqrt(3) / 2 * R0 ** 2 * THICKNESS))
+    mass = DENSITY * math.sqrt(3) / 2 * R0 ** 2 * THICKNESS
+    c_l = math.sqrt(9 / 8 * k * R0 ** 2 / mass)
     transit = length / c_l
-    ramp = 10 * transit                             # smooth start: no stress pulse
+    ramp = 10 * transit                                       # smooth start: no stress pulse
     end = ramp / 2 + 1.5 * expected_strain * length / speed  # well past the expected break
-    grip = 0.25 * R0                                 # selects the even rows' end sites
+    g = 0.25 * R0                                             # half-width of a grip column
+
+    def column(name, x):
+        return {"name": name, "region": {"type": "rectangle", "lo": [x - g, -g],
+                                         "hi": [x + g, rows * ROW]}}
+
+    def pull(group, x):
+        return {"group": group, "type": "velocity",
+                "vx": {"t": [0.0, ramp], "value": [0.0, speed * x / length]}}
+
     return {
         "run": {"name": "tension_%d_%d" % (p, q), "end_time": end},
         "lattice": {"kind": "hex2d", "r0": R0, "thickness": THICKNESS},
@@ -71,17 +87,18 @@ def tension_case(p, q, k, s, columns, rows, speed, expected_strain):
         "bond": [{"phases": ["rock", "rock"], "p": p, "q": q, "k": k,
                   "break": "stretch", "critical_stretch": s}],
         "specimen": {"phase": "rock", "shape": {"type": "rectangle", "lo": [0.0, 0.0],
-                                                "hi": [length, (rows - 1) * ROW]}},
+                                                "hi": [length + 0.5 * R0, (rows - 1) * ROW]}},
         "group": [
-            {"name": "left", "region": {"type": "rectangle", "lo": [-grip, -grip],
-                                        "hi": [grip, rows * ROW]}},
-            {"name": "right", "region": {"type": "rectangle", "lo": [length - grip, -grip],
-                                         "hi": [length + grip, rows * ROW]}},
+            column("left_even", 0.0), column("left_odd", 0.5 * R0),
+            column("right_even", length), column("right_odd", length + 0.5 * R0),
+            {"name": "left", "region": {"type": "rectangle", "lo": [-g, -g],
+                                        "hi": [0.5 * R0 + g, rows * ROW]}},
         ],
         "boundary": [
-            {"group": "left", "type": "fixed", "components": ["x"]},
-            {"group": "right", "type": "velocity",
-             "vx": {"t": [0.0, ramp], "value": [0.0, speed]}},
+            {"group": "left_even", "type": "fixed", "components": ["x"]},
+            pull("left_odd", 0.5 * R0),
+            pull("right_even", length),
+            pull("right_odd", length + 0.5 * R0),
         ],
         "probe": [{"name": "support", "type": "group", "group": "left"}],
     }
@@ -90,7 +107,7 @@ def tension_case(p, q, k, s, columns, rows, speed, expected_strain):
 def first_break(plan):
     """Steps until the first bond breaks; returns (strain, stress, bond stretch)."""
     groups = plan.groups()
-    left, right = groups["left"], groups["right"]
+    left, right = groups["left_even"], groups["right_even"]
     start = plan.positions()
     x0 = start[:, 0]
     rows_total = len(set(round(y / ROW) for y in start[:, 1]))

@@ -204,9 +204,8 @@ std::pair<int, int> pq_of(py::handle pq, const std::string& what) {
   }
 }
 
-pm::ShellLawSpec shell_law(std::pair<int, int> pq, std::optional<double> k,
-                           std::optional<double> G, const std::string& k_name,
-                           const std::string& G_name) {
+pm::ShellLawSpec shell_law(std::pair<int, int> pq, std::optional<double> k, std::optional<double> G,
+                           const std::string& k_name, const std::string& G_name) {
   if (k.has_value() == G.has_value())
     throw pm::UsageError("give exactly one of " + k_name + " and " + G_name);
   pm::ShellLawSpec s;
@@ -239,8 +238,8 @@ py::dict forward_params(const std::string& lattice, double r0, double rho, std::
                         std::optional<double> G, py::handle pq, std::optional<double> t,
                         py::handle next_pq, std::optional<double> next_k,
                         std::optional<double> next_G, const std::string& rule,
-                        std::optional<double> critical_stretch, double compression,
-                        double safety, const std::string& name, const std::string& phase) {
+                        std::optional<double> critical_stretch, double compression, double safety,
+                        const std::string& name, const std::string& phase) {
   bridge::LatticeMaterial m;
   try {
     m.lattice = pm::lattice_kind_from_string(lattice);
@@ -413,10 +412,10 @@ void bind_bridge(py::module_& m) {
         arg("phase") = "rock");
   m.def("_bridge_forward_case", &forward_case, arg("case"));
   m.def("bridge_inverse", &inverse, py::kw_only(), arg("lattice"), arg("E"), arg("sigma_t"),
-        arg("rho"), arg("r0"), arg("pq") = py::none(), arg("p") = py::none(),
-        arg("t") = py::none(), arg("nu") = py::none(), arg("next_ratio") = py::none(),
-        arg("next_pq") = py::none(), arg("compression") = 0.1, arg("safety") = 0.5,
-        arg("name") = "rock-rock", arg("phase") = "rock",
+        arg("rho"), arg("r0"), arg("pq") = py::none(), arg("p") = py::none(), arg("t") = py::none(),
+        arg("nu") = py::none(), arg("next_ratio") = py::none(), arg("next_pq") = py::none(),
+        arg("compression") = 0.1, arg("safety") = 0.5, arg("name") = "rock-rock",
+        arg("phase") = "rock",
         "Four-condition calibration (`pmfrag bridge inverse`): k, k_next, the break rule and "
         "critical stretch for a target E and sigma_t, the achieved E and sigma_t, the forward "
         "report of the result ('forward'), the [[bond]] TOML ('bond_toml') and the CLI's text "

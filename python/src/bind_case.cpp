@@ -286,20 +286,22 @@ void bind_case(py::module_& m) {
       .def_property_readonly("name", [](const Case& c) { return c.file.name; })
       .def_property_readonly("path", [](const Case& c) { return c.file.path; })
       .def_property_readonly("end_time", [](const Case& c) { return c.file.end_time; })
-      .def_property_readonly("lattice",
-                             [](const Case& c) { return pm::to_string(c.file.model.specimen.lattice); })
-      .def_property_readonly("dim",
-                             [](const Case& c) { return pm::lattice_dim(c.file.model.specimen.lattice); })
+      .def_property_readonly(
+          "lattice", [](const Case& c) { return pm::to_string(c.file.model.specimen.lattice); })
+      .def_property_readonly(
+          "dim", [](const Case& c) { return pm::lattice_dim(c.file.model.specimen.lattice); })
       .def_property_readonly("r0", [](const Case& c) { return c.file.model.specimen.r0; })
       .def_property_readonly("thickness",
                              [](const Case& c) { return c.file.model.specimen.thickness; })
       .def_property_readonly("time_step",
                              [](const Case& c) { return time_step_dict(c.file.time_step); })
-      .def_property_readonly("resolved_toml", [](const Case& c) { return c.file.resolved_toml; },
-                             "The case with every default written in (what the run file stores, "
-                             "before the values derived at run time).")
-      .def("to_dict", [](const Case& c) { return table_to_dict(c.table); },
-           "The case as given (after overrides), as nested dicts; load_case(d) reads it back.")
+      .def_property_readonly(
+          "resolved_toml", [](const Case& c) { return c.file.resolved_toml; },
+          "The case with every default written in (what the run file stores, "
+          "before the values derived at run time).")
+      .def(
+          "to_dict", [](const Case& c) { return table_to_dict(c.table); },
+          "The case as given (after overrides), as nested dicts; load_case(d) reads it back.")
       .def(
           "plan", [](const Case& c) { return Plan{pm::make_run_plan(c.file)}; },
           "Builds the model and chooses dt: a Plan, ready to step or run.")
@@ -349,10 +351,9 @@ void bind_case(py::module_& m) {
       .def_property_readonly("r0", [](Plan& p) { return p.sim().model().r0; })
       .def_property_readonly("thickness", [](Plan& p) { return p.sim().model().thickness; })
       .def_property_readonly("phase_names", [](Plan& p) { return p.sim().model().phase_names; })
-      .def_property_readonly("resolved_toml",
-                             [](const Plan& p) {
-                               return pm::resolved_case_toml(p.plan, pm::thread_count());
-                             })
+      .def_property_readonly(
+          "resolved_toml",
+          [](const Plan& p) { return pm::resolved_case_toml(p.plan, pm::thread_count()); })
       .def(
           "summary",
           [](const Plan& p) {
@@ -367,15 +368,21 @@ void bind_case(py::module_& m) {
       .def_property_readonly("broken_bonds", [](Plan& p) { return p.sim().state().broken_bonds; })
       .def(
           "positions",
-          [](const Plan& p) { return soa_to_array(p.particles().x, p.particles().dim, p.particles().size()); },
+          [](const Plan& p) {
+            return soa_to_array(p.particles().x, p.particles().dim, p.particles().size());
+          },
           "Positions [m], a new (n, dim) float64 array (a copy).")
       .def(
           "velocities",
-          [](const Plan& p) { return soa_to_array(p.particles().v, p.particles().dim, p.particles().size()); },
+          [](const Plan& p) {
+            return soa_to_array(p.particles().v, p.particles().dim, p.particles().size());
+          },
           "Velocities [m/s], a new (n, dim) float64 array (a copy).")
       .def(
           "forces",
-          [](const Plan& p) { return soa_to_array(p.particles().f, p.particles().dim, p.particles().size()); },
+          [](const Plan& p) {
+            return soa_to_array(p.particles().f, p.particles().dim, p.particles().size());
+          },
           "Net interparticle forces [N] of the last force evaluation, (n, dim) (a copy).")
       .def("damage", &damage, "1 - intact / initial bonds of each particle, (n,) (a copy).")
       .def(
@@ -394,8 +401,7 @@ void bind_case(py::module_& m) {
           [](Plan& p) { return break_events_to_dict(p.sim().take_break_events()); },
           "Bonds broken since the last call, as numpy columns (the run file's /breaks layout); "
           "clears them.")
-      .def("step", &step, py::arg("n") = 1, py::arg("callback") = py::none(),
-           py::arg("every") = 1,
+      .def("step", &step, py::arg("n") = 1, py::arg("callback") = py::none(), py::arg("every") = 1,
            "Advances n steps (without the GIL). With a callback, calls callback(plan) after "
            "every step whose number (current_step) is a multiple of `every`; a callback "
            "returning False stops early. Returns the steps taken.")
@@ -405,8 +411,8 @@ void bind_case(py::module_& m) {
            "Runs to end_time from the current state, writing OUT_DIR/NAME.h5 (+ .xmf, "
            "_series.csv) like `pmfrag run`. Returns a summary dict.")
       .def("__repr__", [](const Plan& p) {
-        return "<pmfrag.Plan '" + p.plan.source.name + "': " +
-               std::to_string(p.plan.counts.particles) + " particles, " +
+        return "<pmfrag.Plan '" + p.plan.source.name +
+               "': " + std::to_string(p.plan.counts.particles) + " particles, " +
                std::to_string(p.plan.steps) + " steps>";
       });
 }

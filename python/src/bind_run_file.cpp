@@ -122,7 +122,9 @@ void bind_run_file(py::module_& m) {
           "created.")
       .def(
           "lattice",
-          [](const RunFile& f) { return lattice_to_dict(reading([&] { return f.reader->lattice(); })); },
+          [](const RunFile& f) {
+            return lattice_to_dict(reading([&] { return f.reader->lattice(); }));
+          },
           "The model at creation: positions (n, dim), bonds (b, 3), phase, groups, ...")
       .def_property_readonly("frames",
                              [](const RunFile& f) {
@@ -152,7 +154,9 @@ void bind_run_file(py::module_& m) {
           "(n, dim), damage (n,); new arrays.")
       .def(
           "series",
-          [](const RunFile& f) { return series_to_dict(reading([&] { return f.reader->series(); })); },
+          [](const RunFile& f) {
+            return series_to_dict(reading([&] { return f.reader->series(); }));
+          },
           "The time series as {column: float64 array}, in the file's column order.")
       .def(
           "breaks",

@@ -17,7 +17,9 @@ std::string type_name(py::handle v) {
 
 using NodePtr = std::unique_ptr<toml::node>;
 
-bool is_dict(py::handle v) { return PyDict_Check(v.ptr()) != 0; }
+bool is_dict(py::handle v) {
+  return PyDict_Check(v.ptr()) != 0;
+}
 
 std::string key_of(py::handle k, const std::string& where) {
   if (!py::isinstance<py::str>(k))

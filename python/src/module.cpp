@@ -43,8 +43,9 @@ void register_errors(py::module_& m) {
                           "Base of every pmfrag error (pm::Error); exit_code is the CLI's code.");
   errors.usage = add_error(m, "UsageError", errors.base, pm::kExitUsage,
                            "A call was made with bad arguments (pm::UsageError).");
-  errors.case_ = add_error(m, "CaseError", errors.base, pm::kExitCase,
-                           "A case is wrong: 'file:line:column: [table] key: ...' (pm::CaseError).");
+  errors.case_ =
+      add_error(m, "CaseError", errors.base, pm::kExitCase,
+                "A case is wrong: 'file:line:column: [table] key: ...' (pm::CaseError).");
   errors.model = add_error(m, "ModelError", errors.base, pm::kExitCase,
                            "The case describes a model that cannot be built or run, or the "
                            "bridge cannot meet a target (pm::ModelError).");

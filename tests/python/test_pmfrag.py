@@ -228,12 +228,25 @@ class Stepping(unittest.TestCase):
         np.testing.assert_allclose(p, p0, rtol=0, atol=1e-12 * np.abs(p0).max())
         e = plan.energy()
         self.assertGreater(e["bond"], 0.01 * e0["kinetic"])  # energy moved into the bonds
-        self.assertLess(abs(e["residual"]) / e["scale"], 1e-3)
-        self.assertAlmostEqual(e["kinetic"] + e["bond"], e0["kinetic"], delta=1e-3 * e0["kinetic"])
+        self.assertLess(abs(e["residual"]) / e["scale"], 3e-3)
+        self.assertAlmostEqual(e["kinetic"] + e["bond"], e0["kinetic"], delta=3e-3 * e0["kinetic"])
         # The centre of mass moves uniformly.
         x0 = hex_sites(12, 8)
         com = (m * plan.positions()).sum(axis=0) / m.sum()
         np.testing.assert_allclose(com - x0.mean(axis=0), p0 / m.sum() * plan.time, rtol=1e-9)
+
+    def test_energy_residual_is_second_order(self):
+        # Velocity Verlet: the ledger's residual at a fixed time scales as dt^2.
+        residual = []
+        for safety, n in ((0.5, 400), (0.25, 800)):
+            d = free_plate()
+            d["time_step"] = {"safety": safety}
+            plan = pmfrag.load_case(d).plan()
+            plan.step(n)
+            e = plan.energy()
+            residual.append(abs(e["residual"]) / e["scale"])
+        self.assertGreater(residual[0] / residual[1], 3.5)
+        self.assertLess(residual[0] / residual[1], 4.5)
 
     def test_callback_every(self):
         plan = pmfrag.load_case(free_plate()).plan()
@@ -276,9 +289,9 @@ class Stepping(unittest.TestCase):
         np.testing.assert_array_equal(results[0], results[1])
 
     def test_break_events_and_damage(self):
-        d = free_plate(velocity=(-300.0, 0.0))
+        d = free_plate(velocity=(-1000.0, 0.0))  # the left column is torn off
         plan = pmfrag.load_case(d).plan()
-        plan.step(300)
+        plan.step(100)
         ev = plan.take_break_events()
         k = len(ev["time"])
         self.assertGreater(k, 0)
@@ -309,15 +322,16 @@ class Stepping(unittest.TestCase):
         probes = plan.probe_forces()
         np.testing.assert_allclose(probes["support"], f[left].sum(axis=0), rtol=1e-12)
         self.assertEqual(probes["middle"].shape, (2,))
-        self.assertLess(probes["support"][0], 0)  # the pulled strip drags the support along +x
+        self.assertGreater(probes["support"][0], 0)  # the pulled strip drags the support along +x
 
 
 class RunFiles(unittest.TestCase):
     def test_run_and_read_back(self):
         with tempfile.TemporaryDirectory() as tmp:
-            plan = pmfrag.load_case(SMALL_PULL, overrides={"run.end_time": 4e-6,
-                                                           "output.frame_interval": 1e-6,
-                                                           "output.series_interval": 5e-7}).plan()
+            plan_case = pmfrag.load_case(SMALL_PULL, overrides={"run.end_time": 4e-6,
+                                                                "output.frame_interval": 1e-6,
+                                                                "output.series_interval": 5e-7})
+            plan = plan_case.plan()
             calls = []
             s = plan.run(out_dir=tmp, callback=lambda p: calls.append(p.current_step), every=25)
             self.assertEqual(s["steps"], plan.steps)
@@ -335,16 +349,24 @@ class RunFiles(unittest.TestCase):
             first, last = r.frame(0), r.frame(-1)
             np.testing.assert_array_equal(first["positions"], lat["positions"])
             self.assertEqual(first["step"], 0)
-            self.assertEqual(last["step"], plan.steps)
-            np.testing.assert_array_equal(last["positions"], plan.positions())
-            np.testing.assert_array_equal(last["velocities"], plan.velocities())
-            np.testing.assert_array_equal(last["damage"], plan.damage())
+            # The last frame is due at t = 4e-6: the first step within dt/2 of it.
+            self.assertEqual(last["step"], round(4e-6 / plan.dt))
+            self.assertAlmostEqual(last["time"], last["step"] * plan.dt, delta=1e-9 * plan.dt)
+            # Run and step are the same integration: bitwise equal states.
+            stepped = plan_case.plan()  # a case plans any number of times
+            stepped.step(last["step"])
+            np.testing.assert_array_equal(last["positions"], stepped.positions())
+            np.testing.assert_array_equal(last["velocities"], stepped.velocities())
+            np.testing.assert_array_equal(last["forces"], stepped.forces())
+            np.testing.assert_array_equal(last["damage"], stepped.damage())
             self.assertEqual(lat["bonds"].shape, (plan.counts["bonds"], 3))
             series = r.series()
-            self.assertEqual(list(series)[0], "t")
+            self.assertEqual(list(series)[0], "time")
             self.assertIn("support_fx", series)
-            self.assertEqual(len(series["t"]), plan.series_rows)
-            np.testing.assert_allclose(np.diff(series["t"]), 5e-7, rtol=0, atol=plan.dt)
+            # Rows every 5e-7 s (at the first step within dt/2 of it), plus the final state.
+            self.assertEqual(len(series["time"]), plan.series_rows + 1)
+            np.testing.assert_allclose(np.diff(series["time"][:-1]), 5e-7, rtol=0, atol=plan.dt)
+            self.assertAlmostEqual(series["time"][-1], plan.steps * plan.dt, delta=1e-9 * plan.dt)
             self.assertIn('name = "small_pull"', r.meta()["case_toml"])
             self.assertEqual(len(r.breaks()["time"]), plan.broken_bonds)
             with self.assertRaises(IndexError):

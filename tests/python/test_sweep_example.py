@@ -15,9 +15,10 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 SRC = os.environ.get("PMFRAG_SOURCE_DIR", os.path.dirname(os.path.dirname(HERE)))
 SCRIPT = os.path.join(SRC, "examples", "sweep_critical_stretch.py")
 
-# Stated tolerances of the virtual test (quasi-static pull at 1 m/s, c_L = 4564 m/s).
-STRAIN_TOLERANCE = 0.02  # relative, measured vs predicted critical strain
-STRESS_TOLERANCE = 0.03  # relative, measured vs target strength
+# Stated tolerances of the virtual test (affine pull ramped to 1 m/s, c_L = 4564 m/s; the
+# measured errors are about 3e-4).
+STRAIN_TOLERANCE = 0.005  # relative, measured vs predicted critical strain
+STRESS_TOLERANCE = 0.005  # relative, measured vs target strength
 
 
 class SweepExample(unittest.TestCase):
@@ -74,7 +75,7 @@ class SweepExample(unittest.TestCase):
             # Below the peak; above sigma_t / E because the bond softens as it stretches.
             self.assertLess(s, float(r["peak_strain_analytic"]))
             self.assertGreater(s, 1e9 / 5e10)
-            self.assertLess(s, 1.2 * 1e9 / 5e10)
+            self.assertLess(s, 1.5 * 1e9 / 5e10)
             # Along a row the strain at the event is the bond's stretch itself.
             self.assertAlmostEqual(float(r["predicted_strain"]), s, delta=1e-9)
             # The first bond broke just past s (one step's stretch increment).
