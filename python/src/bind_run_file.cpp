@@ -28,7 +28,14 @@ template <class F> auto reading(F&& f) {
 }
 
 struct RunFile {
-  std::unique_ptr<pm::RunReader> reader;
+  std::unique_ptr<pm::RunReader> reader_;
+  std::string path_;
+  // The open reader; after close() every use is an OutputError.
+  const pm::RunReader& get() const {
+    if (!reader_)
+      throw pm::OutputError(path_ + ": the run file was closed");
+    return *reader_;
+  }
 };
 
 py::dict frame_to_dict(const pm::RunReader& r, std::size_t k) {
@@ -102,14 +109,14 @@ py::dict series_to_dict(const pm::SeriesRecord& s) {
 
 void bind_run_file(py::module_& m) {
   py::class_<RunFile>(m, "RunFile", "A run file opened read-only (pm::RunReader).")
-      .def_property_readonly("path", [](const RunFile& f) { return f.reader->path(); })
-      .def_property_readonly("dim", [](const RunFile& f) { return f.reader->dim(); })
+      .def_property_readonly("path", [](const RunFile& f) { return f.get().path(); })
+      .def_property_readonly("dim", [](const RunFile& f) { return f.get().dim(); })
       .def_property_readonly("particle_count",
-                             [](const RunFile& f) { return f.reader->particle_count(); })
+                             [](const RunFile& f) { return f.get().particle_count(); })
       .def(
           "meta",
           [](const RunFile& f) {
-            const pm::RunMetaStrings s = reading([&] { return f.reader->meta(); });
+            const pm::RunMetaStrings s = reading([&] { return f.get().meta(); });
             py::dict d;
             d["case_toml"] = s.case_toml;
             d["case_path"] = s.case_path;
@@ -123,13 +130,13 @@ void bind_run_file(py::module_& m) {
       .def(
           "lattice",
           [](const RunFile& f) {
-            return lattice_to_dict(reading([&] { return f.reader->lattice(); }));
+            return lattice_to_dict(reading([&] { return f.get().lattice(); }));
           },
           "The model at creation: positions (n, dim), bonds (b, 3), phase, groups, ...")
       .def_property_readonly("frames",
                              [](const RunFile& f) {
                                py::list l;
-                               for (const pm::FrameInfo& i : f.reader->frames()) {
+                               for (const pm::FrameInfo& i : f.get().frames()) {
                                  py::dict d;
                                  d["name"] = i.name;
                                  d["time"] = i.time;
@@ -138,16 +145,16 @@ void bind_run_file(py::module_& m) {
                                }
                                return l;
                              })
-      .def("__len__", [](const RunFile& f) { return f.reader->frames().size(); })
+      .def("__len__", [](const RunFile& f) { return f.get().frames().size(); })
       .def(
           "frame",
           [](const RunFile& f, long long k) {
-            const long long n = static_cast<long long>(f.reader->frames().size());
+            const long long n = static_cast<long long>(f.get().frames().size());
             const long long j = k < 0 ? k + n : k;
             if (j < 0)
-              throw std::out_of_range(f.reader->path() + ": frame " + std::to_string(k) +
+              throw std::out_of_range(f.get().path() + ": frame " + std::to_string(k) +
                                       " requested, the file has " + std::to_string(n));
-            return reading([&] { return frame_to_dict(*f.reader, std::size_t(j)); });
+            return reading([&] { return frame_to_dict(f.get(), std::size_t(j)); });
           },
           py::arg("k"),
           "Frame k (negative counts from the end): time, step, positions, velocities, forces "
@@ -155,26 +162,31 @@ void bind_run_file(py::module_& m) {
       .def(
           "series",
           [](const RunFile& f) {
-            return series_to_dict(reading([&] { return f.reader->series(); }));
+            return series_to_dict(reading([&] { return f.get().series(); }));
           },
           "The time series as {column: float64 array}, in the file's column order.")
       .def(
           "breaks",
           [](const RunFile& f) {
-            return break_events_to_dict(reading([&] { return f.reader->break_events(); }));
+            return break_events_to_dict(reading([&] { return f.get().break_events(); }));
           },
           "Break events as numpy columns: time, step, i, j, slot, class, midpoint (k, 3), "
           "stretch, energy.")
+      .def(
+          "close", [](RunFile& f) { f.reader_.reset(); },
+          "Closes the file (HDF5 cannot replace a file that is open; a run with overwrite=True "
+          "of the same name needs it closed).")
+      .def("__enter__", [](py::object self) { return self; })
+      .def("__exit__", [](RunFile& f, py::args) { f.reader_.reset(); })
       .def("__repr__", [](const RunFile& f) {
-        return "<pmfrag.RunFile " + f.reader->path() + ": " +
-               std::to_string(f.reader->frames().size()) + " frames>";
+        return "<pmfrag.RunFile " + f.path_ + (f.reader_ ? "" : " (closed)") + ">";
       });
 
   m.def(
       "open_run",
       [](py::object path) {
         const std::string p = py::str(py::module_::import("os").attr("fspath")(path));
-        return RunFile{reading([&] { return std::make_unique<pm::RunReader>(p); })};
+        return RunFile{reading([&] { return std::make_unique<pm::RunReader>(p); }), p};
       },
       py::arg("path"), "Opens a run file (NAME.h5) written by a run.");
 }

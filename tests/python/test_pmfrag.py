@@ -12,6 +12,7 @@ import os
 import re
 import subprocess
 import tempfile
+import tomllib
 import unittest
 
 import numpy as np
@@ -367,10 +368,16 @@ class RunFiles(unittest.TestCase):
             self.assertEqual(len(series["time"]), plan.series_rows + 1)
             np.testing.assert_allclose(np.diff(series["time"][:-1]), 5e-7, rtol=0, atol=plan.dt)
             self.assertAlmostEqual(series["time"][-1], plan.steps * plan.dt, delta=1e-9 * plan.dt)
-            self.assertIn('name = "small_pull"', r.meta()["case_toml"])
+            stored = tomllib.loads(r.meta()["case_toml"])  # the resolved case, overrides in
+            self.assertEqual(stored["run"]["end_time"], 4e-6)
+            self.assertEqual(stored["resolved"]["steps"], plan.steps)
+            self.assertEqual(stored["resolved"]["dt"], plan.dt)
             self.assertEqual(len(r.breaks()["time"]), plan.broken_bonds)
             with self.assertRaises(IndexError):
                 r.frame(len(r))
+            r.close()
+            with self.assertRaisesRegex(pmfrag.OutputError, "closed"):
+                r.series()
 
             # A second run does not replace the files unless asked.
             again = pmfrag.load_case(SMALL_PULL, overrides={"run.end_time": 1e-6}).plan()
@@ -378,6 +385,10 @@ class RunFiles(unittest.TestCase):
                 again.run(out_dir=tmp)
             self.assertIn("overwrite=True", str(e.exception))
             self.assertEqual(again.run(out_dir=tmp, overwrite=True)["steps"], again.steps)
+            with pmfrag.open_run(os.path.join(tmp, "small_pull.h5")) as r:
+                self.assertEqual(len(r), 1)  # frame_interval 5e-6 > end_time: frame 0 only
+                self.assertAlmostEqual(r.series()["time"][-1], again.steps * again.dt,
+                                       delta=1e-9 * again.dt)
 
     def test_bad_run_file(self):
         with tempfile.TemporaryDirectory() as tmp:
