@@ -8,6 +8,7 @@ PACKAGES=(
   libtomlplusplus-dev libgtest-dev googletest clang-format
   libdeal.ii-dev
   python3 python3-numpy python3-h5py python3-matplotlib
+  python3-dev pybind11-dev python3-pybind11
 )
 # Peer benchmark only (bench/run_bench.sh); not needed by the build or tests.
 if [[ "${PMFRAG_WITH_PEERS:-0}" == "1" ]]; then
