@@ -11,6 +11,9 @@ import math
 import os
 import re
 import subprocess
+import sys
+import threading
+import time
 import tempfile
 import tomllib
 import unittest
@@ -269,6 +272,37 @@ class Stepping(unittest.TestCase):
         self.assertEqual(plan.step(100, callback=stop_third, every=5), 15)
         self.assertEqual(plan.current_step, 165)
 
+    def test_step_releases_the_gil(self):
+        plan = pmfrag.load_case(free_plate(nx=60, ny=40)).plan()
+        t0 = time.perf_counter()
+        plan.step(200)
+        per_step = (time.perf_counter() - t0) / 200
+        n = max(200, int(0.4 / per_step))  # about 0.4 s of stepping
+        stamps = []
+        worker = threading.Thread(target=plan.step, args=(n,))
+        t0 = time.perf_counter()
+        worker.start()
+        while worker.is_alive():
+            stamps.append(time.perf_counter())
+            time.sleep(0.001)
+        duration = time.perf_counter() - t0
+        gaps = np.diff([t0] + stamps)
+        # With the GIL held the main thread would stall for the whole step loop.
+        self.assertGreater(len(stamps), 10)
+        self.assertLess(gaps.max(), 0.5 * duration)
+        self.assertEqual(plan.current_step, 200 + n)
+
+    def test_three_dimensional(self):
+        plan = pmfrag.load_case(os.path.join(SRC, "tests", "data", "cases", "small_bcc.toml")).plan()
+        self.assertEqual(plan.dim, 3)
+        self.assertEqual(plan.positions().shape, (plan.n, 3))
+        self.assertGreater(plan.contact_stiffness, 0)  # dynamic contacts enter the bound
+        plan.step(20)
+        self.assertEqual(plan.probe_forces()["y_high_face"].shape, (3,))
+        # The faces move apart at 200 m/s each.
+        v = plan.velocities()
+        np.testing.assert_allclose(v[plan.groups()["y_high"], 1], 200.0, rtol=1e-12)
+
     def test_callback_exception_propagates(self):
         plan = pmfrag.load_case(free_plate()).plan()
 
@@ -498,6 +532,25 @@ class Errors(unittest.TestCase):
             plan = pmfrag.load_case(free_plate(velocity=(1e6, 0.0), brk="never")).plan()
             with self.assertRaisesRegex(pmfrag.InstabilityError, "last state was written"):
                 plan.run(out_dir=tmp)
+
+    def test_wait_policy_set_before_the_extension_loads(self):
+        env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+        probe = ("import os, pmfrag; maps = open('/proc/self/maps').read(); "
+                 "print(os.environ.get('GOMP_SPINCOUNT'), 'libgomp' in maps)")
+
+        def run(**extra):
+            out = subprocess.run([sys.executable, "-c", probe], env=dict(env, **extra),
+                                 capture_output=True, text=True, check=True).stdout.split()
+            return out[0], out[1] == "True"
+
+        self.assertEqual(run(), (str(pmfrag.SPIN_COUNT), True))  # set; libgomp loaded after
+        self.assertEqual(run(GOMP_SPINCOUNT="5"), ("5", True))  # the user's choice is kept
+        self.assertEqual(run(OMP_WAIT_POLICY="passive"), ("None", True))
+        # numpy (imported by pmfrag's users first, often) does not load libgomp itself.
+        out = subprocess.run([sys.executable, "-c", "import numpy; print('libgomp' in "
+                              "open('/proc/self/maps').read())"], env=env, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        self.assertEqual(out, "False")
 
     def test_wait_policy(self):
         self.assertEqual(pmfrag.SPIN_COUNT, 10000)
