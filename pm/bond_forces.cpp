@@ -99,6 +99,9 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
   return over;
 }
 
+// The kernels are work-sharing loops for the calling team: every thread of a parallel region
+// calls them (or the one thread of serial code), and they end without a barrier (the
+// region's end, or the caller, provides it). over_break holds one entry per block already.
 template <int D, class Exponents>
 void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
                     std::vector<std::uint8_t>& over_break,
@@ -106,7 +109,6 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const std::size_t n = p.size();
   const int S = slots.stride;
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-  over_break.resize(nblocks); // every entry is written below
   const std::uint32_t* nbr = slots.neighbour.data();
   const std::uint8_t* cls = slots.bond_class.data();
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
@@ -115,7 +117,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const InverseMassTable no_kick(nullptr, 0, D);
   const InverseMassTable& im = kick ? *kick_inverse_mass : no_kick;
 
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+#pragma omp for schedule(static) nowait
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     const std::size_t i0 = blk * kBlock;
     const std::size_t m = std::min(kBlock, n - i0);
@@ -180,11 +182,9 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
                    double half_dt) {
   const std::size_t n = p.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-  over_break.resize(nblocks); // every entry is written below
   const InverseMassTable no_kick(nullptr, 0, D);
   const InverseMassTable& inv_mass = kick_inverse_mass ? *kick_inverse_mass : no_kick;
 
-#pragma omp parallel if (n >= kMinParallelItems)
   {
     // Everything the loop reads is copied into locals of the thread: the intrinsics' vector
     // stores may alias anything, so shared variables would be reloaded after every store.
@@ -211,7 +211,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
     const __m512d h = _mm512_set1_pd(half_dt);
     const __m256i iota = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
 
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait
     for (std::size_t blk = 0; blk < nblocks; ++blk) {
       const std::size_t i0 = blk * kBlock;
       const std::size_t m = std::min(kBlock, n - i0);
@@ -343,19 +343,37 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
   });
 }
 
+// One parallel region around the team kernel.
+void run_parallel(const BondSlots& slots, const BondClassTable& classes, Particles& p,
+                  std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
+                  double half_dt) {
+  over_break.resize((p.size() + kBlock - 1) / kBlock); // every entry is written by the kernel
+#pragma omp parallel if (p.size() >= kMinParallelItems)
+  {
+    if (p.dim == 2)
+      run<2>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+    else
+      run<3>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+  }
+}
+
 } // namespace
 
 void compute_bond_forces(const BondSlots& slots, const BondClassTable& classes, Particles& p,
                          std::vector<std::uint8_t>& over_break) {
-  if (p.dim == 2)
-    run<2>(slots, classes, p, over_break, nullptr, 0.0);
-  else
-    run<3>(slots, classes, p, over_break, nullptr, 0.0);
+  run_parallel(slots, classes, p, over_break, nullptr, 0.0);
 }
 
 void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& classes,
                                   Particles& p, std::vector<std::uint8_t>& over_break,
                                   const InverseMassTable& inverse_mass, double half_dt) {
+  run_parallel(slots, classes, p, over_break, &inverse_mass, half_dt);
+}
+
+void compute_bond_forces_and_kick_in_team(const BondSlots& slots, const BondClassTable& classes,
+                                          Particles& p, std::vector<std::uint8_t>& over_break,
+                                          const InverseMassTable& inverse_mass, double half_dt) {
+  // over_break is sized by the caller, before the region (all threads call this).
   if (p.dim == 2)
     run<2>(slots, classes, p, over_break, &inverse_mass, half_dt);
   else

@@ -7,6 +7,14 @@
 
 namespace pm {
 
+// compute_bond_forces_and_kick as a work-sharing loop of the calling team, for a caller that
+// already is in a parallel region (defined in bond_forces.cpp; its declaration belongs in
+// bond_forces.hpp, outside this change). over_break must hold one entry per block; ends
+// without a barrier.
+void compute_bond_forces_and_kick_in_team(const BondSlots& slots, const BondClassTable& classes,
+                                          Particles& p, std::vector<std::uint8_t>& over_break,
+                                          const InverseMassTable& inverse_mass, double half_dt);
+
 Simulation::Simulation(Model model, State state)
     : model_(std::move(model)), state_(std::move(state)),
       inverse_mass_(model_.motion.data(), model_.motion.size(), state_.particles.dim) {
@@ -25,12 +33,16 @@ void Simulation::step() {
   const double dt = model_.dt;
   record_constraint_forces(constrained_force_before_);
   apply_prescribed_velocities(state_.time + 0.5 * dt); // v on prescribed components
-  kick_and_drift();                                    // v += dt/2 f/m; x += dt v
+  if (fused_kick()) {
+    kick_drift_bonds_and_kick(); // all of the next three, in one parallel region
+  } else {
+    kick_and_drift();          // v += dt/2 f/m; x += dt v
+    compute_forces_and_kick(); // bonds, contacts; v += dt/2 f/m
+  }
   state_.time += dt;
   ++state_.step;
-  compute_forces_and_kick(); // bonds, contacts; v += dt/2 f/m
-  break_bonds();             // flagged by the force evaluation
-  account_boundary_work();   // work of the prescribed motion
+  break_bonds();           // flagged by the force evaluation
+  account_boundary_work(); // work of the prescribed motion
 }
 
 void Simulation::apply_prescribed_velocities(double t) {
@@ -44,14 +56,14 @@ void Simulation::apply_prescribed_velocities(double t) {
   });
 }
 
-void Simulation::kick_and_drift() {
+// Work-shared over the calling team (or run by the one thread of serial code); no barrier at
+// the end. The static schedule gives every thread the same particles in each component's
+// loop, so no barrier is needed between them.
+void Simulation::kick_and_drift_in_team() {
   Particles& p = state_.particles;
   const double dt = model_.dt, h = 0.5 * model_.dt;
   const std::size_t n = p.size();
   const std::uint8_t* m = p.motion.data();
-  // One parallel region for all components; the static schedule gives every thread the same
-  // particles in each component's loop, so no barrier is needed between them.
-#pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
     const double* w = inverse_mass_.table[d].data();
     double* x = p.x[d].data();
@@ -62,6 +74,28 @@ void Simulation::kick_and_drift() {
       v[i] += h * f[i] * w[m[i]];
       x[i] += dt * v[i];
     }
+  }
+}
+
+void Simulation::kick_and_drift() {
+#pragma omp parallel if (state_.particles.size() >= kMinParallelItems)
+  kick_and_drift_in_team();
+}
+
+// The step's parallel work when bonds are the only force source: one parallel region per
+// step instead of two (a region costs ~3 us with 2 threads here, and on a busy machine every
+// fork and join is a chance to wait for a descheduled thread). One barrier between the drift
+// (which moves every particle) and the bond pass (which reads the partners' positions).
+// Each particle's arithmetic is the same as in kick_and_drift + compute_forces_and_kick.
+void Simulation::kick_drift_bonds_and_kick() {
+  const std::size_t n = state_.particles.size();
+  over_break_.resize((n + kBlock - 1) / kBlock); // every entry is written by the bond pass
+#pragma omp parallel if (n >= kMinParallelItems)
+  {
+    kick_and_drift_in_team();
+#pragma omp barrier
+    compute_bond_forces_and_kick_in_team(state_.slots, model_.classes, state_.particles,
+                                         over_break_, inverse_mass_, 0.5 * model_.dt);
   }
 }
 

@@ -53,6 +53,8 @@ private:
 
   void apply_prescribed_velocities(double t);
   void kick_and_drift();
+  void kick_and_drift_in_team();
+  void kick_drift_bonds_and_kick();
   void compute_forces();
   void compute_forces_and_kick();
   void break_bonds();
