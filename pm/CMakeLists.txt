@@ -28,7 +28,7 @@ add_library(pm_output
 target_link_libraries(pm_output PUBLIC pm_core PRIVATE pmfrag_options hdf5::hdf5)
 
 add_library(pm_run run/probes.cpp run/progress.cpp run/run_plan.cpp run/runner.cpp
-                   run/scheduled_output.cpp run/threads.cpp)
+                   run/scheduled_output.cpp run/thread_tuner.cpp run/threads.cpp)
 target_link_libraries(pm_run PUBLIC pm_case pm_output PRIVATE pmfrag_options)
 
 add_library(pm INTERFACE)
