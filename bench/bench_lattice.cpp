@@ -7,10 +7,25 @@
 // production runs, but the thermal motion is far too small to break any (checked).
 // The peers are periodic; these specimens have free edges (same N, same interior).
 //
+// The simulation is built through pm::make_run_plan from a CaseFile assembled here (explicit
+// dt), as the CLI runner and the golden test build theirs: dt, its bound and the contact
+// stiffness are decided in one place.
+//
+// --loaded adds the "loaded" scenario: each timing is repeated with one competing busy
+// process (a child forked by this program that spins, ended by its pid), interleaved with
+// the unloaded timing, so both see the same background. The competitor's CPU share and
+// /proc/loadavg before and after are printed. The OpenMP wait policy is pmfrag's default
+// (pm::apply_default_wait_policy) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set.
+//
 // Usage: bench_lattice [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5]
-//                      [--threads 1,2]
-// Prints a table and one "RESULT key=value ..." line per (case, threads).
+//                      [--threads 1,2,2t] [--loaded]
+// "2t" is 2 threads with the runner's adaptive thread count (pm::ThreadTuner, fresh for each
+// timing, as in a new run): what `pmfrag run` does by default.
+// Prints a table and one "RESULT key=value ..." line per (case, threads, load).
 #include <omp.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -25,10 +40,14 @@
 #include <vector>
 
 #include "pm/bond_forces.hpp"
+#include "pm/case/case_file.hpp"
+#include "pm/lattice.hpp"
 #include "pm/model_builder.hpp"
+#include "pm/run/run_plan.hpp"
+#include "pm/run/thread_tuner.hpp"
+#include "pm/run/threads.hpp"
 #include "pm/shapes.hpp"
 #include "pm/simulation.hpp"
-#include "pm/stable_time_step.hpp"
 
 namespace {
 
@@ -84,6 +103,25 @@ pm::ModelSpec make_spec(const Case& c) {
     s.bond_types = {bond_type(true)};
   }
   return s;
+}
+
+// The case as the runner sees it: the spec above, dt = 0.05 * 2 pi / omega given explicitly,
+// checked against the bound for bonds at their rest length (max_compression = 0), as before.
+// The mass is the builder's (density * site measure * thickness), so dt is bit-for-bit the
+// one the bench used when it set model.dt itself.
+pm::CaseFile make_case(const Case& c) {
+  pm::CaseFile cf;
+  cf.name = "bench_" + c.name;
+  cf.path = "bench_lattice:" + c.name;
+  cf.model = make_spec(c);
+  const double t = c.lattice == "hex2d" ? kR0 : 1.0;
+  const double m = kRho * (pm::site_measure(cf.model.specimen.lattice, kR0) * t);
+  cf.time_step.dt = 0.05 * 2.0 * M_PI / std::sqrt(kK / m);
+  cf.time_step.max_compression = 0.0;
+  cf.end_time = 1.0; // only bounds the plan's step count; the bench calls step() itself
+  cf.output.frame_interval = cf.end_time;
+  cf.output.series_interval = cf.end_time;
+  return cf;
 }
 
 void thermal_velocities(pm::State& s) {
@@ -152,17 +190,78 @@ double process_cpu_seconds() {
   return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
+std::string loadavg() {
+  std::FILE* fp = std::fopen("/proc/loadavg", "r");
+  char buf[128] = "?";
+  if (fp) {
+    if (!std::fgets(buf, sizeof buf, fp))
+      buf[0] = 0;
+    std::fclose(fp);
+  }
+  std::string s = buf;
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
+    s.pop_back();
+  return s;
+}
+
+// The "loaded" scenario's competitor: a forked child that spins until it is killed by its
+// pid. The child only loops (nothing else is safe after fork in a threaded program).
+struct Competitor {
+  pid_t pid = -1;
+  std::chrono::steady_clock::time_point started;
+};
+Competitor start_competitor() {
+  Competitor c;
+  std::fflush(nullptr);
+  c.pid = fork();
+  if (c.pid == 0) {
+    volatile unsigned long spin = 0;
+    for (;;)
+      spin = spin + 1;
+  }
+  if (c.pid < 0) {
+    std::perror("bench_lattice: fork");
+    std::exit(1);
+  }
+  c.started = std::chrono::steady_clock::now();
+  usleep(50000); // let the scheduler place it before the timing starts
+  return c;
+}
+// Ends the competitor by its pid; returns the share of one core it got over its life [%].
+double stop_competitor(const Competitor& c) {
+  kill(c.pid, SIGKILL);
+  int status = 0;
+  rusage ru{};
+  wait4(c.pid, &status, 0, &ru);
+  const double life =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - c.started).count();
+  const double cpu = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                     1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  return life > 0 ? 100.0 * cpu / life : 0.0;
+}
+
 struct Timing {
   double wall = 0;   // [s]
   double cpu = 0;    // CPU time of this process (all threads, spinning included) [s]
   double bg_pct = 0; // CPU used by other processes during the run, % of all cores
 };
 
-Timing run_steps(pm::Simulation& sim, long steps) {
+// threads < 0: -threads with a fresh ThreadTuner; else that many threads.
+Timing run_steps(pm::Simulation& sim, long steps, int threads) {
+  pm::ThreadTuner tuner(threads < 0 ? -threads : 1);
+  if (threads > 0)
+    omp_set_num_threads(threads);
   const double busy0 = machine_busy_seconds(), cpu0 = process_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  for (long s = 0; s < steps; ++s)
-    sim.step();
+  if (threads < 0)
+    for (long s = 0; s < steps; ++s) {
+      tuner.before_step();
+      sim.step();
+      tuner.after_step();
+    }
+  else
+    for (long s = 0; s < steps; ++s)
+      sim.step();
   const auto t1 = std::chrono::steady_clock::now();
   const double busy1 = machine_busy_seconds(), cpu1 = process_cpu_seconds();
   Timing t;
@@ -185,21 +284,34 @@ struct Row {
   std::string name;
   std::size_t n;
   int threads;
+  bool loaded;
   long steps;
   int reps;
   double med, lo, hi;
   double bpp;
-  double bg_max;   // max over the repetitions of the background CPU % (noise flag)
-  double cpu_rate; // median particle-steps per CPU-second per thread x threads
+  double bg_max;         // max over the repetitions of the background CPU % (noise flag)
+  double cpu_rate;       // median particle-steps per CPU-second per thread x threads
+  double competitor_pct; // median share of one core the competitor got (loaded only)
 };
+
+std::string threads_label(int threads) {
+  return threads < 0 ? std::to_string(-threads) + "t" : std::to_string(threads);
+}
+
+const char* env_or(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v ? v : fallback;
+}
 
 } // namespace
 
 int main(int argc, char** argv) {
+  pm::apply_default_wait_policy(argv); // pmfrag's default, unless the user chose a policy
   int reps = 5;
+  bool with_load = false;
   double seconds = 1.0;
   std::vector<std::string> case_names = {"hex1e4", "hex1e5", "hex1e6", "bcc1e5"};
-  std::vector<int> thread_counts = {1, 2};
+  std::vector<int> thread_counts = {1, 2}; // -2: "2t"
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> std::string {
@@ -218,11 +330,13 @@ int main(int argc, char** argv) {
     else if (arg == "--threads") {
       thread_counts.clear();
       for (const auto& t : split(next()))
-        thread_counts.push_back(std::stoi(t));
-    } else {
+        thread_counts.push_back(t.back() == 't' ? -std::stoi(t) : std::stoi(t));
+    } else if (arg == "--loaded")
+      with_load = true;
+    else {
       std::fprintf(stderr,
                    "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] "
-                   "[--threads 1,2]\n",
+                   "[--threads 1,2,2t] [--loaded]\n",
                    argv[0]);
       return 2;
     }
@@ -231,6 +345,22 @@ int main(int argc, char** argv) {
                                  {"hex1e5", "hex2d", 1e5},
                                  {"hex1e6", "hex2d", 1e6},
                                  {"bcc1e5", "bcc3d", 1e5}};
+
+  std::printf("# wait policy: OMP_WAIT_POLICY=%s GOMP_SPINCOUNT=%s (pmfrag default: "
+              "GOMP_SPINCOUNT=%ld unless either is set); OMP_PROC_BIND=%s OMP_PLACES=%s; "
+              "%d cores\n",
+              env_or("OMP_WAIT_POLICY", "unset"), env_or("GOMP_SPINCOUNT", "unset"), pm::kSpinCount,
+              env_or("OMP_PROC_BIND", "unset"), env_or("OMP_PLACES", "unset"),
+              int(sysconf(_SC_NPROCESSORS_ONLN)));
+  std::printf("# scenarios: unloaded%s\n",
+              with_load ? ", loaded (one competing busy process forked by the bench, one per "
+                          "timing, ended by its pid)"
+                        : "");
+  const std::string load_before = loadavg();
+  std::printf("# /proc/loadavg before: %s\n", load_before.c_str());
+  std::vector<bool> scenarios = {false};
+  if (with_load)
+    scenarios.push_back(true);
 
   std::vector<Row> rows;
   int failures = 0;
@@ -241,19 +371,18 @@ int main(int argc, char** argv) {
       return 2;
     }
     const Case& c = *it;
-    pm::BuiltModel b = pm::build_model(make_spec(c));
-    const double m = b.model.motion[0].mass;
-    const double omega = std::sqrt(kK / m);
-    b.model.dt = 0.05 * 2.0 * M_PI / omega;
-    const pm::StableStep st = pm::stable_time_step(b.state.slots, b.model.classes,
-                                                   b.state.particles, b.model.motion, 0.0, 0.0);
-    thermal_velocities(b.state);
-    pm::Simulation sim(std::move(b.model), std::move(b.state));
+    pm::RunPlan plan = pm::make_run_plan(make_case(c));
+    pm::Simulation& sim = *plan.simulation;
+    const pm::StableStep st = plan.time_step.stable;
+    // Forces at t = 0 do not depend on v, so setting v after the plan is built gives the
+    // same trajectory as setting it before.
+    thermal_velocities(sim.mutable_state());
     const std::size_t n = sim.state().particles.size();
     const Footprint fp = footprint(sim);
     const double bpp = double(fp.total()) / double(n);
     auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
-    std::printf("# %s: N = %zu, lattice %s, kernel %s/%s, dt = %.6e s (%.3f of the Gershgorin "
+    std::printf("# %s: N = %zu, lattice %s, kernel %s (Simulation::kernel_name) / %s "
+                "(pm::bond_kernel_isa), dt = %.6e s (%.3f of the Gershgorin "
                 "bound %.4e s), "
                 "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial "
                 "%.1f groups %.1f)\n",
@@ -263,32 +392,35 @@ int main(int argc, char** argv) {
                 per(fp.groups));
 
     // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
-    omp_set_num_threads(1);
     long probe = std::max(2L, long(2e6 / double(n)));
-    double t = run_steps(sim, probe).wall;
+    double t = run_steps(sim, probe, 1).wall;
     while (t < 0.2) {
       probe *= 2;
-      t = run_steps(sim, probe).wall;
+      t = run_steps(sim, probe, 1).wall;
     }
-    for (int th : thread_counts) { // warm the thread pool at each count
-      omp_set_num_threads(th);
-      run_steps(sim, std::max(1L, probe / 4));
-    }
+    for (int th : thread_counts) // warm the thread pool at each count
+      run_steps(sim, std::max(1L, probe / 4), th);
     const long steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
 
     // Repetitions interleaved over thread counts, so background load hits all alike.
     // Rate per CPU-second of our threads: a check of how much descheduling (background load)
     // cost; equal to the wall-clock rate on a quiet machine.
-    std::vector<std::vector<double>> rate(thread_counts.size()), bg(thread_counts.size()),
-        cpu_rate(thread_counts.size());
+    const std::size_t nk = thread_counts.size() * scenarios.size();
+    std::vector<std::vector<double>> rate(nk), bg(nk), cpu_rate(nk), comp(nk);
     for (int r = 0; r < reps; ++r)
-      for (std::size_t k = 0; k < thread_counts.size(); ++k) {
-        omp_set_num_threads(thread_counts[k]);
-        const Timing tm = run_steps(sim, steps);
-        rate[k].push_back(double(n) * double(steps) / tm.wall);
-        bg[k].push_back(tm.bg_pct);
-        cpu_rate[k].push_back(double(n) * double(steps) * thread_counts[k] / tm.cpu);
-      }
+      for (std::size_t k = 0; k < thread_counts.size(); ++k)
+        for (std::size_t l = 0; l < scenarios.size(); ++l) {
+          const std::size_t kl = k * scenarios.size() + l;
+          Competitor competitor;
+          if (scenarios[l])
+            competitor = start_competitor();
+          const Timing tm = run_steps(sim, steps, thread_counts[k]);
+          if (scenarios[l])
+            comp[kl].push_back(stop_competitor(competitor));
+          rate[kl].push_back(double(n) * double(steps) / tm.wall);
+          bg[kl].push_back(tm.bg_pct);
+          cpu_rate[kl].push_back(double(n) * double(steps) * std::abs(thread_counts[k]) / tm.cpu);
+        }
     const std::string health = sim.health_check();
     const std::uint64_t broken = sim.state().broken_bonds;
     if (!health.empty() || broken != 0) {
@@ -296,39 +428,52 @@ int main(int argc, char** argv) {
                    health.c_str(), (unsigned long long)broken);
       ++failures;
     }
-    for (std::size_t k = 0; k < thread_counts.size(); ++k) {
-      const auto [lo, hi] = std::minmax_element(rate[k].begin(), rate[k].end());
-      rows.push_back({c.name, n, thread_counts[k], steps, reps, median(rate[k]), *lo, *hi, bpp,
-                      *std::max_element(bg[k].begin(), bg[k].end()), median(cpu_rate[k])});
-    }
+    for (std::size_t l = 0; l < scenarios.size(); ++l)
+      for (std::size_t k = 0; k < thread_counts.size(); ++k) {
+        const std::size_t kl = k * scenarios.size() + l;
+        const auto [lo, hi] = std::minmax_element(rate[kl].begin(), rate[kl].end());
+        rows.push_back({c.name, n, thread_counts[k], scenarios[l], steps, reps, median(rate[kl]),
+                        *lo, *hi, bpp, *std::max_element(bg[kl].begin(), bg[kl].end()),
+                        median(cpu_rate[kl]), comp[kl].empty() ? 0.0 : median(comp[kl])});
+      }
     std::fflush(stdout);
   }
 
+  const std::string load_after = loadavg();
+  std::printf("\n# /proc/loadavg before: %s; after: %s\n", load_before.c_str(), load_after.c_str());
   auto one_thread = [&](const Row& r) {
     for (const Row& o : rows)
-      if (o.name == r.name && o.threads == 1)
+      if (o.name == r.name && o.loaded == r.loaded && o.threads == 1)
         return o.med;
     return 0.0;
   };
-  std::printf("\n| lattice | N | threads | steps | median particle-steps/s | min | max | "
-              "B/particle | speed-up vs 1 thread | bg CPU %% (max) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("\n| lattice | N | load | threads | steps | median particle-steps/s | min | max | "
+              "B/particle | vs 1 thread, same load | bg CPU %% (max) | competitor CPU %% |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
     char speedup[32] = "-";
-    if (base > 0)
+    if (base > 0 && r.threads != 1)
       std::snprintf(speedup, sizeof speedup, "%.2fx", r.med / base);
-    std::printf("| %s | %zu | %d | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f |\n", r.name.c_str(),
-                r.n, r.threads, r.steps, r.med, r.lo, r.hi, r.bpp, speedup, r.bg_max);
+    char comp[16] = "-";
+    if (r.loaded)
+      std::snprintf(comp, sizeof comp, "%.0f", r.competitor_pct);
+    std::printf("| %s | %zu | %s | %s | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f | %s |\n",
+                r.name.c_str(), r.n, r.loaded ? "loaded" : "unloaded",
+                threads_label(r.threads).c_str(), r.steps, r.med, r.lo, r.hi, r.bpp, speedup,
+                r.bg_max, comp);
   }
   std::printf("\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
-    std::printf(
-        "RESULT case=%s N=%zu threads=%d steps=%ld reps=%d median=%.6e min=%.6e max=%.6e "
-        "bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f per_cpu_time=%.6e seed=%u\n",
-        r.name.c_str(), r.n, r.threads, r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
-        base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, kSeed);
+    std::printf("RESULT case=%s N=%zu load=%s threads=%s steps=%ld reps=%d median=%.6e min=%.6e "
+                "max=%.6e bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f "
+                "per_cpu_time=%.6e competitor_cpu_pct=%.0f seed=%u wait_policy=%s "
+                "spincount=%s\n",
+                r.name.c_str(), r.n, r.loaded ? "loaded" : "unloaded",
+                threads_label(r.threads).c_str(), r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
+                base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, r.competitor_pct, kSeed,
+                env_or("OMP_WAIT_POLICY", "unset"), env_or("GOMP_SPINCOUNT", "unset"));
   }
   return failures == 0 ? 0 : 1;
 }
