@@ -16,6 +16,7 @@ def kv(line):
 
 def main(path):
     cli = defaultdict(list)    # (case, policy, threads, load) -> [wall]
+    cut = set()                # keys with a run cut off by the timeout (wall is a lower bound)
     bench = defaultdict(list)  # (case, policy, threads, load) -> [rate]
     policies, cli_cases, bench_cases = [], [], []
     for line in open(path):
@@ -27,7 +28,10 @@ def main(path):
             val = float(r["median"])
         else:
             continue
-        store[(r["case"], r["policy"], (int(r["threads"]) if r["threads"].isdigit() else r["threads"]), r["load"])].append(val)
+        key = (r["case"], r["policy"], (int(r["threads"]) if r["threads"].isdigit() else r["threads"]), r["load"])
+        store[key].append(val)
+        if r.get("timeout") == "1":
+            cut.add(key)
         if r["policy"] not in policies:
             policies.append(r["policy"])
         if r["case"] not in cases:
@@ -37,6 +41,7 @@ def main(path):
     if cli:
         print("## pmfrag run: wall time [s], median (n); ratio = 1-thread time / 2-thread time"
               " (> 1: 2 threads faster)\n")
+        print("(>= : a run was cut off by the timeout, so the time is a lower bound)\n")
         print("| case | policy | unloaded 1 | unloaded 2 | ratio | loaded 1 | loaded 2 | ratio |")
         print("|---|---|---|---|---|---|---|---|")
         for c in cli_cases:
@@ -44,8 +49,10 @@ def main(path):
                 cells = []
                 for load in ("unloaded", "loaded"):
                     a, b = cli[(c, p, 1, load)], cli[(c, p, 2, load)]
-                    cells += [f"{med(a):.2f} ({len(a)})", f"{med(b):.2f} ({len(b)})",
-                              f"{med(a) / med(b):.2f}x"]
+                    ca, cb = (c, p, 1, load) in cut, (c, p, 2, load) in cut
+                    cells += [f"{'>= ' if ca else ''}{med(a):.2f} ({len(a)})",
+                              f"{'>= ' if cb else ''}{med(b):.2f} ({len(b)})",
+                              f"{'<= ' if cb else ''}{med(a) / med(b):.2f}x"]
                 print(f"| {c} | {p} | " + " | ".join(cells) + " |")
         print()
     if bench:
