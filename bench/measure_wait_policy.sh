@@ -11,7 +11,7 @@
 #
 # Prints one line per run ("cli ..." or bench_lattice's RESULT lines tagged policy=...), then
 # medians (bench/summarize_wait_policy.py). "default" is libgomp's own default (pmfrag's is
-# bypassed with PMFRAG_WAIT_POLICY_APPLIED=1).
+# bypassed with PMFRAG_WAIT_POLICY_APPLIED=1); "pmfrag" sets nothing (pmfrag's default).
 set -euo pipefail
 
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
@@ -29,6 +29,7 @@ BENCH=${BENCH:-"$BUILD/bench/bench_lattice"}
 policy_env() { # prints the env assignments of a policy
   case "$1" in
   default) echo "PMFRAG_WAIT_POLICY_APPLIED=1" ;;
+  pmfrag) echo "PMFRAG_SWEEP=1" ;; # nothing set: pmfrag's own default (pm::kSpinCount)
   passive) echo "OMP_WAIT_POLICY=passive" ;;
   spin*) echo "GOMP_SPINCOUNT=${1#spin}" ;;
   *) echo "unknown policy $1" >&2; exit 2 ;;
