@@ -47,9 +47,10 @@ Usage:
 
 Threads:
   --threads N (default: the number of cores) sets the OpenMP threads of the run. Unless you
-  set OMP_WAIT_POLICY or GOMP_SPINCOUNT yourself, pmfrag makes idle threads spin only
-  briefly before sleeping, so a run on a machine busy with other work is not slowed by its
-  own waiting threads. Results are bitwise the same for every thread count.
+  set OMP_WAIT_POLICY or GOMP_SPINCOUNT yourself, idle threads sleep at once instead of
+  spinning (GOMP_SPINCOUNT=0), and the run keeps measuring whether N threads or one steps
+  faster on the machine as it is and uses the faster (PMFRAG_TUNE_THREADS=0 turns that
+  off). Results are bitwise the same for every thread count (doc/benchmarks.md).
 
 Exit codes (every subcommand):
   0 success            1 bad command line     2 bad case file or model

@@ -33,6 +33,13 @@ void compute_bond_forces_and_kick(const BondSlots& slots, const BondClassTable& 
                                   Particles& p, std::vector<std::uint8_t>& over_break,
                                   const InverseMassTable& inverse_mass, double half_dt);
 
+// compute_bond_forces_and_kick as a work-sharing loop of the calling team, for a caller that
+// already is in a parallel region (one region per step). over_break must hold one entry per
+// block; ends without a barrier.
+void compute_bond_forces_and_kick_in_team(const BondSlots& slots, const BondClassTable& classes,
+                                          Particles& p, std::vector<std::uint8_t>& over_break,
+                                          const InverseMassTable& inverse_mass, double half_dt);
+
 // Which kernel compute_bond_forces uses for this table: "fixed" or "runtime".
 const char* bond_kernel_name(const BondClassTable& classes);
 // The instruction set of the fixed-exponent kernel in this build: "avx512" (explicit SIMD,

@@ -10,6 +10,7 @@
 #include "pm/run/progress.hpp"
 #include "pm/run/scheduled_output.hpp"
 #include "pm/run/stop_request.hpp"
+#include "pm/run/thread_tuner.hpp"
 
 namespace pm {
 namespace {
@@ -83,8 +84,11 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   const std::uint64_t first = sim.state().step;
   std::string failure = out.write_due(sim, false, false);
   double last_flush = 0.0; // series rows and breaks reach the disk at least every 10 s
+  ThreadTuner tuner(omp_get_max_threads()); // N threads or 1, whichever steps faster now
   while (failure.empty() && sim.state().step < plan.steps) {
+    tuner.before_step();
     sim.step();
+    tuner.after_step();
     const std::uint64_t step = sim.state().step;
     const bool last = step == plan.steps;
     if (step % 100 == 0 || last) {
@@ -119,6 +123,7 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   r.energy = sim.energy();
   log << (failure.empty() && !r.stopped_by_signal ? "done" : "STOPPED") << ":\n";
   print_summary(plan, r, log);
+  log << "  threads: " << tuner.summary() << "\n";
   if (!failure.empty())
     throw InstabilityError(failure + "; the last state was written to " + r.output_path);
   if (r.stopped_by_signal)
