@@ -16,6 +16,7 @@
 #include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
 #include "pm/errors.hpp"
+#include "pm/output/checkpoint_file.hpp"
 #include "pm/run/run_fragments.hpp"
 #include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
@@ -28,9 +29,16 @@ const char* kUsage = R"(pmfrag - particle modeling of dynamic fragmentation
 
 Usage:
   pmfrag run CASE.toml [--out DIR] [--threads N] [--no-progress] [--overwrite]
+             [--checkpoint-every T] [--checkpoint-wall S]
       Run a case file (TOML, SI units; keys in doc/case_file.md). Writes DIR/NAME.h5 with an
       XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv. The progress line
-      is shown when standard error is a terminal.
+      is shown when standard error is a terminal. Checkpoints go to DIR/NAME.checkpoint.h5
+      every T seconds of simulated time and/or every S seconds of wall time, and always on a
+      stop by SIGINT/SIGTERM.
+  pmfrag run --restart CHECKPOINT.h5 [--out DIR] [--threads N] [...]
+      Continue a run from a checkpoint, bitwise as if it had not stopped (any thread count).
+      Writes a linked run file DIR/NAME_from_stepK.h5 holding the frames, series rows and
+      break events after step K (DIR: the checkpoint's folder by default).
   pmfrag check CASE.toml
       Dry run: build the model, choose dt, report everything `run` would reject (with file and
       line) and what the case resolves to (counts per phase, bond type and group, dt, bound,
@@ -62,9 +70,24 @@ Exit codes (every subcommand):
 
 struct RunArgs {
   std::string case_path;
+  std::string restart; // checkpoint to continue from
+  bool out_given = false;
   pm::RunOptions options;
   int threads = 0;
 };
+
+double parse_number(const std::string& option, const std::string& v) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(v, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != v.size() || !std::isfinite(x))
+    throw pm::UsageError(option + " expects a number, got '" + v + "'");
+  return x;
+}
 
 RunArgs parse_run_args(const std::vector<std::string>& args) {
   RunArgs r;
@@ -78,6 +101,14 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
     };
     if (a == "--out") {
       r.options.out_dir = value();
+      r.out_given = true;
+    } else if (a == "--checkpoint-every" || a == "--checkpoint-wall") {
+      const double t = parse_number(a, value());
+      if (!(t > 0))
+        throw pm::UsageError(a + " expects a positive number of seconds");
+      (a == "--checkpoint-every" ? r.options.checkpoint_every : r.options.checkpoint_wall) = t;
+    } else if (a == "--restart") {
+      r.restart = value();
     } else if (a == "--threads") {
       const std::string v = value();
       std::size_t used = 0;
@@ -100,15 +131,42 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
       throw pm::UsageError("more than one case file given ('" + r.case_path + "' and '" + a + "')");
     }
   }
-  if (r.case_path.empty())
+  if (r.case_path.empty() && r.restart.empty())
     throw pm::UsageError("no case file given");
+  if (!r.case_path.empty() && !r.restart.empty())
+    throw pm::UsageError("give a case file or --restart CHECKPOINT, not both (the checkpoint "
+                         "holds its case)");
   return r;
 }
 
+// The plan of a restart: the checkpoint's own case, rebuilt, with its state put back.
+pm::RunPlan restart_plan(RunArgs& a) {
+  const pm::CheckpointData ck = pm::read_checkpoint(a.restart);
+  pm::CaseFile cf = pm::read_case_text(ck.case_toml, ck.case_path);
+  bridge::resolve_bond_targets(cf);
+  pm::RunPlan plan = pm::make_run_plan(cf);
+  const std::uint64_t step = ck.simulation.state.step;
+  plan.simulation->restore(ck.simulation);
+  pm::RunOptions& o = a.options;
+  o.resume = true;
+  o.resume_next_frame = ck.next_frame;
+  o.resume_next_series_row = ck.next_series_row;
+  o.restarted_from = a.restart;
+  o.run_file_stem = cf.name + "_from_step" + std::to_string(step);
+  if (!a.out_given)
+    o.out_dir = std::filesystem::path(a.restart).parent_path().string();
+  if (o.out_dir.empty())
+    o.out_dir = ".";
+  std::cerr << "pmfrag: restart from " << a.restart << " at t = " << ck.simulation.state.time
+            << " s (step " << step << "; it continues run file " << ck.run_file << ")\n";
+  return plan;
+}
+
 int cmd_run(const std::vector<std::string>& args) {
-  const RunArgs a = parse_run_args(args);
+  RunArgs a = parse_run_args(args);
   pm::set_thread_count(a.threads);
-  pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
+  pm::RunPlan plan = a.restart.empty() ? pm::make_run_plan(bridge::read_resolved_case(a.case_path))
+                                       : restart_plan(a);
   pm::print_plan(plan, std::cerr);
   pm::install_stop_handlers(); // SIGINT/SIGTERM: finish the step, write, exit 7
   pm::run(plan, a.options, std::cerr);
@@ -117,24 +175,13 @@ int cmd_run(const std::vector<std::string>& args) {
 
 int cmd_check(const std::vector<std::string>& args) {
   const RunArgs a = parse_run_args(args);
+  if (!a.restart.empty())
+    throw pm::UsageError("check takes a case file, not --restart");
   const pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
   pm::print_plan(plan, std::cerr);
   std::cerr << "check: the case is valid; `pmfrag run` would accept it\n";
   std::cout << pm::resolved_case_toml(plan, pm::thread_count()) << "\n";
   return pm::kExitOk;
-}
-
-double parse_number(const std::string& option, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(x))
-    throw pm::UsageError(option + " expects a number, got '" + v + "'");
-  return x;
 }
 
 int cmd_fragments(const std::vector<std::string>& args) {

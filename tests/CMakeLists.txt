@@ -16,6 +16,9 @@ add_dependencies(test_cli pmfrag)
 pmfrag_add_test(test_error_paths SOURCES pm/test_error_paths.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_error_paths PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_error_paths pmfrag)
+pmfrag_add_test(test_restart SOURCES pm/test_restart.cpp LIBS pmfrag::pm)
+target_compile_definitions(test_restart PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
+add_dependencies(test_restart pmfrag)
 pmfrag_add_test(test_bridge
   SOURCES bridge/test_lattice_bonds.cpp bridge/test_bond_properties.cpp bridge/test_cauchy_born.cpp
           bridge/test_wave_speeds.cpp bridge/test_strength.cpp bridge/test_fracture_energy.cpp

@@ -1,5 +1,6 @@
 #include "runner.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <omp.h>
@@ -7,6 +8,7 @@
 
 #include "pm/bond_forces.hpp"
 #include "pm/build_info.hpp"
+#include "pm/output/checkpoint_file.hpp"
 #include "pm/run/progress.hpp"
 #include "pm/run/scheduled_output.hpp"
 #include "pm/run/stop_request.hpp"
@@ -76,9 +78,39 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   if (ec)
     throw OutputError("cannot create output directory '" + opt.out_dir + "': " + ec.message());
   RunSummary r;
-  r.output_path = (std::filesystem::path(opt.out_dir) / (plan.source.name + ".h5")).string();
-  ScheduledOutput out(r.output_path, plan, resolved_case_toml(plan, omp_get_max_threads()),
-                      opt.overwrite);
+  const std::string stem = opt.run_file_stem.empty() ? plan.source.name : opt.run_file_stem;
+  r.output_path = (std::filesystem::path(opt.out_dir) / (stem + ".h5")).string();
+  r.checkpoint_path =
+      opt.checkpoint_path.empty()
+          ? (std::filesystem::path(opt.out_dir) / (plan.source.name + ".checkpoint.h5")).string()
+          : opt.checkpoint_path;
+  std::string case_toml = resolved_case_toml(plan, omp_get_max_threads());
+  if (opt.resume)
+    case_toml += "restarted_from = \"" + opt.restarted_from +
+                 "\"\nrestart_step = " + std::to_string(sim.state().step) + "\n";
+  ScheduledOutput out(r.output_path, plan, case_toml, opt.overwrite);
+  if (opt.resume)
+    out.resume_at(opt.resume_next_frame, opt.resume_next_series_row);
+
+  // A checkpoint holds what the step needs and where the schedule stands; it is written
+  // after the step's output (so no break event is pending) and after a flush of the run file.
+  std::uint64_t next_checkpoint = 0; // index k: due at k * checkpoint_every
+  if (opt.checkpoint_every > 0)
+    next_checkpoint = std::uint64_t(std::floor(sim.state().time / opt.checkpoint_every)) + 1;
+  double last_checkpoint_wall = 0;
+  auto checkpoint = [&] {
+    out.flush();
+    CheckpointData c;
+    c.case_toml = case_toml;
+    c.case_path = plan.source.path;
+    c.build_info = build_info();
+    c.run_file = r.output_path;
+    c.next_frame = out.next_frame();
+    c.next_series_row = out.next_series_row();
+    c.simulation = sim.snapshot();
+    write_checkpoint(r.checkpoint_path, c);
+    ++r.checkpoints;
+  };
 
   Progress progress(log, plan.steps, opt.progress);
   const std::uint64_t first = sim.state().step;
@@ -111,8 +143,21 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
     }
     if (failure.empty() && stop_requested()) {
       out.write_due(sim, true, true); // the last state
+      checkpoint();
       r.stopped_by_signal = true;
       break;
+    }
+    const double half = 0.5 * sim.model().dt;
+    if (failure.empty() && opt.checkpoint_every > 0 &&
+        double(next_checkpoint) * opt.checkpoint_every <= sim.state().time + half) {
+      checkpoint();
+      next_checkpoint =
+          std::max(next_checkpoint + 1,
+                   std::uint64_t(std::floor((sim.state().time + half) / opt.checkpoint_every)) + 1);
+    } else if (failure.empty() && opt.checkpoint_wall > 0 &&
+               progress.elapsed() - last_checkpoint_wall >= opt.checkpoint_wall) {
+      checkpoint();
+      last_checkpoint_wall = progress.elapsed();
     }
     progress.update(step, sim.state().time, sim.state().broken_bonds);
   }
@@ -124,13 +169,17 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   log << (failure.empty() && !r.stopped_by_signal ? "done" : "STOPPED") << ":\n";
   print_summary(plan, r, log);
   log << "  threads: " << tuner.summary() << "\n";
+  if (r.checkpoints)
+    log << "  checkpoints: " << r.checkpoints << ", the last at step " << sim.state().step << " in "
+        << r.checkpoint_path << "\n";
   if (!failure.empty())
     throw InstabilityError(failure + "; the last state was written to " + r.output_path);
   if (r.stopped_by_signal)
     throw StoppedError("stopped on request (signal " + std::to_string(stop_signal()) +
                        ") at t = " + std::to_string(sim.state().time) + " s, step " +
                        std::to_string(sim.state().step) + "; the last state was written to " +
-                       r.output_path);
+                       r.output_path + "; continue with: pmfrag run --restart " +
+                       r.checkpoint_path);
   return r;
 }
 

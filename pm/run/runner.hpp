@@ -20,6 +20,18 @@ struct RunOptions {
   // stops the run there (its last state is written as a frame).
   std::uint64_t callback_every = 0;
   std::function<bool(const Simulation&)> callback;
+  // Checkpoints (pm/output/checkpoint_file.hpp) every checkpoint_every of simulated time
+  // and/or checkpoint_wall of wall time [s] (0: off), to checkpoint_path (default
+  // OUT/NAME.checkpoint.h5). A stop on request always writes one.
+  double checkpoint_every = 0;
+  double checkpoint_wall = 0;
+  std::string checkpoint_path;
+  // The run file's stem (default: the case's name); a restart writes a linked file.
+  std::string run_file_stem;
+  // Restart: the schedule's position from the checkpoint (the plan's simulation is restored).
+  bool resume = false;
+  std::uint64_t resume_next_frame = 0, resume_next_series_row = 0;
+  std::string restarted_from; // recorded in the run file's [resolved] table
 };
 
 struct RunSummary {
@@ -29,6 +41,8 @@ struct RunSummary {
   std::string output_path; // the run file
   bool stopped_by_callback = false;
   bool stopped_by_signal = false; // (run() then throws StoppedError)
+  std::uint64_t checkpoints = 0;  // checkpoints written
+  std::string checkpoint_path;
 };
 
 // Advances plan.simulation to end_time (from wherever it stands). Throws OutputError if the

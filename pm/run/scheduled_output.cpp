@@ -82,7 +82,8 @@ std::string ScheduledOutput::write_due(Simulation& sim, bool force_series, bool 
   const double half = 0.5 * sim.model().dt;
   const double interval = plan_.schedule.series_interval;
   std::string failure;
-  if (double(next_series_row_) * interval <= t + half || force_series) {
+  const bool series_due = double(next_series_row_) * interval <= t + half;
+  if (series_due || force_series) {
     const EnergyLedger e = sim.energy();
     guarded([&] { writer_->append_series(series_row(sim, e, plan_.probes)); });
     if (std::abs(e.residual()) > 0.5 * energy_scale(e)) {
@@ -96,8 +97,9 @@ std::string ScheduledOutput::write_due(Simulation& sim, bool force_series, bool 
     if (plan_.source.output.breaks)
       guarded([&] { writer_->append_break_events(events); });
     // The next row is the first whose due time lies after t (by index, not accumulation).
-    next_series_row_ =
-        std::max(next_series_row_ + 1, std::uint64_t(std::floor((t + half) / interval)) + 1);
+    if (series_due)
+      next_series_row_ =
+          std::max(next_series_row_ + 1, std::uint64_t(std::floor((t + half) / interval)) + 1);
   }
   const std::vector<double>& frames = plan_.schedule.frame_times;
   bool frame = false;
@@ -110,6 +112,11 @@ std::string ScheduledOutput::write_due(Simulation& sim, bool force_series, bool 
     flush();
   }
   return failure;
+}
+
+void ScheduledOutput::resume_at(std::uint64_t next_frame, std::uint64_t next_series_row) {
+  next_frame_ = next_frame;
+  next_series_row_ = next_series_row;
 }
 
 void ScheduledOutput::flush() {

@@ -17,12 +17,18 @@ public:
                   bool overwrite);
 
   // Writes what is due at the simulation's current time: a series row when one is due (or
-  // force_series), a frame when one is due (or force_frame). Returns the energy-balance
+  // force_series: an extra row that does not move the schedule), a frame when one is due (or
+  // force_frame, likewise). Returns the energy-balance
   // failure if the row shows a blow-up (residual above half the energy scale), else "".
   // A blow-up also writes the current state as a frame.
   std::string write_due(Simulation& sim, bool force_series, bool force_frame);
   void flush();
   const std::string& path() const { return writer_->path(); }
+
+  // Where the schedule stands (checkpoints store it; a restart puts it back).
+  std::uint64_t next_frame() const { return next_frame_; }
+  std::uint64_t next_series_row() const { return next_series_row_; }
+  void resume_at(std::uint64_t next_frame, std::uint64_t next_series_row);
 
 private:
   const RunPlan& plan_;

@@ -1,0 +1,115 @@
+// Checkpoint/restart through the real binary: a run restarted from a mid-run checkpoint, on
+// another thread count, ends bitwise where the uninterrupted run ends, with the same break
+// events and series rows after the checkpoint; foreign files are refused, not misread.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+#include "pm/output/checkpoint_file.hpp"
+#include "pm/output/run_reader.hpp"
+
+namespace {
+
+const std::string kData = PMFRAG_TEST_DATA_DIR;
+const std::string kOut = (std::filesystem::temp_directory_path() / "pmfrag_restart_tests").string();
+
+int pmfrag(const std::string& args, const std::string& tag) {
+  std::filesystem::create_directories(kOut);
+  const std::string cmd =
+      std::string(PMFRAG_EXE) + " " + args + " > " + kOut + "/" + tag + ".log 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string log_of(const std::string& tag) {
+  std::ifstream in(kOut + "/" + tag + ".log");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void expect_same_frame(const pm::FrameRecord& a, const pm::FrameRecord& b) {
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.time, b.time);
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_EQ(a.positions[d], b.positions[d]) << "positions, component " << d;
+    EXPECT_EQ(a.velocities[d], b.velocities[d]) << "velocities, component " << d;
+    EXPECT_EQ(a.forces[d], b.forces[d]) << "forces, component " << d;
+  }
+  EXPECT_EQ(a.damage, b.damage);
+}
+
+TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
+  // golden_impact: three phases, dynamic contacts, 80+ break events, end_time 2e-5 s.
+  const std::string c = kData + "/cases/golden_impact.toml";
+  std::filesystem::remove_all(kOut);
+  ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/a --threads 2 --no-progress", "a"), 0)
+      << log_of("a");
+  // Checkpoints at 1.1e-5 and 2.2e-5 s; the file holds the last, 0.73 of the way.
+  ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/b --threads 2 --no-progress " +
+                       "--checkpoint-every 1.1e-5",
+                   "b"),
+            0)
+      << log_of("b");
+  const std::string ck = kOut + "/b/golden_impact.checkpoint.h5";
+  ASSERT_TRUE(std::filesystem::exists(ck)) << log_of("b");
+  const pm::CheckpointData data = pm::read_checkpoint(ck);
+  const std::uint64_t k = data.simulation.state.step;
+  const double tk = data.simulation.state.time;
+  ASSERT_GT(k, 0u);
+  // Restart on one thread into its own folder.
+  ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + kOut + "/c --threads 1 --no-progress", "c"),
+            0)
+      << log_of("c");
+  const pm::RunReader a(kOut + "/a/golden_impact.h5");
+  const pm::RunReader r(kOut + "/c/golden_impact_from_step" + std::to_string(k) + ".h5");
+  ASSERT_FALSE(r.frames().empty());
+  expect_same_frame(a.frame(a.frames().size() - 1), r.frame(r.frames().size() - 1));
+
+  // Break events after the checkpoint, in the same order with the same fields.
+  std::vector<pm::BreakEvent> tail;
+  for (const pm::BreakEvent& e : a.break_events())
+    if (e.step > k)
+      tail.push_back(e);
+  const std::vector<pm::BreakEvent> got = r.break_events();
+  ASSERT_EQ(got.size(), tail.size());
+  ASSERT_GT(tail.size(), 0u) << "the case should break bonds after the checkpoint";
+  for (std::size_t q = 0; q < tail.size(); ++q) {
+    EXPECT_EQ(got[q].step, tail[q].step);
+    EXPECT_EQ(got[q].i, tail[q].i);
+    EXPECT_EQ(got[q].j, tail[q].j);
+    EXPECT_EQ(got[q].energy, tail[q].energy);
+  }
+  // Series rows after the checkpoint, bitwise.
+  const pm::SeriesRecord sa = a.series(), sr = r.series();
+  ASSERT_EQ(sa.columns, sr.columns);
+  std::size_t first = 0;
+  while (first < sa.rows && sa.at(first, 0) <= tk * (1 + 1e-12))
+    ++first;
+  ASSERT_EQ(sr.rows, sa.rows - first);
+  for (std::size_t row = 0; row < sr.rows; ++row)
+    for (std::size_t col = 0; col < sa.columns.size(); ++col)
+      ASSERT_EQ(sr.at(row, col), sa.at(first + row, col))
+          << "row " << row << " column " << sa.columns[col];
+  // The restarted file says where it comes from.
+  EXPECT_NE(r.meta().case_toml.find("restarted_from"), std::string::npos);
+}
+
+TEST(Restart, ForeignAndMissingCheckpointsAreRefusedWithExit4) {
+  std::filesystem::create_directories(kOut);
+  // A run file is HDF5 but not a checkpoint.
+  ASSERT_EQ(pmfrag("run " + kData + "/cases/paraview_2d.toml --out " + kOut +
+                       "/foreign --overwrite --no-progress",
+                   "foreign_run"),
+            0);
+  EXPECT_EQ(pmfrag("run --restart " + kOut + "/foreign/paraview_2d.h5", "foreign"), 4);
+  EXPECT_NE(log_of("foreign").find("not a pmfrag checkpoint"), std::string::npos)
+      << log_of("foreign");
+  std::ofstream(kOut + "/text.h5") << "not hdf5";
+  EXPECT_EQ(pmfrag("run --restart " + kOut + "/text.h5", "text"), 4);
+  EXPECT_EQ(pmfrag("run --restart " + kOut + "/none.h5", "none"), 4);
+  EXPECT_EQ(pmfrag("run x.toml --restart y.h5", "both"), 1);
+}
+
+} // namespace
