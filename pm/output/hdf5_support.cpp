@@ -1,6 +1,8 @@
 // Checked HDF5 helpers shared by RunWriter and RunReader (see hdf5_support.hpp).
 #include "hdf5_support.hpp"
 
+#include "pm/errors.hpp"
+
 #include <algorithm>
 #include <cstring>
 #include <limits>
@@ -48,10 +50,10 @@ void check_bytes(hid_t object, const DatasetInfo& info, std::size_t element_size
                  const std::string& file, const std::string& object_name) {
   const std::size_t n = info.elements();
   if (element_size != 0 && n > std::numeric_limits<std::size_t>::max() / element_size)
-    throw std::runtime_error(file + ": dataset " + object_name + " has an impossible size");
+    throw OutputError(file + ": dataset " + object_name + " has an impossible size");
   if (n * element_size > plausible_bytes(object, info.filters))
-    throw std::runtime_error(file + ": dataset " + object_name + " claims " + std::to_string(n) +
-                             " elements, more than the file can hold");
+    throw OutputError(file + ": dataset " + object_name + " claims " + std::to_string(n) +
+                      " elements, more than the file can hold");
 }
 
 template <class T> hid_t native_type() {
@@ -96,10 +98,10 @@ Handle open_scalar_attribute(hid_t object, const std::string& name, H5T_class_t 
   Handle space(check_id(H5Aget_space(attr.get()), file, "cannot read the shape of " + what),
                H5Sclose);
   if (H5Sget_simple_extent_npoints(space.get()) != 1)
-    throw std::runtime_error(file + ": " + what + " is not a single value");
+    throw OutputError(file + ": " + what + " is not a single value");
   Handle type(check_id(H5Aget_type(attr.get()), file, "cannot read the type of " + what), H5Tclose);
   if (H5Tget_class(type.get()) != expected)
-    throw std::runtime_error(file + ": " + what + " has the wrong type");
+    throw OutputError(file + ": " + what + " has the wrong type");
   return attr;
 }
 
@@ -114,7 +116,7 @@ std::string take_error_stack() {
 
 void fail(const std::string& file, const std::string& what) {
   const std::string stack = take_error_stack();
-  throw std::runtime_error(file + ": " + what + (stack.empty() ? "" : " (HDF5: " + stack + ")"));
+  throw OutputError(file + ": " + what + (stack.empty() ? "" : " (HDF5: " + stack + ")"));
 }
 
 hid_t check_id(hid_t id, const std::string& file, const std::string& what) {
@@ -262,12 +264,12 @@ bool link_exists(hid_t parent, const std::string& path) {
 
 Handle open_group(hid_t parent, const std::string& name, const std::string& file) {
   if (!link_exists(parent, name))
-    throw std::runtime_error(file + ": missing group " + name);
+    throw OutputError(file + ": missing group " + name);
   H5O_info_t info;
   check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), file,
         "cannot inspect " + name);
   if (info.type != H5O_TYPE_GROUP)
-    throw std::runtime_error(file + ": " + name + " is not a group");
+    throw OutputError(file + ": " + name + " is not a group");
   return Handle(
       check_id(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), file, "cannot open group " + name),
       H5Gclose);
@@ -275,12 +277,12 @@ Handle open_group(hid_t parent, const std::string& name, const std::string& file
 
 Handle open_dataset(hid_t parent, const std::string& name, const std::string& file) {
   if (!link_exists(parent, name))
-    throw std::runtime_error(file + ": missing dataset " + name);
+    throw OutputError(file + ": missing dataset " + name);
   H5O_info_t info;
   check(H5Oget_info_by_name(parent, name.c_str(), &info, H5P_DEFAULT), file,
         "cannot inspect " + name);
   if (info.type != H5O_TYPE_DATASET)
-    throw std::runtime_error(file + ": " + name + " is not a dataset");
+    throw OutputError(file + ": " + name + " is not a dataset");
   return Handle(
       check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), file, "cannot open dataset " + name),
       H5Dclose);
@@ -314,12 +316,11 @@ std::vector<T> read_numeric(hid_t parent, const std::string& name, std::size_t r
   const DatasetInfo info = inspect(dset.get(), file, name);
   const H5T_class_t expected = std::is_floating_point_v<T> ? H5T_FLOAT : H5T_INTEGER;
   if (info.type_class != expected)
-    throw std::runtime_error(file + ": dataset " + name + " has the wrong element type (expected " +
-                             (std::is_floating_point_v<T> ? "float" : "integer") + ")");
+    throw OutputError(file + ": dataset " + name + " has the wrong element type (expected " +
+                      (std::is_floating_point_v<T> ? "float" : "integer") + ")");
   if (info.dims.size() != rank)
-    throw std::runtime_error(file + ": dataset " + name + " has rank " +
-                             std::to_string(info.dims.size()) + ", expected " +
-                             std::to_string(rank));
+    throw OutputError(file + ": dataset " + name + " has rank " + std::to_string(info.dims.size()) +
+                      ", expected " + std::to_string(rank));
   check_bytes(dset.get(), info, sizeof(T), file, name);
   dims = info.dims;
   std::vector<T> values(info.elements());
@@ -353,15 +354,14 @@ std::vector<char> read_fixed_strings(hid_t parent, const std::string& name, std:
   Handle dset = open_dataset(parent, name, file);
   const DatasetInfo info = inspect(dset.get(), file, name);
   if (info.type_class != H5T_STRING || info.variable_string)
-    throw std::runtime_error(file + ": dataset " + name + " is not a fixed-length string");
+    throw OutputError(file + ": dataset " + name + " is not a fixed-length string");
   if (info.dims.size() != rank)
-    throw std::runtime_error(file + ": dataset " + name + " has rank " +
-                             std::to_string(info.dims.size()) + ", expected " +
-                             std::to_string(rank));
+    throw OutputError(file + ": dataset " + name + " has rank " + std::to_string(info.dims.size()) +
+                      ", expected " + std::to_string(rank));
   width = info.type_size;
   count = info.elements();
   if (width == 0)
-    throw std::runtime_error(file + ": dataset " + name + " has zero-width strings");
+    throw OutputError(file + ": dataset " + name + " has zero-width strings");
   check_bytes(dset.get(), info, width, file, name);
   std::vector<char> buffer(count * width, '\0');
   if (!buffer.empty()) {
@@ -415,12 +415,12 @@ std::string read_string_attribute(hid_t object, const std::string& name, const s
   Handle attr = open_scalar_attribute(object, name, H5T_STRING, file, object_name);
   Handle type(check_id(H5Aget_type(attr.get()), file, "cannot read an attribute type"), H5Tclose);
   if (H5Tis_variable_str(type.get()) != 0)
-    throw std::runtime_error(file + ": attribute " + name + " of " + object_name +
-                             " is not a fixed-length string");
+    throw OutputError(file + ": attribute " + name + " of " + object_name +
+                      " is not a fixed-length string");
   const std::size_t width = H5Tget_size(type.get());
   if (width == 0 || width > (1u << 16))
-    throw std::runtime_error(file + ": attribute " + name + " of " + object_name +
-                             " has an implausible size");
+    throw OutputError(file + ": attribute " + name + " of " + object_name +
+                      " has an implausible size");
   std::vector<char> buffer(width, '\0');
   check(H5Aread(attr.get(), type.get(), buffer.data()), file,
         "cannot read attribute " + name + " of " + object_name);

@@ -1,5 +1,5 @@
 // Thin RAII layer over the HDF5 C API for the run writer and reader: handles, scoped
-// error-printing suppression, and checked helpers that throw std::runtime_error naming the
+// error-printing suppression, and checked helpers that throw pm::OutputError naming the
 // file, the object and what failed. Internal to pm/output (exposes <hdf5.h>).
 #pragma once
 
@@ -65,7 +65,7 @@ private:
 // The messages on HDF5's current error stack, outermost first, then clears the stack.
 std::string take_error_stack();
 
-// Throws std::runtime_error("<file>: <what> (<HDF5 error stack>)").
+// Throws pm::OutputError("<file>: <what> (<HDF5 error stack>)").
 [[noreturn]] void fail(const std::string& file, const std::string& what);
 
 // Checked wrappers: `file` and `object` only feed the error message.

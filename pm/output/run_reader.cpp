@@ -1,6 +1,8 @@
 // RunReader: validated reading of run files (see run_reader.hpp).
 #include "run_reader.hpp"
 
+#include "pm/errors.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -17,7 +19,7 @@ namespace {
 
 [[noreturn]] void malformed(const std::string& file, const std::string& object,
                             const std::string& what) {
-  throw std::runtime_error(file + ": malformed " + object + ": " + what);
+  throw OutputError(file + ": malformed " + object + ": " + what);
 }
 
 std::string shape_text(const std::vector<hsize_t>& dims) {
@@ -80,7 +82,7 @@ RunReader::RunReader(const std::string& path) : path_(path), h5_(std::make_uniqu
   if (is_hdf5 < 0)
     h5::fail(path_, "cannot open the run file");
   if (is_hdf5 == 0)
-    throw std::runtime_error(path_ + ": not an HDF5 file");
+    throw OutputError(path_ + ": not an HDF5 file");
   h5_->file = h5::Handle(h5::check_id(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path_,
                                       "cannot open the run file"),
                          H5Fclose);
@@ -88,15 +90,15 @@ RunReader::RunReader(const std::string& path) : path_(path), h5_(std::make_uniqu
   h5::Handle meta = h5::open_group(f, run_layout::meta, path_);
   if (h5::read_string_attribute(meta.get(), "format", path_, run_layout::meta) !=
       run_layout::format_name)
-    throw std::runtime_error(path_ + ": not a pmfrag run file (/meta format tag)");
+    throw OutputError(path_ + ": not a pmfrag run file (/meta format tag)");
   const std::uint64_t version =
       h5::read_uint64_attribute(meta.get(), "format_version", path_, run_layout::meta);
   if (version < std::uint64_t(run_layout::oldest_readable_format_version) ||
       version > std::uint64_t(run_layout::format_version))
-    throw std::runtime_error(path_ + ": unsupported run file format version " +
-                             std::to_string(version) + " (this reader reads " +
-                             std::to_string(run_layout::oldest_readable_format_version) + " to " +
-                             std::to_string(run_layout::format_version) + ")");
+    throw OutputError(path_ + ": unsupported run file format version " + std::to_string(version) +
+                      " (this reader reads " +
+                      std::to_string(run_layout::oldest_readable_format_version) + " to " +
+                      std::to_string(run_layout::format_version) + ")");
   format_version_ = int(version);
 
   h5::Handle lattice = h5::open_group(f, run_layout::lattice, path_);

@@ -1,6 +1,6 @@
 // Reads a run file written by RunWriter back into plain structs, validating every shape and
-// index against the file's own lattice; malformed content throws std::runtime_error naming
-// the file and the dataset (the reader must survive hostile files).
+// index against the file's own lattice; malformed content throws pm::OutputError (a
+// std::runtime_error) naming the file and the dataset (the reader must survive hostile files).
 #pragma once
 
 #include <array>

@@ -1,6 +1,8 @@
 // RunWriter: one HDF5 file per run, written with kill-safe flushes (see run_writer.hpp).
 #include "run_writer.hpp"
 
+#include "pm/errors.hpp"
+
 #include "pm/build_info.hpp"
 
 #include <array>
@@ -79,8 +81,8 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
   if (!meta.overwrite)
     for (const std::string& existing : {path_, xdmf_path_, csv_path_})
       if (exists(existing))
-        throw std::runtime_error(existing + ": refusing to overwrite an existing run file (set "
-                                            "RunMetadata::overwrite to replace it)");
+        throw OutputError(existing + ": refusing to overwrite an existing run file (set "
+                                     "RunMetadata::overwrite to replace it)");
 
   // Kill safety rests on two file settings: (1) no free-space reuse, so space the last
   // flushed metadata points to is never overwritten by later raw data; (2) no metadata
@@ -126,8 +128,8 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
 
     csv_.reset(std::fopen(csv_path_.c_str(), meta.overwrite ? "w" : "wx"));
     if (!csv_)
-      throw std::runtime_error(csv_path_ + ": cannot create the series CSV (" +
-                               std::strerror(errno) + ")");
+      throw OutputError(csv_path_ + ": cannot create the series CSV (" + std::strerror(errno) +
+                        ")");
     std::string header;
     for (std::size_t c = 0; c < meta.series_columns.size(); ++c) {
       if (c > 0)
@@ -136,7 +138,7 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
     }
     header += "\n";
     if (std::fputs(header.c_str(), csv_.get()) < 0)
-      throw std::runtime_error(csv_path_ + ": cannot write the series CSV header");
+      throw OutputError(csv_path_ + ": cannot write the series CSV header");
     flush();
   } catch (...) {
     // Leave nothing half-made behind: these files were created (or truncated) by us.
@@ -291,8 +293,8 @@ void RunWriter::write_lattice(const Simulation& sim) {
   h5::Handle groups = h5::create_group(g, "groups", f);
   for (const Group& grp : model.groups) {
     if (grp.name.empty() || grp.name == "." || grp.name.find('/') != std::string::npos)
-      throw std::runtime_error(f + ": group name '" + grp.name +
-                               "' cannot be stored (empty, '.' or containing '/')");
+      throw OutputError(f + ": group name '" + grp.name +
+                        "' cannot be stored (empty, '.' or containing '/')");
     write_vector(groups.get(), grp.name.c_str(), H5T_STD_U32LE, H5T_NATIVE_UINT32, grp.particles,
                  f);
     group_names.push_back(grp.name);
@@ -436,8 +438,8 @@ void RunWriter::append_series(const std::vector<double>& row) {
   }
   line += "\n";
   if (std::fputs(line.c_str(), csv_.get()) < 0 || std::fflush(csv_.get()) != 0)
-    throw std::runtime_error(csv_path_ + ": cannot append to the series CSV (" +
-                             std::strerror(errno) + ")");
+    throw OutputError(csv_path_ + ": cannot append to the series CSV (" + std::strerror(errno) +
+                      ")");
 }
 
 void RunWriter::flush() {
@@ -445,8 +447,7 @@ void RunWriter::flush() {
   h5::QuietErrors quiet;
   h5::check(H5Fflush(h5_->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
   if (csv_ && std::fflush(csv_.get()) != 0)
-    throw std::runtime_error(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) +
-                             ")");
+    throw OutputError(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) + ")");
   // Only after the HDF5 flush: the sidecar never lists a frame the file might lose.
   write_xdmf();
 }
@@ -472,7 +473,7 @@ void RunWriter::close() {
   h5::check(state->frame_dcpl.close(), path_, "cannot close a property list");
   h5::check(state->file.close(), path_, "cannot close the run file");
   if (csv && std::fclose(csv.release()) != 0)
-    throw std::runtime_error(csv_path_ + ": cannot close the series CSV");
+    throw OutputError(csv_path_ + ": cannot close the series CSV");
 }
 
 } // namespace pm

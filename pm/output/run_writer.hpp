@@ -25,7 +25,7 @@ struct RunMetadata {
 // Kill safety: everything written before a completed flush() survives a SIGKILL of the
 // process at any later point (the file opens and holds it; XDMF lists exactly those frames).
 // Between flushes HDF5 metadata stays in memory, so unflushed work is lost, never half-visible.
-// Every failure throws std::runtime_error naming the file and what failed.
+// Every failure throws pm::OutputError (a std::runtime_error) naming the file and what failed.
 class RunWriter {
 public:
   // Creates `path` (refuses to replace an existing file or sidecar unless meta.overwrite),
