@@ -8,12 +8,10 @@ PACKAGES=(
   libtomlplusplus-dev libgtest-dev googletest clang-format
   libdeal.ii-dev
   python3 python3-numpy python3-h5py python3-matplotlib
-<<<<<<< HEAD
   # the ParaView test (tests/paraview/): pvbatch, and an X server for its rendering
   paraview python3-paraview xvfb
-=======
+  # the Python module (python/)
   python3-dev pybind11-dev python3-pybind11
->>>>>>> python
 )
 # Peer benchmark only (bench/run_bench.sh); not needed by the build or tests.
 if [[ "${PMFRAG_WITH_PEERS:-0}" == "1" ]]; then
