@@ -4,6 +4,7 @@ project(pmfrag VERSION 0.1.0 LANGUAGES C CXX)
 # Options ---------------------------------------------------------------------
 option(PMFRAG_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PMFRAG_BUILD_BENCH "Build the benchmark programs" ON)
+option(PMFRAG_BUILD_FEM "Build the deal.II reference solver (fem_reference/)" ON)
 option(PMFRAG_NATIVE "Optimise for the build machine's CPU (-march=native); the binary then only runs on the same machine kind" ON)
 option(PMFRAG_BUILD_PYTHON "Build the Python module (import pmfrag; pybind11 from Debian)" ON)
 

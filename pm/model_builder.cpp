@@ -131,6 +131,22 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
                            "': the bcc3d lattice needs a next-nearest law ([bond.next])",
                        "bond." + bt.name);
   }
+  constexpr int kContactOnly = -2; // type_of_pair: the pair touches without a bond
+  for (const auto& [pa, pb] : spec.contact_only_pairs) {
+    const int a = phase_of(pa), b = phase_of(pb);
+    for (int pair : {a * nphase + b, b * nphase + a}) {
+      if (type_of_pair[pair] >= 0)
+        throw ModelError("phases '" + pa + "' and '" + pb +
+                             "' have a bond type and are declared contact-only",
+                         "contact_pair." + pa + "-" + pb);
+      type_of_pair[pair] = kContactOnly;
+    }
+  }
+  if (!spec.contact_only_pairs.empty() && spec.contacts.mode == ContactMode::Off)
+    throw ModelError("contact-only phase pairs need contacts: set [contacts] mode = \"paper\" "
+                     "or \"dynamic\"",
+                     "contact_pair." + spec.contact_only_pairs[0].first + "-" +
+                         spec.contact_only_pairs[0].second);
   std::map<std::pair<int, int>, int> class_of; // (type, shell) -> class id
   auto class_for = [&](int type, int shell) {
     auto it = class_of.find({type, shell});
@@ -173,6 +189,8 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
       if (sites.shell[s] == 0 || new_id[j] < 0)
         continue;
       const int type = type_of_pair[phase[i] * nphase + phase[j]];
+      if (type == kContactOnly)
+        continue;
       if (type < 0) {
         if (i < j)
           ++missing_pairs[{std::min(phase[i], phase[j]), std::max(phase[i], phase[j])}];
@@ -190,7 +208,8 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
     for (const auto& [pair, count] : missing_pairs)
       what += " '" + spec.phases[pair.first].name + "' and '" + spec.phases[pair.second].name +
               "' (" + std::to_string(count) + " neighbour pairs; add a [[bond]] with phases = ['" +
-              spec.phases[pair.first].name + "', '" + spec.phases[pair.second].name + "'])";
+              spec.phases[pair.first].name + "', '" + spec.phases[pair.second].name +
+              "'], or a [[contact_pair]] if they only touch)";
     throw ModelError(what);
   }
 

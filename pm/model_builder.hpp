@@ -87,6 +87,9 @@ struct ModelSpec {
   SpecimenSpec specimen;
   std::vector<PhaseSpec> phases;
   std::vector<BondTypeSpec> bond_types;
+  // Phase pairs that touch without a bond (a platen against a specimen): no bond is made
+  // between them, only the contact law acts (contacts must be on).
+  std::vector<std::pair<std::string, std::string>> contact_only_pairs;
   std::vector<GroupSpec> groups;
   std::vector<ConstraintSpec> constraints;
   std::vector<InitialVelocitySpec> initial_velocities;

@@ -286,6 +286,18 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
           "the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
     cf.model.bond_types.push_back(bt);
   }
+  // [[contact_pair]]: phases that touch without a bond
+  for (TomlReader& c : top.tables("contact_pair")) {
+    const auto pair = c.strings("phases", 2);
+    check_phase(c, "phases", pair[0]);
+    check_phase(c, "phases", pair[1]);
+    if (bond_of_pair.count(std::minmax(pair[0], pair[1])))
+      c.fail("phases", "phases '" + pair[0] + "' and '" + pair[1] +
+                           "' have a [[bond]]; a contact-only pair has none");
+    cf.locations["contact_pair." + pair[0] + "-" + pair[1]] = c.location_of("phases");
+    cf.model.contact_only_pairs.emplace_back(pair[0], pair[1]);
+    c.finish();
+  }
   // [specimen]
   {
     TomlReader s = top.table("specimen");

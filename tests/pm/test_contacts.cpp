@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "pm/errors.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -131,6 +133,77 @@ TEST(Contacts, PaperModePreventsLatticeInterpenetrationThatNearestOnlyAllows) {
   std::printf("min non-bonded distance / r0: nearest-only %.4f, paper mode %.4f\n", nn_only, paper);
   EXPECT_LT(nn_only, 0.002);
   EXPECT_GT(paper, 0.01);
+}
+
+// A platen (phase "steel") dropped on a specimen ("rock") standing on a rigid base, in one
+// lattice, the two phases declared a contact-only pair: no bond joins them, so the platen is
+// stopped and thrown back by the contact law alone, and the energy is conserved.
+pm::ModelSpec platen_on_rock(pm::ContactMode mode) {
+  pm::ModelSpec s = hex_spec(20 * r0, 12 * r0);
+  s.phases.push_back({"steel", 7800});
+  s.specimen.inclusions = {{pm::make_box(2, {-r0, 8.5 * r0, 0}, {21 * r0, 13 * r0, 0}), "steel"}};
+  pm::BondTypeSpec steel = s.bond_types[0];
+  steel.name = "steel-steel";
+  steel.phase_a = steel.phase_b = "steel";
+  s.bond_types.push_back(steel);
+  s.contact_only_pairs = {{"steel", "rock"}};
+  s.groups = {{"platen", pm::make_box(2, {-r0, 8.5 * r0, 0}, {21 * r0, 13 * r0, 0})},
+              {"base", pm::make_box(2, {-r0, -0.1 * r0, 0}, {21 * r0, 0.1 * r0, 0})}};
+  s.initial_velocities = {{"platen", 2, {0, -50.0, 0}}};
+  pm::ConstraintSpec fixed; // the rock stands on a rigid base
+  fixed.name = fixed.group = "base";
+  fixed.mask = 3;
+  s.constraints = {fixed};
+  s.contacts.mode = mode;
+  s.contacts.law.activation = 0.5 * r0;
+  s.contacts.law.stiffness = k;
+  s.contacts.candidate_radius = 10 * r0;
+  s.contacts.skin = 0.3 * r0;
+  return s;
+}
+
+TEST(Contacts, ContactOnlyPairRepelsAndNeverBonds) {
+  pm::Simulation sim = make_sim(platen_on_rock(pm::ContactMode::Dynamic), 0.2);
+  const auto& p0 = sim.state().particles;
+  const auto& slots = sim.state().slots;
+  // No bond between the phases.
+  for (std::size_t i = 0; i < p0.size(); ++i)
+    for (int kk = 0; kk < slots.stride; ++kk) {
+      const std::size_t sl = slots.slot(i, kk);
+      if (slots.intact(sl))
+        ASSERT_EQ(p0.phase[i], p0.phase[slots.neighbour[sl]]) << "bond across phases at " << i;
+    }
+  const auto& platen = sim.model().groups[0].particles;
+  const double e0 = sim.energy().kinetic;
+  const double t_end = 12 * r0 / 50.0;
+  double min_distance = 1e9; // between a platen and a rock particle, every 50 steps
+  while (sim.state().time < t_end) {
+    sim.step();
+    if (sim.state().step % 50)
+      continue;
+    const auto& p = sim.state().particles;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = 0; j < p.size(); ++j)
+        if (p.phase[i] == 1 && p.phase[j] == 0)
+          min_distance =
+              std::min(min_distance, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
+  }
+  double vy = 0;
+  for (auto i : platen)
+    vy += sim.state().particles.v[1][i];
+  vy /= double(platen.size());
+  EXPECT_GT(vy, 0.0) << "the platen bounces back off the rock";
+  // Activation 0.5 r0: a platen particle is pushed back before it comes much closer.
+  EXPECT_GT(min_distance, 0.3 * r0) << "the platen never sinks into the rock";
+  std::printf("contact-only platen: closest approach %.3f r0, rebound vy %.2f m/s\n",
+              min_distance / r0, vy);
+  const pm::EnergyLedger e = sim.energy();
+  EXPECT_LT(std::abs(e.kinetic + e.bond + e.contact - e0) / e0, 5e-3);
+  EXPECT_EQ(sim.state().broken_bonds, 0u);
+}
+
+TEST(Contacts, ContactOnlyPairsNeedContactsOn) {
+  EXPECT_THROW(pm::build_model(platen_on_rock(pm::ContactMode::Off)), pm::ModelError);
 }
 
 } // namespace
