@@ -6,6 +6,9 @@ function(pmfrag_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} pmfrag_options GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PMFRAG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+    PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PMFRAG_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    # Scratch files of the tests: inside this build tree, so two builds (release, portable,
+    # a CI clone) testing at the same time never share them.
+    PMFRAG_TEST_OUT_DIR="${CMAKE_BINARY_DIR}/test_scratch")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${ARG_PREFIX}" PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction()

@@ -10,3 +10,6 @@ ctest --preset release -j "$(nproc)" --timeout 900
 cmake --preset portable >/dev/null
 cmake --build --preset portable -j "$(nproc)"
 ctest --preset portable -j "$(nproc)" --timeout 900
+# Sanitizers: ASan + UBSan over the engine suite, TSan (Clang, libomp, Archer) over the
+# OpenMP tests.
+bash scripts/sanitizers.sh

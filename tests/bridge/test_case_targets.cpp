@@ -21,7 +21,7 @@ std::string write_case(const std::string& bond_lines, const std::string& name) {
   std::string text = ss.str();
   const std::string from = "p = 7\nq = 14\nk = 8.66e7\nbreak = \"peak\"\n";
   text.replace(text.find(from), from.size(), bond_lines);
-  const auto dir = std::filesystem::temp_directory_path() / "pmfrag_bridge_case_tests";
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "bridge_case_tests";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / (name + ".toml")).string();
   std::ofstream(path) << text;

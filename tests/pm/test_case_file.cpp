@@ -26,7 +26,7 @@ std::string variant(const std::string& from, const std::string& to, const std::s
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
-  const auto dir = std::filesystem::temp_directory_path() / "pmfrag_case_tests";
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "case_tests";
   std::filesystem::create_directories(dir);
   const std::string path = (dir / (name + ".toml")).string();
   std::ofstream(path) << text;
@@ -74,7 +74,7 @@ TEST(CaseFile, GoodCaseReadsCompletelyWithDefaultsResolved) {
   EXPECT_NE(cf.resolved_toml.find("safety = 0.5"), std::string::npos) << cf.resolved_toml;
   EXPECT_NE(cf.resolved_toml.find("max_compression"), std::string::npos);
   // The resolved case reads back to the same settings.
-  const auto dir = std::filesystem::temp_directory_path() / "pmfrag_case_tests";
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "case_tests";
   std::filesystem::create_directories(dir);
   const std::string again = (dir / "resolved.toml").string();
   std::ofstream(again) << cf.resolved_toml;

@@ -12,7 +12,7 @@
 namespace {
 
 const std::string kData = PMFRAG_TEST_DATA_DIR;
-const std::string kOut = (std::filesystem::temp_directory_path() / "pmfrag_cli_tests").string();
+const std::string kOut = (std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "cli_tests").string();
 
 // ctest runs the tests of this file in parallel processes: each test logs to its own file.
 std::string log_path() {

@@ -14,8 +14,7 @@
 namespace {
 
 const std::string kData = PMFRAG_TEST_DATA_DIR;
-const std::string kOut =
-    (std::filesystem::temp_directory_path() / "pmfrag_error_path_tests").string();
+const std::string kOut = (std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "error_path_tests").string();
 
 struct Result {
   int code = -1; // exit code; -1 if killed by a signal (abort, segfault)

@@ -157,8 +157,7 @@ TEST(Fragments, FitsRecoverRosinRammlerAndGatesGaudinSchuhmann) {
 TEST(Fragments, AStripPulledApartEndsInSeveralFragments) {
   pm::RunPlan plan = pm::make_run_plan(
       pm::read_case_file(std::string(PMFRAG_TEST_DATA_DIR) + "/cases/paraview_2d.toml"));
-  const std::string out =
-      (std::filesystem::temp_directory_path() / "pmfrag_fragment_tests").string();
+  const std::string out = (std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "fragment_tests").string();
   pm::RunOptions opt;
   opt.out_dir = out;
   opt.progress = false;

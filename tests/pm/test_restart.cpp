@@ -14,7 +14,7 @@
 namespace {
 
 const std::string kData = PMFRAG_TEST_DATA_DIR;
-const std::string kOut = (std::filesystem::temp_directory_path() / "pmfrag_restart_tests").string();
+const std::string kOut = (std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "restart_tests").string();
 
 int pmfrag(const std::string& args, const std::string& tag) {
   std::filesystem::create_directories(kOut);
@@ -43,7 +43,9 @@ void expect_same_frame(const pm::FrameRecord& a, const pm::FrameRecord& b) {
 TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
   // golden_impact: three phases, dynamic contacts, 80+ break events, end_time 2e-5 s.
   const std::string c = kData + "/cases/golden_impact.toml";
-  std::filesystem::remove_all(kOut);
+  std::filesystem::remove_all(kOut + "/a");
+  std::filesystem::remove_all(kOut + "/b");
+  std::filesystem::remove_all(kOut + "/c");
   ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/a --threads 2 --no-progress", "a"), 0)
       << log_of("a");
   // Checkpoints at 1.1e-5 and 2.2e-5 s; the file holds the last, 0.73 of the way.
