@@ -10,6 +10,7 @@ add_library(pm_core
   contacts.cpp
   fracture.cpp
   fragments.cpp
+  heterogeneity.cpp
   lattice.cpp
   model_builder.cpp
   shapes.cpp

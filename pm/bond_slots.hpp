@@ -25,6 +25,11 @@ struct BondSlots {
   std::vector<std::uint32_t> neighbour;    // partner particle; the particle itself if empty
   std::vector<std::uint8_t> bond_class;    // 0: no bond (empty or broken); else class id
   std::vector<std::uint8_t> initial_count; // bonds each particle had at t = 0
+  // Per-bond squared break lengths [m^2], same layout as the slots, when the case gives
+  // strength disorder (pm/heterogeneity.hpp); empty: every bond breaks at its class's length.
+  // The class's length is then the smallest of its bonds', so the kernel's per-block flag
+  // stays a safe pre-filter and fracture applies the bond's own length.
+  std::vector<double> break2;
 
   std::size_t slot(std::size_t i, int k) const {
     return (i / kSlotBlock) * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock + i % kSlotBlock;

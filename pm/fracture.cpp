@@ -26,7 +26,7 @@ double break_overstretched_bonds(BondSlots& slots, const BondClassTable& t, cons
         for (int a = 0; a < p.dim; ++a)
           d[a] = p.x[a][i] - p.x[a][j];
         const double r2 = dot(d, d);
-        if (!(r2 > t.break2[c]))
+        if (!(r2 > (slots.break2.empty() ? t.break2[c] : slots.break2[s])))
           continue;
         const std::size_t ps = slots.partner_slot(i, j);
         slots.bond_class[s] = 0;

@@ -298,6 +298,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           std::max(model.contacts.law.stiffness, b.law.stiffness(b.rest_length));
     }
   }
+  apply_strength_disorder(spec.strength_disorder, model, state);
   model.classes.finalize();
   return out;
 }

@@ -9,6 +9,7 @@
 
 #include "boundary.hpp"
 #include "contacts.hpp"
+#include "heterogeneity.hpp"
 #include "lattice.hpp"
 #include "region.hpp"
 #include "simulation.hpp"
@@ -93,7 +94,8 @@ struct ModelSpec {
   std::vector<GroupSpec> groups;
   std::vector<ConstraintSpec> constraints;
   std::vector<InitialVelocitySpec> initial_velocities;
-  ContactSettings contacts; // SI units; stiffness 0: the stiffest bond's k at rest
+  ContactSettings contacts;           // SI units; stiffness 0: the stiffest bond's k at rest
+  StrengthDisorder strength_disorder; // per-bond break stretch scatter (off by default)
 };
 
 struct BuiltModel {

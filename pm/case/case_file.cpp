@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -386,6 +387,21 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       c.law.stiffness = ct->optional_number("stiffness", positive()).value_or(0.0);
       ct->finish();
     }
+  }
+  // [heterogeneity]
+  if (auto h = top.optional_table("heterogeneity")) {
+    StrengthDisorder& d = cf.model.strength_disorder;
+    const std::string kind = h->string("strength", {"none", "weibull", "normal"});
+    d.kind = kind == "weibull"  ? StrengthDisorder::Kind::Weibull
+             : kind == "normal" ? StrengthDisorder::Kind::Normal
+                                : StrengthDisorder::Kind::None;
+    d.seed = std::uint64_t(h->integer("seed", 0, std::numeric_limits<std::int64_t>::max()));
+    if (d.kind == StrengthDisorder::Kind::Weibull)
+      d.weibull_modulus = h->number("weibull_modulus", in_range(0.1, 1000));
+    if (d.kind == StrengthDisorder::Kind::Normal)
+      d.normal_spread = h->number("normal_spread", in_range(0.0, 1.0));
+    cf.locations["heterogeneity"] = h->location_of("strength");
+    h->finish();
   }
   // [[probe]]
   for (TomlReader& p : top.tables("probe")) {

@@ -83,6 +83,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put(g.get(), "slot_neighbour", s.slots.neighbour, path);
     put(g.get(), "slot_bond_class", s.slots.bond_class, path);
     put(g.get(), "initial_bond_count", s.slots.initial_count, path);
+    put(g.get(), "slot_break2", s.slots.break2, path); // empty without strength disorder
   }
   {
     Handle g = h5::create_group(file.get(), "simulation", path);
@@ -193,6 +194,9 @@ CheckpointData read_checkpoint(const std::string& path) {
     expect(s.slots.neighbour.size(), s.slots.storage_size(n), "/state/slot_neighbour");
     expect(s.slots.bond_class.size(), s.slots.storage_size(n), "/state/slot_bond_class");
     expect(s.slots.initial_count.size(), n, "/state/initial_bond_count");
+    s.slots.break2 = get<double>(g.get(), "slot_break2", path);
+    if (!s.slots.break2.empty())
+      expect(s.slots.break2.size(), s.slots.storage_size(n), "/state/slot_break2");
     for (std::uint32_t j : s.slots.neighbour)
       if (j >= n)
         throw std::runtime_error(path + ": /state/slot_neighbour names particle " +

@@ -1,0 +1,33 @@
+// Seeded heterogeneity of a lattice: per-bond strength disorder. A regular lattice with one
+// strength for every bond fails along its own rows (a Brazilian disc loaded along the rows is
+// 1.8x stronger than across them); scattering the break stretch removes that bias.
+//
+// Each bond's critical stretch is its class's, eps_c = r_break / r_rest - 1 (the force peak
+// or the case's critical stretch), times a factor xi drawn once per bond:
+//   weibull: xi = lambda (-ln(1 - u))^(1/m), lambda = 1 / Gamma(1 + 1/m) (mean 1), modulus m
+//   normal:  xi = 1 + s z, z standard normal (Box-Muller), truncated to xi >= 0.05
+// u from std::mt19937_64 (whose output the C++ standard fixes) as (x >> 11) 2^-53, bonds
+// drawn in ascending (i, slot) order with i < j: the same seed gives the same bonds on every
+// machine and thread count. The seed is part of the case, so the run file records it.
+#pragma once
+
+#include <cstdint>
+
+#include "model.hpp"
+
+namespace pm {
+
+struct StrengthDisorder {
+  enum class Kind { None, Weibull, Normal };
+  Kind kind = Kind::None;
+  double weibull_modulus = 0; // m > 0
+  double normal_spread = 0;   // s >= 0, relative standard deviation
+  std::uint64_t seed = 0;
+};
+
+// Fills state.slots.break2 per bond and lowers each class's break length to its weakest
+// bond's (the kernel's pre-filter). Bonds that never break stay unbreakable. Call after the
+// model is built and before the Simulation is made (BondClassTable::finalize runs there).
+void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& state);
+
+} // namespace pm
