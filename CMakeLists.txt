@@ -34,6 +34,7 @@ include(cmake/PmfragHelpers.cmake)
 
 add_subdirectory(pm)
 add_subdirectory(bridge)
+add_subdirectory(fem_reference)
 add_subdirectory(apps)
 
 if(PMFRAG_BUILD_BENCH)
