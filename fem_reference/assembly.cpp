@@ -91,6 +91,16 @@ template <int dim> void Model<dim>::assemble_loads(double time, dealii::Vector<d
   for (const Load& load : problem_.loads) {
     const auto g = static_cast<std::size_t>(
         std::find(group_names_.begin(), group_names_.end(), load.group) - group_names_.begin());
+    // A node group carries a total force in equal parts on its nodes (a point load).
+    if (problem_.groups[g].select == Group::Select::Nodes) {
+      const Vector F = load.force(time);
+      std::array<double, 3> count{0, 0, 0};
+      for (auto i : group_dofs_[g])
+        count[dof_component_[i]] += 1;
+      for (auto i : group_dofs_[g])
+        rhs[i] += F[dof_component_[i]] / count[dof_component_[i]];
+      continue;
+    }
     // TotalForce: traction F / A with A the group's boundary area [m^2].
     Vector total{0, 0, 0};
     double area = 0;

@@ -85,7 +85,8 @@ struct Dirichlet {
 };
 
 // A load on a group's boundary faces: a traction field, or a total force [N] spread
-// uniformly over the group's boundary area (2-D: length x thickness).
+// uniformly over the group's boundary area (2-D: length x thickness). On a Nodes group only
+// a total force is allowed; it is shared equally by the group's nodes (a point load).
 struct Load {
   enum class Kind { Traction, TotalForce };
   std::string group;

@@ -180,6 +180,12 @@ template <int dim> void Model<dim>::select_groups() {
   stats_.constrained_dofs = constrained_.size();
   for (const Load& load : problem_.loads) {
     const auto g = group_index(load.group);
+    if (problem_.groups[g].select == Group::Select::Nodes) {
+      if (load.kind != Load::Kind::TotalForce)
+        throw pm::ModelError("fem: the load on node group '" + load.group +
+                             "' must be a total force");
+      continue;
+    }
     if (group_faces_[g].empty())
       throw pm::ModelError("fem: the load on group '" + load.group +
                            "' finds no boundary face in the group");

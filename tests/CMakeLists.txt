@@ -34,4 +34,5 @@ if(CLANG_FORMAT)
            COMMAND ${CLANG_FORMAT} --dry-run --Werror ${PMFRAG_FORMATTED_SOURCES})
 endif()
 # fem_reference (deal.II): analytic static and dynamic tests, output, the `fem` command.
-pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp LIBS pmfrag::fem PREFIX "fem.")
+pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp fem/test_fem_dynamic.cpp
+  LIBS pmfrag::fem PREFIX "fem.")
