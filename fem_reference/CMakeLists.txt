@@ -35,14 +35,12 @@ pmfrag_use_dealii(fem_reference)
 # pm/errors.hpp is header-only: the core uses the project's error model, not the engine.
 target_link_libraries(fem_reference PRIVATE pmfrag_options)
 
-#FEMCASE
 # The pm case adapter, HDF5 output and the `fem` command (no deal.II headers).
-#add_library(fem_case
-#  case_adapter.cpp
-#  fem_cli.cpp
-#  hdf5_output.cpp
-#)
-#add_library(pmfrag::fem_case ALIAS fem_case)
-#target_link_libraries(fem_case PUBLIC fem_reference pmfrag::pm pmfrag::bridge
-#                      PRIVATE pmfrag_options hdf5::hdf5)
-#
+add_library(fem_case
+  case_adapter.cpp
+  fem_cli.cpp
+  hdf5_output.cpp
+)
+add_library(pmfrag::fem_case ALIAS fem_case)
+target_link_libraries(fem_case PUBLIC fem_reference pmfrag::pm pmfrag::bridge
+                      PRIVATE pmfrag_options hdf5::hdf5)

@@ -35,6 +35,7 @@ struct SolveStats {
   std::string solver; // "direct (UMFPACK)" or "CG + AMG (Trilinos ML)"
   unsigned iterations = 0;
   double residual = 0; // final |K u - f| on the free DoFs [N]
+  unsigned pinned = 0; // DoFs pinned (u = 0) to remove rigid modes the conditions leave free
   double setup_s = 0, assembly_s = 0, preconditioner_s = 0, solve_s = 0; // wall [s]
 };
 

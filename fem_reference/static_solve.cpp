@@ -13,7 +13,10 @@
 #include <Teuchos_ParameterList.hpp>
 #include <mpi.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <map>
 
@@ -27,6 +30,32 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Rank of a small dense matrix (rows of length m) by Gaussian elimination with pivoting.
+unsigned rank(std::vector<std::vector<double>> a, unsigned m) {
+  unsigned r = 0;
+  double scale = 0;
+  for (const auto& row : a)
+    for (double x : row)
+      scale = std::max(scale, std::abs(x));
+  const double tol = 1e-9 * std::max(scale, 1e-300);
+  for (unsigned col = 0; col < m && r < a.size(); ++col) {
+    std::size_t best = r;
+    for (std::size_t i = r; i < a.size(); ++i)
+      if (std::abs(a[i][col]) > std::abs(a[best][col]))
+        best = i;
+    if (std::abs(a[best][col]) <= tol)
+      continue;
+    std::swap(a[r], a[best]);
+    for (std::size_t i = r + 1; i < a.size(); ++i) {
+      const double f = a[i][col] / a[r][col];
+      for (unsigned k = col; k < m; ++k)
+        a[i][k] -= f * a[r][k];
+    }
+    ++r;
+  }
+  return r;
+}
+
 void finalize_mpi() {
   int finalized = 0;
   MPI_Finalized(&finalized);
@@ -35,6 +64,82 @@ void finalize_mpi() {
 }
 
 } // namespace
+
+// The rigid-body modes at a DoF of component k at r from the centroid: translations, then
+// rotations (2-D: (-y, x); 3-D: about z, x, y), as given to ML.
+template <int dim> std::array<double, 6> rigid_modes(unsigned k, const dealii::Tensor<1, dim>& r) {
+  std::array<double, 6> v{};
+  v[k] = 1.0;
+  if constexpr (dim == 2) {
+    v[2] = k == 0 ? -r[1] : r[0];
+  } else {
+    const double rz[3] = {-r[1], r[0], 0}, rx[3] = {0, -r[2], r[1]}, ry[3] = {r[2], 0, -r[0]};
+    v[3] = rz[k];
+    v[4] = rx[k];
+    v[5] = ry[k];
+  }
+  return v;
+}
+
+// Rigid-body modes the prescribed DoFs leave free (a specimen pulled along x only) are removed
+// by pinning single DoFs (u = 0) at the node nearest the centroid and at the nodes farthest
+// from it, each only if it raises the rank of the modes restricted to the held DoFs. With
+// balanced loads the pins carry no force. Returns the number of pins added to bv.
+template <int dim>
+unsigned Model<dim>::pin_rigid_modes(std::map<global_dof_index, double>& bv) const {
+  const auto n = dof_.n_dofs();
+  const unsigned n_modes = dim == 2 ? 3 : 6;
+  dealii::Point<dim> c;
+  for (const auto& p : support_)
+    c += p;
+  c /= static_cast<double>(n);
+  std::vector<std::vector<double>> held;
+  auto add_row = [&](global_dof_index i) {
+    const auto m = rigid_modes<dim>(dof_component_[i], support_[i] - c);
+    held.emplace_back(m.begin(), m.begin() + n_modes);
+  };
+  for (const auto& [i, v] : bv)
+    add_row(i);
+  unsigned r = rank(held, n_modes);
+  if (r == n_modes)
+    return 0;
+  auto farthest = [&](auto&& score) {
+    global_dof_index best = 0;
+    double smax = -1e300;
+    for (global_dof_index i = 0; i < n; ++i)
+      if (dof_component_[i] == 0 && score(support_[i]) > smax) {
+        smax = score(support_[i]);
+        best = i;
+      }
+    return best;
+  };
+  std::vector<global_dof_index> nodes;
+  nodes.push_back(farthest([&](const dealii::Point<dim>& p) { return -p.distance(c); }));
+  nodes.push_back(farthest([&](const dealii::Point<dim>& p) { return p.distance(c); }));
+  const auto far = support_[nodes[1]];
+  nodes.push_back(farthest(
+      [&](const dealii::Point<dim>& p) { return std::min(p.distance(c), p.distance(far)); }));
+  unsigned pins = 0;
+  for (const auto node : nodes)
+    for (unsigned k = 0; k < dim && r < n_modes; ++k) {
+      const global_dof_index i = node + k; // a node's components are consecutive DoFs
+      if (i >= n || bv.count(i) || dof_component_[i] != k ||
+          support_[i].distance(support_[node]) > 0)
+        continue;
+      add_row(i);
+      const unsigned r1 = rank(held, n_modes);
+      if (r1 > r) {
+        bv.emplace(i, 0.0);
+        r = r1;
+        ++pins;
+      } else {
+        held.pop_back();
+      }
+    }
+  if (r < n_modes)
+    throw pm::ModelError("fem static: the prescribed displacements leave a rigid-body motion free");
+  return pins;
+}
 
 void ensure_mpi() {
   int initialized = 0;
@@ -57,11 +162,10 @@ template <int dim> SolveStats Model<dim>::solve_static(const StaticOptions& opti
 
   t0 = std::chrono::steady_clock::now();
   const auto n = dof_.n_dofs();
-  if (constrained_.empty())
-    throw pm::ModelError("fem static: no displacement is prescribed; the body can move rigidly");
   std::map<global_dof_index, double> bv;
   for (const auto& [i, v] : prescribed(options.time))
     bv.emplace(i, v);
+  stats.pinned = pin_rigid_modes(bv);
   dealii::SparseMatrix<double> A(sparsity_);
   A.copy_from(K_);
   dealii::Vector<double> rhs(f_), x(n);
@@ -153,6 +257,8 @@ template <int dim> SolveStats Model<dim>::solve_static(const StaticOptions& opti
   return stats;
 }
 
+template unsigned Model<2>::pin_rigid_modes(std::map<global_dof_index, double>&) const;
+template unsigned Model<3>::pin_rigid_modes(std::map<global_dof_index, double>&) const;
 template SolveStats Model<2>::solve_static(const StaticOptions&);
 template SolveStats Model<3>::solve_static(const StaticOptions&);
 

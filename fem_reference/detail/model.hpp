@@ -15,6 +15,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <array>
+#include <map>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -77,6 +78,8 @@ private:
   // The constrained DoFs at time t: DoF -> prescribed displacement [m].
   std::vector<std::pair<global_dof_index, double>> prescribed(double t) const;
   std::vector<Vector> group_resultants(const dealii::Vector<double>& r) const;
+  // static_solve.cpp: single-DoF pins for the rigid modes bv leaves free; returns their count.
+  unsigned pin_rigid_modes(std::map<global_dof_index, double>& bv) const;
 
   Problem problem_;
   Discretisation disc_;

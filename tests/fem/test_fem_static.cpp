@@ -290,7 +290,6 @@ TEST(FemStatic, BadInputIsAModelError) {
   EXPECT_THROW(fem::make_model(p, {}), pm::ModelError);
   p.dirichlet.clear();
   auto model = fem::make_model(p, {});
-  EXPECT_THROW(model->solve_static({}), pm::ModelError); // nothing holds the body
   EXPECT_THROW(model->displacement({3, 3, 0}), pm::ModelError);
   p.materials = {fem::Material::isotropic(1e9, 0.6)};
   EXPECT_THROW(fem::make_model(p, {}), pm::ModelError);
@@ -298,6 +297,37 @@ TEST(FemStatic, BadInputIsAModelError) {
   d.degree = 3;
   p.materials = {fem::Material::isotropic(1e9, 0.3)};
   EXPECT_THROW(fem::make_model(p, d), pm::ModelError);
+}
+
+// A free-free bar pulled by equal and opposite total forces: the solver pins the three rigid
+// modes (the pins carry no force) and the stretch is F L / (E A) as for the held bar.
+TEST(FemStatic, FreeBodyUnderBalancedLoadsIsPinned) {
+  const double L = 2.0, H = 0.5, E = 2e11, nu = 0.3, F = 1e6;
+  fem::Problem p;
+  p.dim = 2;
+  p.mesh.kind = fem::MeshSpec::Kind::Box;
+  p.mesh.lo = {0, 0, 0};
+  p.mesh.hi = {L, H, 0};
+  p.mesh.cells = {8, 2, 1};
+  p.materials = {fem::Material::isotropic(E, nu)};
+  p.groups = {box_group("left", {0, 0, 0}, {0, H, 0}), box_group("right", {L, 0, 0}, {L, H, 0})};
+  fem::Load right{"right", fem::Load::Kind::TotalForce, {}, [F](double) {
+                    return Vector{F, 0, 0};
+                  }};
+  fem::Load left{"left", fem::Load::Kind::TotalForce, {}, [F](double) { return Vector{-F, 0, 0}; }};
+  p.loads = {right, left};
+  for (auto solver : {fem::StaticOptions::Solver::Direct, fem::StaticOptions::Solver::Iterative}) {
+    auto model = fem::make_model(p, {});
+    fem::StaticOptions opt;
+    opt.solver = solver;
+    const auto stats = model->solve_static(opt);
+    EXPECT_EQ(stats.pinned, 3u);
+    const double stretch =
+        model->displacement({L, 0.2, 0})[0] - model->displacement({0, 0.2, 0})[0];
+    EXPECT_NEAR(stretch, F * L / (E * H), 1e-8 * F * L / (E * H)) << stats.solver;
+    for (const auto& r : model->reactions())
+      EXPECT_NEAR(r.force[0], 0, 1e-6 * F);
+  }
 }
 
 } // namespace
