@@ -38,13 +38,21 @@ std::vector<std::pair<int, int>> add_polygons(const std::vector<Polygon>& polygo
   return surfaces;
 }
 
+std::string last_error_; // gmsh's last message, kept past finalize
+
 // gmsh is a process-wide singleton: initialise and finalise around one use.
 struct GmshSession {
   GmshSession() {
     gmsh::initialize();
     gmsh::option::setNumber("General.Terminal", 0);
   }
-  ~GmshSession() { gmsh::finalize(); }
+  ~GmshSession() {
+    try {
+      gmsh::logger::getLastError(last_error_);
+    } catch (...) {
+    }
+    gmsh::finalize();
+  }
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
 };
@@ -72,7 +80,6 @@ void mesh_polygons(const MeshSpec& spec, const std::string& msh_path) {
       std::vector<std::vector<std::pair<int, int>>> out_map;
       gmsh::model::occ::fragment(body, tools, out, out_map);
     }
-    gmsh::model::occ::removeAllDuplicates();
     gmsh::model::occ::synchronize();
     std::vector<std::pair<int, int>> all;
     gmsh::model::getEntities(all, 2);
@@ -82,7 +89,9 @@ void mesh_polygons(const MeshSpec& spec, const std::string& msh_path) {
     gmsh::model::addPhysicalGroup(2, tags, 1);
     gmsh::option::setNumber("Mesh.MeshSizeMax", h);
     gmsh::option::setNumber("Mesh.MeshSizeMin", 0.0);
-    gmsh::option::setNumber("Mesh.Algorithm", 8); // frontal-Delaunay for quads
+    // Frontal-Delaunay triangles, recombined (Blossom); gmsh 4.8 crashes in its quad-
+    // specific algorithm 8 (backgroundMesh::getAngle), so it is not used.
+    gmsh::option::setNumber("Mesh.Algorithm", 6);
     gmsh::option::setNumber("Mesh.RecombineAll", 1);
     gmsh::option::setNumber("Mesh.RecombinationAlgorithm", 1);
     gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 1); // all quadrilaterals
@@ -94,7 +103,7 @@ void mesh_polygons(const MeshSpec& spec, const std::string& msh_path) {
   } catch (const std::exception& e) {
     throw pm::ModelError(std::string("fem mesh: gmsh failed: ") + e.what());
   } catch (...) {
-    throw pm::ModelError("fem mesh: gmsh failed");
+    throw pm::ModelError("fem mesh: gmsh failed: " + last_error_);
   }
 }
 

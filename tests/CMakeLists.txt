@@ -36,3 +36,4 @@ endif()
 # fem_reference (deal.II): analytic static and dynamic tests, output, the `fem` command.
 pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp fem/test_fem_dynamic.cpp
   LIBS pmfrag::fem PREFIX "fem.")
+pmfrag_add_test(test_fem_cli SOURCES fem/test_fem_cli.cpp LIBS pmfrag::fem_case PREFIX "fem.")
