@@ -95,7 +95,17 @@ template <int dim> DynamicResult Model<dim>::run_dynamic(const DynamicOptions& o
     probes.push_back(locate(p));
   const bool damped = opt.rayleigh_mass != 0 || opt.rayleigh_stiffness != 0;
   const bool loaded = !problem_.loads.empty();
-  dealii::Vector<double> Kv(damped ? n : 0), f_prev(loaded ? n : 0), u_prev(loaded ? n : 0);
+  dealii::Vector<double> Kv(damped ? n : 0);
+  // DoFs a load can reach (the loaded groups' DoFs): the work of the loads is summed there.
+  std::vector<global_dof_index> load_dofs;
+  for (const Load& load : problem_.loads) {
+    const auto g = static_cast<std::size_t>(
+        std::find(group_names_.begin(), group_names_.end(), load.group) - group_names_.begin());
+    load_dofs.insert(load_dofs.end(), group_dofs_[g].begin(), group_dofs_[g].end());
+  }
+  std::sort(load_dofs.begin(), load_dofs.end());
+  load_dofs.erase(std::unique(load_dofs.begin(), load_dofs.end()), load_dofs.end());
+  std::vector<double> f_prev(load_dofs.size(), 0.0), u_prev(load_dofs.size(), 0.0);
   std::vector<double> m_inv(n);
   for (global_dof_index i = 0; i < n; ++i)
     m_inv[i] = 1.0 / m[i];
@@ -144,16 +154,15 @@ template <int dim> DynamicResult Model<dim>::run_dynamic(const DynamicOptions& o
     if (step > 0) {
       for (std::size_t c = 0; c < nc; ++c)
         work += 0.5 * (support_prev[c] + support[c]) * (u_[constrained_[c].first] - uc_prev[c]);
-      if (loaded)
-        for (global_dof_index i = 0; i < n; ++i)
-          work += 0.5 * (f_prev[i] + f[i]) * (u_[i] - u_prev[i]);
+      for (std::size_t k = 0; k < load_dofs.size(); ++k)
+        work += 0.5 * (f_prev[k] + f[load_dofs[k]]) * (u_[load_dofs[k]] - u_prev[k]);
     }
     support_prev = support;
     for (std::size_t c = 0; c < nc; ++c)
       uc_prev[c] = u_[constrained_[c].first];
-    if (loaded) {
-      f_prev = f;
-      u_prev = u_;
+    for (std::size_t k = 0; k < load_dofs.size(); ++k) {
+      f_prev[k] = f[load_dofs[k]];
+      u_prev[k] = u_[load_dofs[k]];
     }
 
     if (last || t >= next_sample - 0.5 * dt) {
