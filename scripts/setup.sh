@@ -6,9 +6,14 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libhdf5-dev hdf5-tools
   libtomlplusplus-dev libgtest-dev googletest clang-format
-  libdeal.ii-dev
+  libdeal.ii-dev libgmsh-dev
   python3 python3-numpy python3-h5py python3-matplotlib
 )
+# VTK's Python module for the fem output test (tests/fem/check_fem_output.py): ParaView's
+# python3-paraview ships it; otherwise python3-vtk9 (the two conflict).
+if ! dpkg-query -W -f='${Status}' python3-paraview 2>/dev/null | grep -q "install ok installed"; then
+  PACKAGES+=(python3-vtk9)
+fi
 # Peer benchmark only (bench/run_bench.sh); not needed by the build or tests.
 if [[ "${PMFRAG_WITH_PEERS:-0}" == "1" ]]; then
   PACKAGES+=(lammps time)

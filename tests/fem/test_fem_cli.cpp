@@ -42,8 +42,19 @@ long count_before(const std::string& text, const std::string& key) {
   return std::regex_search(text, m, re) ? std::stol(m[1]) : -1;
 }
 
+// True if /usr/bin/python3 has VTK and h5py (scripts/setup.sh installs them).
+bool have_python_readers() {
+  static const bool ok =
+      std::system("/usr/bin/python3 -c 'import vtk, h5py' > /dev/null 2>&1") == 0;
+  return ok;
+}
+
 int check_output(const std::string& vtu, const std::string& h5, long cells, int dim,
                  const std::string& extra = "") {
+  if (!have_python_readers()) {
+    ADD_FAILURE() << "python3 with vtk and h5py is needed to read the output back";
+    return -1;
+  }
   const std::string cmd = "/usr/bin/python3 " PMFRAG_SOURCE_DIR "/tests/fem/check_fem_output.py " +
                           vtu + " " + h5 + " " + std::to_string(cells) + " " + std::to_string(dim) +
                           " " + extra;
