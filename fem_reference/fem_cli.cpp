@@ -235,7 +235,8 @@ int run(const Options& o, std::ostream& out, std::ostream& err) {
   out << std::setprecision(4) << "done: " << o.mode << " in " << wall << " s\n";
   if (rec.solve)
     out << "  " << rec.solve->solver << ": " << rec.solve->iterations << " iterations, residual "
-        << rec.solve->residual << " N; assembly " << rec.solve->assembly_s << " s, set-up "
+        << rec.solve->residual << " N, " << rec.solve->pinned
+        << " DoFs pinned against rigid motion; assembly " << rec.solve->assembly_s << " s, set-up "
         << rec.solve->setup_s + rec.solve->preconditioner_s << " s, solve " << rec.solve->solve_s
         << " s\n";
   if (rec.dynamic) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <regex>
@@ -67,6 +68,7 @@ TEST(FemCli, CalibrationRectangleStaticGivesTheUniaxialForce) {
   const std::string dir = out_dir("calib_static");
   const auto r = run({"static", PMFRAG_TEST_DATA_DIR "/fem/calibration_rect.toml", "--out", dir});
   ASSERT_EQ(r.code, 0) << r.err << r.out;
+  std::printf("%s", r.out.c_str());
   EXPECT_NE(r.out.find("pmfrag fem static: case 'calibration_rect'"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ignored: "), std::string::npos);
   EXPECT_NE(r.out.find("done: static"), std::string::npos);
