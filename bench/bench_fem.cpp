@@ -5,7 +5,7 @@
 // Problem: a box [0, 1]^dim of E = 70 GPa, nu = 0.3 (2-D plane stress, t = 1 m), fixed at
 // x = 0, pulled by a traction of 1 MPa at x = 1; Q1 (--degree 2 for Q2).
 // Usage: bench_fem [--dofs2d N] [--dofs3d N] [--threads 1,2] [--reps R] [--degree P]
-//                  [--dyn-steps S]
+//                  [--dyn-steps S] [--amg-threshold X]
 // Prints one "RESULT key=value ..." line per (case, threads, repetition) and the medians.
 #include <algorithm>
 #include <chrono>
@@ -54,6 +54,8 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+double g_amg_threshold = 0.0; // --amg-threshold
+
 Sample static_run(int dim, unsigned n, unsigned degree) {
   fem::Discretisation d;
   d.degree = degree;
@@ -64,6 +66,7 @@ Sample static_run(int dim, unsigned n, unsigned degree) {
   fem::StaticOptions opt;
   opt.solver = fem::StaticOptions::Solver::Iterative;
   opt.relative_tolerance = 1e-8;
+  opt.amg_threshold = g_amg_threshold;
   const auto st = model->solve_static(opt);
   s.total = seconds(t0);
   s.setup += st.setup_s;
@@ -108,6 +111,8 @@ int main(int argc, char** argv) {
       reps = static_cast<unsigned>(std::stoul(v));
     else if (a == "--degree")
       degree = static_cast<unsigned>(std::stoul(v));
+    else if (a == "--amg-threshold")
+      g_amg_threshold = std::stod(v);
     else if (a == "--dyn-steps")
       dyn_steps = static_cast<unsigned>(std::stoul(v));
     else {

@@ -28,7 +28,9 @@ struct StaticOptions {
   std::size_t direct_max_dofs = 20000;
   double relative_tolerance = 1e-10; // CG stops at |r| <= tol |f| (f: the constrained rhs)
   unsigned max_iterations = 5000;
-  double time = 0; // [s] boundary data are evaluated at this time
+  double amg_threshold = 0.0; // ML aggregation threshold (drop tolerance of weak couplings);
+                              // 0 measured fastest on 2-D and 3-D boxes (doc/fem.md)
+  double time = 0;            // [s] boundary data are evaluated at this time
 };
 
 struct SolveStats {

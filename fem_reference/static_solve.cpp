@@ -217,7 +217,7 @@ template <int dim> SolveStats Model<dim>::solve_static(const StaticOptions& opti
     data.elliptic = true;
     data.higher_order_elements = disc_.degree > 1;
     data.smoother_sweeps = 2;
-    data.aggregation_threshold = 0.02;
+    data.aggregation_threshold = options.amg_threshold;
     data.constant_modes.assign(dim, std::vector<bool>(n, false));
     for (global_dof_index i = 0; i < n; ++i)
       data.constant_modes[dof_component_[i]][i] = true;
