@@ -1,6 +1,7 @@
 // The `fem` command end to end: the shipped cases and the calibration rectangle, static and
 // dynamic; the VTU and HDF5 files are read back by tests/fem/check_fem_output.py (VTK, h5py).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -31,7 +32,9 @@ Run run(std::vector<std::string> args) {
 }
 
 std::string out_dir(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("pmfrag_fem_cli_" + name);
+  // The process id keeps concurrent test runs (other worktrees) apart.
+  const auto d =
+      fs::temp_directory_path() / ("pmfrag_fem_cli_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d.string();
 }
