@@ -2,6 +2,7 @@
 """Reads a fem VTU back with VTK (the reader ParaView uses) and the HDF5 record with h5py; checks counts and arrays.
 
 usage: check_fem_output.py VTU H5 CELLS DIM [REACTION_GROUP EXPECTED_FX REL_TOL]
+The number of distinct material ids in the VTU must equal the number of /materials/names.
 Exit 0 if every check passes, 1 with a message otherwise.
 """
 import sys
@@ -44,6 +45,10 @@ def main():
             fail(f"{h5}: /mesh cells {f['/mesh'].attrs['cells']} != {cells}")
         if f["/mesh"].attrs["dim"] != dim:
             fail(f"{h5}: /mesh dim != {dim}")
+        names = f["/materials/names"][()]
+        present = np.unique(materials)
+        if len(present) != len(names):
+            fail(f"{vtu}: material ids {present} but {len(names)} materials in {h5}")
         groups = [g.decode() if isinstance(g, bytes) else g for g in f["/reactions/groups"][()]]
         force = f["/reactions/force"][()]
         if force.shape != (len(groups), 3):
