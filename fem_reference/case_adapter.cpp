@@ -32,7 +32,8 @@ std::vector<Polygon> to_polygons(const pm::Outline2D& outline) {
 }
 
 // The constants of one phase: its own (phase, phase) bond type read by the bridge.
-Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, std::string& note) {
+Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, PlaneModel plane,
+                        std::string& note) {
   const auto& spec = cf.model.specimen;
   const auto it = std::find_if(cf.model.bond_types.begin(), cf.model.bond_types.end(),
                                [&](const pm::BondTypeSpec& b) {
@@ -57,6 +58,9 @@ Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, std:
       << " Pa, nu = " << pc.nu_plane_strain << "), rho = " << phase.density << " kg/m^3 (bond type "
       << it->name << ")";
     note = s.str();
+    // The lattice's 3-D Lame constants read as plane stress (a thin plate) or plane strain.
+    if (plane == PlaneModel::PlaneStrain)
+      return Material::isotropic(pc.E_plane_strain, pc.nu_plane_strain, phase.density);
     return Material::isotropic(pc.E, pc.nu, phase.density);
   }
   const auto cc = bridge::cubic_constants(C);
@@ -84,7 +88,7 @@ CaseProblem case_problem(const pm::CaseFile& cf, const CaseOptions& options) {
   // Materials: one id per phase, in case order.
   for (const auto& phase : cf.model.phases) {
     std::string note;
-    p.materials.push_back(phase_material(cf, phase, note));
+    p.materials.push_back(phase_material(cf, phase, options.plane, note));
     out.material_names.push_back(phase.name);
     out.material_notes.push_back(note);
   }

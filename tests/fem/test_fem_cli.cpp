@@ -85,6 +85,20 @@ TEST(FemCli, CalibrationRectangleStaticGivesTheUniaxialForce) {
             0);
 }
 
+// Read as plane strain (E = 5 sqrt(3) k / (8 t), nu = 1/4) the lattice has the same in-plane
+// uniaxial modulus E_ps / (1 - nu_ps^2) = 50 GPa: the grips carry the same 800 N.
+TEST(FemCli, CalibrationRectanglePlaneStrainReadingCarriesTheSameForce) {
+  const std::string dir = out_dir("calib_strain");
+  const auto r = run({"static", PMFRAG_TEST_DATA_DIR "/fem/calibration_rect.toml", "--out", dir,
+                      "--plane", "strain"});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("2-D plane strain"), std::string::npos) << r.out;
+  const long cells = count_before(r.out, "cells");
+  EXPECT_EQ(check_output(dir + "/calibration_rect_fem_static.vtu",
+                         dir + "/calibration_rect_fem_static.h5", cells, 2, "right_grip 800 0.01"),
+            0);
+}
+
 TEST(FemCli, CalibrationRectangleDynamicQ2) {
   const std::string dir = out_dir("calib_dynamic");
   const auto r = run({"dynamic", PMFRAG_TEST_DATA_DIR "/fem/calibration_rect.toml", "--out", dir,
