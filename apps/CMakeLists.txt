@@ -1,3 +1,7 @@
 add_executable(pmfrag pmfrag.cpp)
 target_link_libraries(pmfrag PRIVATE pmfrag::pm pmfrag::bridge_case pmfrag_options)
 target_compile_options(pmfrag PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
+if(PMFRAG_BUILD_FEM)
+  target_link_libraries(pmfrag PRIVATE pmfrag::fem_case)
+  target_compile_definitions(pmfrag PRIVATE PMFRAG_WITH_FEM=1)
+endif()

@@ -15,6 +15,9 @@
 #include "bridge/bridge_cli.hpp"
 #include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
+#if PMFRAG_WITH_FEM
+#include "fem_reference/fem_cli.hpp"
+#endif
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
 #include "pm/run/run_fragments.hpp"
@@ -48,6 +51,9 @@ Usage:
       Fragments of a run at its last frame (or the last frame at or before T): counts,
       masses, sizes, P50/P80, t10, specific energy, Rosin-Rammler and GGS fits; writes
       DIR/NAME_fragments.csv and DIR/NAME_passing.csv (DIR: beside the run file).
+  pmfrag fem static|dynamic CASE.toml [--out DIR] [--refine N] [--degree 1|2] [...]
+      The deal.II linear-elastic reference solve of a case's specimen (doc/fem.md;
+      `pmfrag fem --help` lists the options): VTU/PVD for ParaView and an HDF5 record.
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
@@ -276,6 +282,13 @@ int dispatch(std::vector<std::string> args) {
     return cmd_check(args);
   if (cmd == "fragments")
     return cmd_fragments(args);
+  if (cmd == "fem") {
+#if PMFRAG_WITH_FEM
+    return fem::run_fem_command(args, std::cout, std::cerr);
+#else
+    throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
+#endif
+  }
   if (cmd == "bridge")
     return bridge::run_bridge_command(args, std::cout, std::cerr);
   throw pm::UsageError("unknown command '" + cmd + "'");

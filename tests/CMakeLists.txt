@@ -71,6 +71,8 @@ if(CLANG_FORMAT)
            COMMAND ${CLANG_FORMAT} --dry-run --Werror ${PMFRAG_FORMATTED_SOURCES})
 endif()
 # fem_reference (deal.II): analytic static and dynamic tests, output, the `fem` command.
-pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp fem/test_fem_dynamic.cpp
-  LIBS pmfrag::fem PREFIX "fem.")
-pmfrag_add_test(test_fem_cli SOURCES fem/test_fem_cli.cpp LIBS pmfrag::fem_case PREFIX "fem.")
+if(PMFRAG_BUILD_FEM)
+  pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp fem/test_fem_dynamic.cpp
+    LIBS pmfrag::fem PREFIX "fem.")
+  pmfrag_add_test(test_fem_cli SOURCES fem/test_fem_cli.cpp LIBS pmfrag::fem_case PREFIX "fem.")
+endif()
