@@ -164,6 +164,18 @@ CaseProblem case_problem(const pm::CaseFile& cf, const CaseOptions& options) {
     d.displacement = [u](const Point&, double t) { return Vector{u[0](t), u[1](t), u[2](t)}; };
     p.dirichlet.push_back(std::move(d));
   }
+  for (const auto& f : cf.model.force_loads) { // the engine's total force on a group
+    Load l;
+    l.group = f.group;
+    l.kind = Load::Kind::TotalForce;
+    std::array<pm::TimeFunction, 3> F{pm::TimeFunction::constant(0), pm::TimeFunction::constant(0),
+                                      pm::TimeFunction::constant(0)};
+    for (int k = 0; k < dim; ++k)
+      if ((f.mask >> k) & 1u)
+        F[k] = f.force[k];
+    l.force = [F](double t) { return Vector{F[0](t), F[1](t), F[2](t)}; };
+    p.loads.push_back(std::move(l));
+  }
   for (const auto& iv : cf.model.initial_velocities) {
     InitialVelocity v;
     v.group = iv.group;

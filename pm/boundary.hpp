@@ -27,6 +27,16 @@ struct VelocityConstraint {
                                        TimeFunction::constant(0)};
 };
 
+// A total force F(t) [N] on the listed components, spread equally over a group's particles
+// (each gets F / n): a specimen loaded by a force instead of a prescribed motion.
+struct GroupForce {
+  std::string name;      // for reports
+  std::size_t group = 0; // index into the model's groups
+  std::uint8_t mask = 0; // bit c: component c loaded
+  std::array<TimeFunction, 3> force{TimeFunction::constant(0), TimeFunction::constant(0),
+                                    TimeFunction::constant(0)};
+};
+
 // Sets the velocity of a group's particles at t = 0 (the drop weight's -200 m/s).
 struct InitialVelocity {
   std::size_t group = 0;

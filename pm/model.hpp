@@ -23,6 +23,7 @@ struct Model {
   std::vector<MotionClass> motion;
   std::vector<Group> groups;
   std::vector<VelocityConstraint> constraints;
+  std::vector<GroupForce> group_forces;
   ContactSettings contacts;
   double dt = 0; // [s]
 };

@@ -255,6 +255,23 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
     }
     model.constraints.push_back(vc);
   }
+  for (const ForceLoadSpec& f : spec.force_loads) {
+    GroupForce gf;
+    gf.name = f.name;
+    gf.group = group_of(f.group);
+    gf.mask = f.mask;
+    gf.force = f.force;
+    if (f.mask == 0 || (f.mask >> dim) != 0)
+      throw ModelError("force boundary '" + f.name + "' loads no valid component",
+                       "boundary." + f.name);
+    for (std::uint32_t i : model.groups[gf.group].particles)
+      if (mask[i] & f.mask)
+        throw ModelError("force boundary '" + f.name +
+                             "' loads a component a velocity condition prescribes (the force "
+                             "would do nothing)",
+                         "boundary." + f.name);
+    model.group_forces.push_back(gf);
+  }
   std::map<std::pair<int, int>, int> motion_of;
   for (std::size_t i = 0; i < n; ++i) {
     const auto key = std::make_pair(int(p.phase[i]), int(mask[i]));

@@ -78,6 +78,15 @@ struct ConstraintSpec {
                                        TimeFunction::constant(0)};
 };
 
+// [[boundary]] type = "force": a total force [N] per component on a group.
+struct ForceLoadSpec {
+  std::string name;
+  std::string group;
+  std::uint8_t mask = 0;
+  std::array<TimeFunction, 3> force{TimeFunction::constant(0), TimeFunction::constant(0),
+                                    TimeFunction::constant(0)};
+};
+
 struct InitialVelocitySpec {
   std::string group;
   std::uint8_t mask = 0;
@@ -93,6 +102,7 @@ struct ModelSpec {
   std::vector<std::pair<std::string, std::string>> contact_only_pairs;
   std::vector<GroupSpec> groups;
   std::vector<ConstraintSpec> constraints;
+  std::vector<ForceLoadSpec> force_loads;
   std::vector<InitialVelocitySpec> initial_velocities;
   ContactSettings contacts;           // SI units; stiffness 0: the stiffest bond's k at rest
   StrengthDisorder strength_disorder; // per-bond break stretch scatter (off by default)

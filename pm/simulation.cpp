@@ -16,7 +16,9 @@ Simulation::Simulation(Model model, State state)
   force_sources_.push_back(ForceSource::Bonds);
   if (contacts_.settings().mode != ContactMode::Off)
     force_sources_.push_back(ForceSource::Contacts);
-  compute_forces();
+  if (!model_.group_forces.empty())
+    force_sources_.push_back(ForceSource::GroupForces);
+  compute_forces(state_.time);
   record_constraint_forces(constrained_force_before_);
   const EnergyLedger e = energy();
   initial_energy_ = e.kinetic + e.bond + e.contact;
@@ -25,12 +27,19 @@ Simulation::Simulation(Model model, State state)
 void Simulation::step() {
   const double dt = model_.dt;
   record_constraint_forces(constrained_force_before_);
+  if (!model_.group_forces.empty()) { // for the work of the group forces
+    centroids_before_ = group_force_centroids();
+    group_force_before_.clear();
+    for (const GroupForce& g : model_.group_forces)
+      group_force_before_.push_back(
+          {g.force[0](state_.time), g.force[1](state_.time), g.force[2](state_.time)});
+  }
   apply_prescribed_velocities(state_.time + 0.5 * dt); // v on prescribed components
   if (fused_kick()) {
     kick_drift_bonds_and_kick(); // all of the next three, in one parallel region
   } else {
-    kick_and_drift();          // v += dt/2 f/m; x += dt v
-    compute_forces_and_kick(); // bonds, contacts; v += dt/2 f/m
+    kick_and_drift();                          // v += dt/2 f/m; x += dt v
+    compute_forces_and_kick(state_.time + dt); // every force source; v += dt/2 f/m
   }
   state_.time += dt;
   ++state_.step;
@@ -115,17 +124,17 @@ bool Simulation::fused_kick() const {
 // When bonds are the only force source their forces are final as soon as the bond kernel has
 // them, so the kernel applies the half-kick per block while f is in registers (saves a pass
 // over f, v).
-void Simulation::compute_forces_and_kick() {
+void Simulation::compute_forces_and_kick(double t) {
   if (fused_kick()) {
     compute_bond_forces_and_kick(state_.slots, model_.classes, state_.particles, over_break_,
                                  inverse_mass_, 0.5 * model_.dt);
     return;
   }
-  compute_forces();
+  compute_forces(t);
   kick();
 }
 
-void Simulation::compute_forces() {
+void Simulation::compute_forces(double t) {
   for (ForceSource source : force_sources_)
     switch (source) {
     case ForceSource::Bonds: // overwrites f, so it comes first
@@ -134,7 +143,40 @@ void Simulation::compute_forces() {
     case ForceSource::Contacts:
       contacts_.add_forces(state_.particles, state_.slots);
       break;
+    case ForceSource::GroupForces:
+      add_group_forces(t);
+      break;
     }
+}
+
+// Each particle of the group gets F(t) / n on the loaded components.
+void Simulation::add_group_forces(double t) {
+  Particles& p = state_.particles;
+  for (const GroupForce& g : model_.group_forces) {
+    const auto& members = model_.groups[g.group].particles;
+    for (int d = 0; d < p.dim; ++d)
+      if (g.mask >> d & 1) {
+        const double share = g.force[d](t) / double(members.size());
+        for (std::uint32_t i : members)
+          p.f[d][i] += share;
+      }
+  }
+}
+
+std::vector<Vec3> Simulation::group_force_centroids() const {
+  std::vector<Vec3> c;
+  const Particles& p = state_.particles;
+  for (const GroupForce& g : model_.group_forces) {
+    Vec3 x{0, 0, 0};
+    const auto& members = model_.groups[g.group].particles;
+    for (std::uint32_t i : members)
+      for (int d = 0; d < p.dim; ++d)
+        x[d] += p.x[d][i];
+    for (int d = 0; d < p.dim; ++d)
+      x[d] /= double(members.size());
+    c.push_back(x);
+  }
+  return c;
 }
 
 void Simulation::break_bonds() {
@@ -161,6 +203,18 @@ void Simulation::account_boundary_work() {
   for_each_prescribed([&](const VelocityConstraint&, std::uint32_t i, int d) {
     w -= model_.dt * p.v[d][i] * 0.5 * (constrained_force_before_[k++] + p.f[d][i]);
   });
+  // Group forces: each particle carries F / n, so the work is F . (shift of the group's mean
+  // position), with F averaged over the step (trapezoid, as the Verlet update implies).
+  if (!model_.group_forces.empty()) {
+    const std::vector<Vec3> now = group_force_centroids();
+    for (std::size_t g = 0; g < model_.group_forces.size(); ++g) {
+      const GroupForce& gf = model_.group_forces[g];
+      for (int d = 0; d < p.dim; ++d)
+        if (gf.mask >> d & 1)
+          w += 0.5 * (group_force_before_[g][d] + gf.force[d](state_.time)) *
+               (now[g][d] - centroids_before_[g][d]);
+    }
+  }
   state_.boundary_work += w;
 }
 

@@ -25,7 +25,7 @@ struct SimulationSnapshot {
 // The contributions to the interparticle force f, in the order they are added. The fused
 // bond-force-and-kick kernel is used only when the list is exactly {Bonds}, so a new source
 // added here can never be skipped by it.
-enum class ForceSource { Bonds, Contacts };
+enum class ForceSource { Bonds, Contacts, GroupForces };
 
 class Simulation {
 public:
@@ -70,8 +70,13 @@ private:
   void kick_and_drift();
   void kick_and_drift_in_team();
   void kick_drift_bonds_and_kick();
-  void compute_forces();
-  void compute_forces_and_kick();
+  void compute_forces(double t); // f at time t (the new positions' time)
+  void add_group_forces(double t);
+  // Mean position of each loaded group (for the work of the group forces).
+  std::vector<Vec3> group_force_centroids() const;
+  std::vector<Vec3> centroids_before_;   // at the step's start
+  std::vector<Vec3> group_force_before_; // F(t) at the step's start [N]
+  void compute_forces_and_kick(double t);
   void break_bonds();
   void kick();
   void record_constraint_forces(std::vector<double>& out) const;

@@ -141,7 +141,7 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
   ConstraintSpec c;
   c.group = t.string("group");
   c.name = t.string_or("name", c.group);
-  const std::string type = t.string("type", {"fixed", "velocity", "acceleration"});
+  const std::string type = t.string("type", {"fixed", "velocity", "acceleration", "force"});
   if (type == "fixed") {
     c.mask = std::uint8_t((1u << dim) - 1);
     for (int d = 0; d < dim; ++d)
@@ -177,6 +177,28 @@ ConstraintSpec read_boundary(TomlReader& t, int dim, const std::string& base_dir
   }
   t.finish();
   return c;
+}
+
+// [[boundary]] type = "force": fx, fy, fz total forces [N] (numbers or time tables).
+ForceLoadSpec read_force_load(TomlReader& t, int dim, const std::string& base_dir) {
+  ForceLoadSpec f;
+  f.group = t.string("group");
+  f.name = t.string_or("name", f.group);
+  t.string("type", {"force"});
+  for (int d = 0; d < 3; ++d) {
+    const std::string key = std::string("f") + kComponents[d];
+    if (!t.has(key))
+      continue;
+    if (d >= dim)
+      t.fail(key, "a 2-D case has no z component");
+    f.force[d] = read_time_function(t, key, base_dir);
+    f.mask |= std::uint8_t(1u << d);
+  }
+  if (f.mask == 0)
+    t.fail_here(std::string("a 'force' boundary needs at least one of fx, fy") +
+                (dim == 3 ? ", fz" : "") + " (total force on the group [N])");
+  t.finish();
+  return f;
 }
 
 } // namespace
@@ -361,6 +383,14 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   }
   // [[boundary]]
   for (TomlReader& b : top.tables("boundary")) {
+    if (const toml::node* type = b.raw().get("type");
+        type && type->value_or(std::string()) == "force") {
+      ForceLoadSpec f = read_force_load(b, dim, base_dir);
+      check_group(b, f.group);
+      cf.locations["boundary." + f.name] = b.location_of("group");
+      cf.model.force_loads.push_back(f);
+      continue;
+    }
     ConstraintSpec c = read_boundary(b, dim, base_dir);
     check_group(b, c.group);
     cf.locations["boundary." + c.name] = b.location_of("group");

@@ -85,6 +85,19 @@ TEST(FemCli, CalibrationRectangleStaticGivesTheUniaxialForce) {
             0);
 }
 
+// The same rectangle loaded by the engine's force boundary (800 N on the right grip, the left
+// grip fixed in x): the fixed grip reacts with -800 N and the stress is 800 N / (0.04 m 2 mm).
+TEST(FemCli, ForceBoundaryOfTheCaseIsTheFemTotalForce) {
+  const std::string dir = out_dir("force_static");
+  const auto r = run({"static", PMFRAG_TEST_DATA_DIR "/fem/force_rect.toml", "--out", dir});
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const long cells = count_before(r.out, "cells");
+  EXPECT_EQ(check_output(dir + "/force_rect_fem_static.vtu", dir + "/force_rect_fem_static.h5",
+                         cells, 2, "left_grip -800 0.01"),
+            0);
+  EXPECT_NE(r.out.find("xx 1e+07"), std::string::npos) << r.out;
+}
+
 // Read as plane strain (E = 5 sqrt(3) k / (8 t), nu = 1/4) the lattice has the same in-plane
 // uniaxial modulus E_ps / (1 - nu_ps^2) = 50 GPa: the grips carry the same 800 N.
 TEST(FemCli, CalibrationRectanglePlaneStrainReadingCarriesTheSameForce) {

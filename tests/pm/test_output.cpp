@@ -508,6 +508,7 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
   pm::Simulation sim = breaking_sim();
   for (int trial = 0; trial < 4; ++trial) {
     const std::string path = file("trial" + std::to_string(trial) + ".h5");
+    const std::uint32_t wanted = 3u * std::uint32_t(trial + 2);
     int pipe_fds[2];
     ASSERT_EQ(pipe(pipe_fds), 0);
     const pid_t pid = fork();
@@ -518,7 +519,11 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
         pm::RunWriter writer(path, sim, sample_meta());
         for (std::uint64_t k = 0; k < 1000000; ++k) {
           write_child_frame(writer, sim, k);
-          if (k % 3 == 2) {
+          // After `wanted` flushed frames the child goes on writing frames it never flushes,
+          // and the kill lands among those writes at a random moment. (A kill during a flush
+          // itself can leave the last frame group half-written: HDF5 has no atomic flush
+          // outside SWMR mode; doc/output.md.)
+          if (k % 3 == 2 && k < wanted) {
             writer.flush();
             const std::uint32_t flushed = std::uint32_t(k + 1);
             if (write(pipe_fds[1], &flushed, sizeof flushed) != sizeof flushed)
@@ -532,7 +537,6 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
     }
     close(pipe_fds[1]);
     std::uint32_t flushed = 0;
-    const std::uint32_t wanted = 3u * std::uint32_t(trial + 2);
     while (flushed < wanted && read(pipe_fds[0], &flushed, sizeof flushed) == sizeof flushed) {
     }
     kill(pid, SIGKILL);
