@@ -6,6 +6,8 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libhdf5-dev hdf5-tools
   libtomlplusplus-dev libgtest-dev googletest clang-format
+  # the sanitizer builds (scripts/sanitizers.sh): Clang, LLVM's OpenMP runtime and Archer
+  clang libomp-dev libomp-14-dev
   libdeal.ii-dev libgmsh-dev
   python3 python3-numpy python3-h5py python3-matplotlib
   # the ParaView test (tests/paraview/): pvbatch, and an X server for its rendering
