@@ -61,8 +61,8 @@ Usage:
 
 Threads:
   --threads N (default: the number of cores) sets the OpenMP threads of the run. Unless you
-  set OMP_WAIT_POLICY or GOMP_SPINCOUNT yourself, idle threads sleep at once instead of
-  spinning (GOMP_SPINCOUNT=0), and the run keeps measuring whether N threads or one steps
+  set OMP_WAIT_POLICY or GOMP_SPINCOUNT yourself, idle threads spin only briefly before they
+  sleep (GOMP_SPINCOUNT=20000), and the run keeps measuring whether N threads or one steps
   faster on the machine as it is and uses the faster (PMFRAG_TUNE_THREADS=0 turns that
   off). Results are bitwise the same for every thread count (doc/benchmarks.md).
 

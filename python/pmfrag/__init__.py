@@ -10,12 +10,12 @@
 import os
 
 # libgomp reads its wait policy once, when it is loaded, so it is set here before the
-# extension (which links it) is imported: idle threads sleep at once (GOMP_SPINCOUNT =
-# pm::kSpinCount = 0 in pm/run/threads.hpp), so a run on a busy machine is not slowed by its
-# own waiting threads (doc/benchmarks.md). A policy the user chose (OMP_WAIT_POLICY or GOMP_SPINCOUNT)
+# extension (which links it) is imported: idle threads spin briefly, then sleep
+# (GOMP_SPINCOUNT = pm::kSpinCount = 20000 in pm/run/threads.hpp), so a run on a busy
+# machine is not slowed by its own waiting threads (doc/benchmarks.md). A policy the user chose (OMP_WAIT_POLICY or GOMP_SPINCOUNT)
 # is kept. It cannot take effect if libgomp was loaded before pmfrag was imported.
 if "OMP_WAIT_POLICY" not in os.environ:
-    os.environ.setdefault("GOMP_SPINCOUNT", "0")
+    os.environ.setdefault("GOMP_SPINCOUNT", "20000")
 
 from ._pmfrag import (  # noqa: E402
     __version__,

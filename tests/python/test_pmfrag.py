@@ -553,7 +553,7 @@ class Errors(unittest.TestCase):
         self.assertEqual(out, "False")
 
     def test_wait_policy(self):
-        self.assertEqual(pmfrag.SPIN_COUNT, 0)
+        self.assertEqual(pmfrag.SPIN_COUNT, 20000)
         if "OMP_WAIT_POLICY" not in os.environ:
             self.assertIn("GOMP_SPINCOUNT", os.environ)
         with open(pmfrag.__file__) as f:  # __init__ sets the library's value
