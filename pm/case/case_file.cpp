@@ -213,16 +213,7 @@ CaseFile read_case_file(const std::string& path) {
 }
 
 CaseFile read_case_text(const std::string& text, const std::string& path) {
-  try {
-    return read_case_table(toml::parse(text, path), path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << path;
-    if (e.source().begin.line > 0)
-      s << ":" << e.source().begin.line << ":" << e.source().begin.column;
-    s << ": TOML syntax error: " << e.description();
-    throw CaseError(s.str());
-  }
+  return read_case_table(parse_toml_text(text, path), path);
 }
 
 CaseFile read_case_table(toml::table root, const std::string& path) {

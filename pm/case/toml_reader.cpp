@@ -337,16 +337,32 @@ TomlReader::Check in_range(double lo, double hi) {
   };
 }
 
+namespace {
+
+[[noreturn]] void throw_syntax_error(const std::string& path, const toml::parse_error& e) {
+  std::ostringstream s;
+  s << path;
+  if (e.source().begin.line > 0)
+    s << ":" << e.source().begin.line << ":" << e.source().begin.column;
+  s << ": TOML syntax error: " << e.description();
+  throw CaseError(s.str());
+}
+
+} // namespace
+
 toml::table parse_toml_file(const std::string& path) {
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << path;
-    if (e.source().begin.line > 0)
-      s << ":" << e.source().begin.line << ":" << e.source().begin.column;
-    s << ": TOML syntax error: " << e.description();
-    throw CaseError(s.str());
+    throw_syntax_error(path, e);
+  }
+}
+
+toml::table parse_toml_text(const std::string& text, const std::string& path) {
+  try {
+    return toml::parse(text, path);
+  } catch (const toml::parse_error& e) {
+    throw_syntax_error(path, e);
   }
 }
 

@@ -89,5 +89,7 @@ std::optional<std::string> closest_match(const std::string& word,
 
 // Parses a file; syntax errors become CaseError with file, line and column.
 toml::table parse_toml_file(const std::string& path);
+// The same for TOML text; `path` names it in messages.
+toml::table parse_toml_text(const std::string& text, const std::string& path);
 
 } // namespace pm

@@ -5,6 +5,7 @@
 #include <iomanip>
 
 #include "pm/errors.hpp"
+#include "pm/lattice.hpp"
 
 namespace pm {
 
@@ -51,9 +52,8 @@ RunFragments fragments_of_run(const RunReader& run, std::optional<double> at,
 
   FragmentInput in;
   in.dim = lat.dim;
-  // Site area (hex) or volume (BCC: two sites per cubic cell of edge 2 r0 / sqrt 3).
-  const double a = 2.0 * lat.r0 / std::sqrt(3.0);
-  in.site_measure = lat.dim == 2 ? std::sqrt(3.0) / 2.0 * lat.r0 * lat.r0 : a * a * a / 2.0;
+  // Site area (hex) or volume (both BCC kinds): the lattice's own measure.
+  in.site_measure = site_measure(lat.dim == 2 ? LatticeKind::Hex2D : LatticeKind::Bcc3D, lat.r0);
   std::array<std::vector<double>, 3> x, v;
   for (int d = 0; d < lat.dim; ++d) {
     x[d].resize(n);

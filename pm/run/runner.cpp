@@ -96,7 +96,7 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
   // after the step's output (so no break event is pending) and after a flush of the run file.
   std::uint64_t next_checkpoint = 0; // index k: due at k * checkpoint_every
   if (opt.checkpoint_every > 0)
-    next_checkpoint = std::uint64_t(std::floor(sim.state().time / opt.checkpoint_every)) + 1;
+    next_checkpoint = first_index_after(sim.state().time, opt.checkpoint_every);
   double last_checkpoint_wall = 0;
   auto checkpoint = [&] {
     out.flush();
@@ -151,9 +151,8 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
     if (failure.empty() && opt.checkpoint_every > 0 &&
         double(next_checkpoint) * opt.checkpoint_every <= sim.state().time + half) {
       checkpoint();
-      next_checkpoint =
-          std::max(next_checkpoint + 1,
-                   std::uint64_t(std::floor((sim.state().time + half) / opt.checkpoint_every)) + 1);
+      next_checkpoint = std::max(next_checkpoint + 1,
+                                 first_index_after(sim.state().time + half, opt.checkpoint_every));
     } else if (failure.empty() && opt.checkpoint_wall > 0 &&
                progress.elapsed() - last_checkpoint_wall >= opt.checkpoint_wall) {
       checkpoint();

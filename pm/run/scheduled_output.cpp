@@ -98,8 +98,7 @@ std::string ScheduledOutput::write_due(Simulation& sim, bool force_series, bool 
       guarded([&] { writer_->append_break_events(events); });
     // The next row is the first whose due time lies after t (by index, not accumulation).
     if (series_due)
-      next_series_row_ =
-          std::max(next_series_row_ + 1, std::uint64_t(std::floor((t + half) / interval)) + 1);
+      next_series_row_ = std::max(next_series_row_ + 1, first_index_after(t + half, interval));
   }
   const std::vector<double>& frames = plan_.schedule.frame_times;
   bool frame = false;

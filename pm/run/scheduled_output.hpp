@@ -2,6 +2,8 @@
 // interval, break events with them, frames at the plan's frame times. Owns the run file.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -36,6 +38,12 @@ private:
   std::size_t next_frame_ = 0;        // index into plan_.schedule.frame_times
   std::uint64_t next_series_row_ = 0; // row k is due at k * series_interval
 };
+
+// Index of the first event of a schedule with events at k * interval that falls after t:
+// floor(t / interval) + 1. Due times come from their index, never from a running sum.
+inline std::uint64_t first_index_after(double t, double interval) {
+  return std::uint64_t(std::floor(t / interval)) + 1;
+}
 
 // The magnitude the energy balance is judged against [J].
 double energy_scale(const EnergyLedger& e);

@@ -42,18 +42,7 @@ Case load_file(const std::string& path, py::handle overrides) {
 }
 
 Case load_text(const std::string& text, const std::string& path, py::handle overrides) {
-  toml::table t;
-  try {
-    t = toml::parse(text, path);
-  } catch (const toml::parse_error& e) { // the message read_case_text gives
-    std::ostringstream s;
-    s << path;
-    if (e.source().begin.line > 0)
-      s << ":" << e.source().begin.line << ":" << e.source().begin.column;
-    s << ": TOML syntax error: " << e.description();
-    throw pm::CaseError(s.str());
-  }
-  return finish(std::move(t), overrides, path);
+  return finish(pm::parse_toml_text(text, path), overrides, path);
 }
 
 Case load_dict(py::handle dict, const std::string& path, py::handle overrides) {
