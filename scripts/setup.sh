@@ -5,11 +5,13 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libboost-dev libhdf5-dev hdf5-tools
-  libtomlplusplus-dev libgtest-dev googletest clang-format
+  libtomlplusplus-dev libgtest-dev googletest clang-format nlohmann-json3-dev
   # the sanitizer builds (scripts/sanitizers.sh): Clang, LLVM's OpenMP runtime and Archer
   clang libomp-dev libomp-14-dev
   libdeal.ii-dev libgmsh-dev
   python3 python3-numpy python3-h5py python3-matplotlib
+  # the report test (tests/report/): reports rendered and screenshotted in headless Chromium
+  chromium
   # the ParaView test (tests/paraview/): pvbatch, and an X server for its rendering
   paraview python3-paraview xvfb
   # the Python module (python/)
