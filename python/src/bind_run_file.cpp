@@ -2,6 +2,7 @@
 // dict of columns, break events. Malformed or missing files raise pmfrag.OutputError with the
 // reader's message.
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include <pybind11/stl.h>
@@ -10,6 +11,7 @@
 #include "convert.hpp"
 #include "pm/errors.hpp"
 #include "pm/output/run_reader.hpp"
+#include "pm/run/run_fragments.hpp"
 
 namespace pmpy {
 namespace {
@@ -105,6 +107,50 @@ py::dict series_to_dict(const pm::SeriesRecord& s) {
   return d;
 }
 
+// The fragment analysis of a frame (pm::fragments_of_run) as plain Python values and arrays.
+py::dict fragments_to_dict(const pm::RunFragments& f) {
+  const pm::FragmentAnalysis& a = f.analysis;
+  py::dict d;
+  d["frame"] = f.frame;
+  d["time"] = f.time;
+  d["step"] = f.step;
+  d["specimen_mass"] = f.specimen_mass;
+  d["specific_energy"] = f.specific_energy;
+  d["count"] = a.count;
+  d["debris_count"] = a.debris_count;
+  d["debris_mass_fraction"] = a.debris_mass_fraction;
+  d["largest_mass_fraction"] = a.largest_mass_fraction;
+  d["original_size"] = a.original_size;
+  d["p50"] = a.p50;
+  d["p80"] = a.p80;
+  d["t10"] = a.t10;
+  d["rosin_rammler"] = py::dict(py::arg("scale") = a.rosin_rammler.scale,
+                                py::arg("exponent") = a.rosin_rammler.exponent,
+                                py::arg("r2") = a.rosin_rammler.r2,
+                                py::arg("points") = a.rosin_rammler.points);
+  d["gates_gaudin_schuhmann"] =
+      py::dict(py::arg("scale") = a.gates_gaudin_schuhmann.scale,
+               py::arg("exponent") = a.gates_gaudin_schuhmann.exponent,
+               py::arg("r2") = a.gates_gaudin_schuhmann.r2,
+               py::arg("points") = a.gates_gaudin_schuhmann.points);
+  std::vector<double> size, mass;
+  std::vector<std::size_t> count;
+  for (const pm::Fragment& fr : a.fragments) {
+    size.push_back(fr.size);
+    mass.push_back(fr.mass);
+    count.push_back(fr.particles);
+  }
+  d["sizes"] = vector_to_array(size);
+  d["masses"] = vector_to_array(mass);
+  d["particles"] = py::cast(count);
+  // Run-file particle index -> fragment rank (-1: not analysed, e.g. another phase).
+  std::vector<long long> of(f.particles.empty() ? 0 : f.particles.back() + 1, -1);
+  for (std::size_t i = 0; i < f.particles.size(); ++i)
+    of[f.particles[i]] = a.fragment_of[i];
+  d["fragment_of"] = py::cast(of);
+  return d;
+}
+
 } // namespace
 
 void bind_run_file(py::module_& m) {
@@ -172,6 +218,28 @@ void bind_run_file(py::module_& m) {
           },
           "Break events as numpy columns: time, step, i, j, slot, class, midpoint (k, 3), "
           "stretch, energy.")
+      .def(
+          "fragments",
+          [](const RunFile& f, std::optional<double> at, const std::string& rule,
+             std::size_t debris_below, const std::vector<std::string>& phases) {
+            pm::FragmentOptions o;
+            if (rule == "two-edge")
+              o.rule = pm::FragmentRule::TwoEdgeConnected;
+            else if (rule == "connected")
+              o.rule = pm::FragmentRule::Connected;
+            else
+              throw pm::UsageError("fragments: rule must be \"two-edge\" or \"connected\", not \"" +
+                                   rule + "\"");
+            o.debris_below = debris_below;
+            return fragments_to_dict(
+                reading([&] { return pm::fragments_of_run(f.get(), at, o, phases); }));
+          },
+          py::arg("at") = py::none(), py::arg("rule") = "two-edge", py::arg("debris_below") = 2,
+          py::arg("phases") = std::vector<std::string>{},
+          "Fragments at the last frame at or before `at` (default: the last frame), as "
+          "`pmfrag fragments` computes them (doc/fragments.md): count, largest_mass_fraction, "
+          "p50, p80, t10, specific_energy [J/kg], fits, sizes/masses per fragment, "
+          "fragment_of per particle.")
       .def(
           "close", [](RunFile& f) { f.reader_.reset(); },
           "Closes the file (HDF5 cannot replace a file that is open; a run with overwrite=True "
