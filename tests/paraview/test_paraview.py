@@ -16,6 +16,10 @@ import sys
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "scripts"))
+import pv_display  # noqa: E402  (scripts/pv_display.py: pvbatch under a private Xvfb)
+
 SKIP = 77
 HERE = os.path.dirname(os.path.abspath(__file__))
 CASES = ("paraview_2d", "paraview_3d")
@@ -46,42 +50,17 @@ def main():
         print(__doc__)
         return 2
     pmfrag, cases, work = sys.argv[1:4]
-    pv = shutil.which("pvbatch") or shutil.which("pvpython")
+    pv = pv_display.pvbatch()
     if pv is None:
         print("SKIP: neither pvbatch nor pvpython found (Debian: apt-get install paraview "
               "python3-paraview xvfb; scripts/setup.sh installs them)")
         return SKIP
-    env = dict(os.environ)
-    xvfb = None
-    if shutil.which("Xvfb") or not env.get("DISPLAY"):
-        # Debian's ParaView renders through X only (no EGL/OSMesa build): start a private
-        # Xvfb, also when DISPLAY is set (it may name a server that is gone, or someone's
-        # desktop the test should not draw on). -displayfd lets the server pick a free display and report it once it accepts
-        # connections (xvfb-run -a races with other X servers starting on the machine).
-        # -noreset: by default the server resets when its last client disconnects, and a
-        # pvbatch connecting during that reset fails ("bad X server connection").
-        exe = shutil.which("Xvfb")
-        if exe is None:
-            print("FAIL: no DISPLAY and no Xvfb (apt-get install xvfb; scripts/setup.sh)")
-            return 1
-        read_end, write_end = os.pipe()
-        xvfb = subprocess.Popen([exe, "-displayfd", str(write_end), "-screen", "0",
-                                 "1024x768x24", "-nolisten", "tcp", "-noreset"], pass_fds=(write_end,),
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        os.close(write_end)
-        with os.fdopen(read_end) as f:
-            display = f.readline().strip()
-        if not display:
-            print("FAIL: Xvfb did not start")
-            xvfb.kill()
-            return 1
-        env["DISPLAY"] = ":" + display
     try:
-        return run_cases(pmfrag, cases, work, [pv], env)
-    finally:
-        if xvfb is not None:
-            xvfb.terminate()
-            xvfb.wait(timeout=30)
+        with pv_display.private_display() as env:
+            return run_cases(pmfrag, cases, work, [pv], env)
+    except RuntimeError as e:
+        print("FAIL: " + str(e))
+        return 1
 
 
 def run_cases(pmfrag, cases, work, command, env):
