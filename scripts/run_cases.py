@@ -123,9 +123,12 @@ def sweep(manifest, out, reduced, threads):
         try:
             (A, b), _ = curve_fit(lambda e, A, b: A * (1 - np.exp(-b * e)), ecs, t10,
                                   p0=[max(t10.max(), 1.0), 1.0 / max(ecs.mean(), 1e-9)],
-                                  maxfev=20000)
+                                  bounds=([0.0, 0.0], [100.0, np.inf]), maxfev=20000)
             fit = (A, b)
             print(f"  fit t10 = A (1 - exp(-b Ecs)): A = {A:.4g} %, b = {b:.4g} t/kWh")
+            with open(os.path.join(out, "t10_ecs_fit.txt"), "w") as f:
+                f.write(f"t10 = A (1 - exp(-b Ecs)), Ecs in kWh/t: A = {A:.6g} %, b = {b:.6g} t/kWh "
+                        f"({len(rows)} runs)\n")
         except RuntimeError as e:
             print(f"  fit failed: {e}")
     return rows, fit
