@@ -124,15 +124,13 @@ py::dict fragments_to_dict(const pm::RunFragments& f) {
   d["p50"] = a.p50;
   d["p80"] = a.p80;
   d["t10"] = a.t10;
-  d["rosin_rammler"] = py::dict(py::arg("scale") = a.rosin_rammler.scale,
-                                py::arg("exponent") = a.rosin_rammler.exponent,
-                                py::arg("r2") = a.rosin_rammler.r2,
-                                py::arg("points") = a.rosin_rammler.points);
-  d["gates_gaudin_schuhmann"] =
-      py::dict(py::arg("scale") = a.gates_gaudin_schuhmann.scale,
-               py::arg("exponent") = a.gates_gaudin_schuhmann.exponent,
-               py::arg("r2") = a.gates_gaudin_schuhmann.r2,
-               py::arg("points") = a.gates_gaudin_schuhmann.points);
+  d["rosin_rammler"] = py::dict(
+      py::arg("scale") = a.rosin_rammler.scale, py::arg("exponent") = a.rosin_rammler.exponent,
+      py::arg("r2") = a.rosin_rammler.r2, py::arg("points") = a.rosin_rammler.points);
+  d["gates_gaudin_schuhmann"] = py::dict(py::arg("scale") = a.gates_gaudin_schuhmann.scale,
+                                         py::arg("exponent") = a.gates_gaudin_schuhmann.exponent,
+                                         py::arg("r2") = a.gates_gaudin_schuhmann.r2,
+                                         py::arg("points") = a.gates_gaudin_schuhmann.points);
   std::vector<double> size, mass;
   std::vector<std::size_t> count;
   for (const pm::Fragment& fr : a.fragments) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "pm/case/case_file.hpp"
@@ -147,13 +148,21 @@ TEST(CaseFile, MissingFileIsReported) {
 
 namespace {
 
-// Every case shipped in cases/ reads and builds (lattice cut, phases, groups all non-empty).
+// Every case shipped in cases/ reads and builds (lattice cut, phases, groups all non-empty),
+// and cases/manifest.toml (what scripts/run_cases.py runs) lists it.
 TEST(CaseFile, ShippedCasesReadAndBuild) {
+  const std::string dir = std::string(PMFRAG_SOURCE_DIR) + "/cases";
+  std::ifstream manifest_in(dir + "/manifest.toml");
+  const std::string manifest((std::istreambuf_iterator<char>(manifest_in)),
+                             std::istreambuf_iterator<char>());
+  ASSERT_FALSE(manifest.empty());
   int n = 0;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(PMFRAG_SOURCE_DIR) + "/cases")) {
-    if (entry.path().extension() != ".toml")
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml" || entry.path().filename() == "manifest.toml")
       continue;
+    EXPECT_NE(manifest.find("file = \"" + entry.path().filename().string() + "\""),
+              std::string::npos)
+        << entry.path().filename() << " is not in cases/manifest.toml";
     SCOPED_TRACE(entry.path().string());
     const pm::CaseFile cf = pm::read_case_file(entry.path().string());
     const pm::BuiltModel b = pm::build_model(cf.model);
@@ -164,7 +173,7 @@ TEST(CaseFile, ShippedCasesReadAndBuild) {
                 b.state.particles.size(), b.model.classes.size() - 1);
     ++n;
   }
-  EXPECT_GE(n, 4);
+  EXPECT_GE(n, 8);
 }
 
 } // namespace
