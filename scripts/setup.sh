@@ -9,7 +9,7 @@ PACKAGES=(
   # the sanitizer builds (scripts/sanitizers.sh): Clang, LLVM's OpenMP runtime and Archer
   clang libomp-dev libomp-14-dev
   libdeal.ii-dev libgmsh-dev
-  python3 python3-numpy python3-h5py python3-matplotlib
+  python3 python3-numpy python3-h5py python3-matplotlib python3-scipy
   # the report test (tests/report/): reports rendered and screenshotted in headless Chromium
   chromium
   # the ParaView test (tests/paraview/): pvbatch, and an X server for its rendering
