@@ -12,8 +12,9 @@
 //   run rate      the same run through pm::run (probes, series rows, frames, break events
 //                 written to HDF5): the difference is the run's own overhead;
 //   shares        of the engine step, at the state of the run's middle step: the bond
-//                 kernel (compute_bond_forces), the contact forces (Contacts::add_forces,
-//                 Verlet-list checks and rebuilds included), the break detection
+//                 kernel (compute_bond_forces), the contacts (the step from that state
+//                 minus the same step with contacts off: forces, list checks and the
+//                 rebuilds at the rate that state needs them), the break detection
 //                 (break_overstretched_bonds on a copy), and the rest (integration,
 //                 boundaries, the ledger), each timed alone over repeated calls;
 //   intact rate   the bond kernel on the intact lattice at t = 0 (particle-evaluations/s),
@@ -87,7 +88,8 @@ struct Result {
   std::string kernel;
   double engine = 0, run = 0;                                  // particle-steps/s
   double t_step = 0, t_bonds = 0, t_contacts = 0, t_break = 0; // s per call, mid-run state
-  double intact = 0; // bond kernel at t = 0, particle-evaluations/s
+  double intact = 0;            // bond kernel at t = 0, particle-evaluations/s
+  double rebuilds_per_step = 0; // contact-list rebuilds per step at the mid-run state
 };
 
 Result measure(const Scenario& sc, int threads, int reps, const std::string& out_dir) {
@@ -123,14 +125,24 @@ Result measure(const Scenario& sc, int threads, int reps, const std::string& out
         // Shares at the run's middle: each part alone on copies of the state.
         const double paused = now();
         pm::Simulation copy = sim;
-        r.t_step = time_per_call([&] { copy.step(); });
+        const std::size_t rebuilds0 = copy.contacts().rebuilds();
+        long stepped = 0;
+        r.t_step = time_per_call([&] {
+          copy.step();
+          ++stepped;
+        });
+        r.rebuilds_per_step = double(copy.contacts().rebuilds() - rebuilds0) / double(stepped);
         pm::Particles p = sim.state().particles;
         std::vector<std::uint8_t> over;
         r.t_bonds = time_per_call(
             [&] { pm::compute_bond_forces(sim.state().slots, sim.model().classes, p, over); });
         if (sim.contacts().settings().mode != pm::ContactMode::Off) {
-          pm::Contacts c = sim.contacts();
-          r.t_contacts = time_per_call([&] { c.add_forces(p, sim.state().slots); });
+          // The same state stepped without contacts: the difference is what contacts cost
+          // per step (forces, list checks and rebuilds at the rate this state needs them).
+          pm::Model no_contacts = sim.model();
+          no_contacts.contacts.mode = pm::ContactMode::Off;
+          pm::Simulation bare(no_contacts, sim.state());
+          r.t_contacts = std::max(0.0, r.t_step - time_per_call([&] { bare.step(); }));
         }
         pm::compute_bond_forces(sim.state().slots, sim.model().classes, p, over);
         r.t_break = time_per_call([&] {
@@ -218,18 +230,20 @@ int main(int argc, char** argv) {
               loadavg().c_str());
   std::printf(
       "| scenario | threads | particles | steps | kernel | engine [p-steps/s] | run [p-steps/s] | "
-      "overhead | bonds | contacts | breaking | rest | intact kernel [p/s] |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+      "overhead | bonds | contacts | breaking | rest | rebuilds/100 steps | intact kernel [p/s] "
+      "|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Scenario& sc : scenarios)
     for (int threads : {1, 2}) {
       const Result r = measure(sc, threads, reps, out);
       const double rest = std::max(0.0, r.t_step - r.t_bonds - r.t_contacts - r.t_break);
       auto pct = [&](double t) { return r.t_step > 0 ? 100.0 * t / r.t_step : 0.0; };
       std::printf("| %s | %d | %zu | %llu | %s | %.3g | %.3g | %.0f %% | %.0f %% | %.0f %% | %.0f "
-                  "%% | %.0f %% | %.3g |\n",
+                  "%% | %.0f %% | %.1f | %.3g |\n",
                   sc.name.c_str(), threads, r.particles, (unsigned long long)r.steps,
                   r.kernel.c_str(), r.engine, r.run, 100.0 * (1.0 - r.run / r.engine),
-                  pct(r.t_bonds), pct(r.t_contacts), pct(r.t_break), pct(rest), r.intact);
+                  pct(r.t_bonds), pct(r.t_contacts), pct(r.t_break), pct(rest),
+                  100 * r.rebuilds_per_step, r.intact);
       std::fflush(stdout);
     }
   std::printf("# /proc/loadavg after: %s\n", loadavg().c_str());
