@@ -3,80 +3,75 @@
 #include "bond_forces.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace pm {
 namespace {
 
-// Bins particles into cubic cells of edge >= cutoff and calls emit(i, j) for every pair
-// i < j closer than cutoff, in ascending (i, j) order.
+// Calls emit(i, j) for every pair i < j closer than cutoff, in ascending (i, j) order.
+// Particles are binned into cubic cells of edge `cutoff` that exist only where particles
+// are: each particle's cell coordinates are packed into one 64-bit key (x in the low bits,
+// kCellBits per axis) and the particles sorted by key. The cells of a neighbour row
+// (dx = -1..1 at fixed dy, dz) are then consecutive keys, found by one binary search. The
+// cost is O(n log n) whatever the extent of the cloud: debris flying far apart neither grows
+// a dense grid nor coarsens it (a coarse grid around a dense core makes the search
+// quadratic). Coordinates beyond 2^kCellBits cells from the lowest particle are clamped into
+// the last cell, which only makes that cell fuller: the distance test decides.
 template <class Emit> void for_pairs_within(const Particles& p, double cutoff, Emit&& emit) {
   const std::size_t n = p.size();
   if (n == 0)
     return;
+  constexpr int kCellBits = 20;
+  constexpr std::int64_t kCellMax = (std::int64_t(1) << kCellBits) - 3; // room for the +-1
   const int D = p.dim;
-  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-  for (int d = 0; d < D; ++d) {
-    lo[d] = *std::min_element(p.x[d].begin(), p.x[d].end());
-    hi[d] = *std::max_element(p.x[d].begin(), p.x[d].end());
-  }
-  std::array<long, 3> nc{1, 1, 1};
+  Vec3 lo{0, 0, 0};
   for (int d = 0; d < D; ++d)
-    nc[d] = std::max(1L, long((hi[d] - lo[d]) / cutoff));
-  const double total = double(nc[0]) * double(nc[1]) * double(nc[2]);
-  if (total > 4.0 * double(n) + 64) { // keep the cell array O(n) for sparse clouds
-    const double scale = std::pow(total / (4.0 * double(n) + 64), 1.0 / D);
-    for (int d = 0; d < D; ++d)
-      nc[d] = std::max(1L, long(double(nc[d]) / scale));
-  }
-  auto cell_of = [&](std::size_t i, int d) {
-    const double w = (hi[d] - lo[d]) / double(nc[d]);
-    long c = w > 0 ? long((p.x[d][i] - lo[d]) / w) : 0;
-    return std::clamp(c, 0L, nc[d] - 1);
+    lo[d] = *std::min_element(p.x[d].begin(), p.x[d].end());
+  // Cell coordinate of particle i along d, offset by 1 so that c - 1 >= 0.
+  auto cell_of = [&](std::size_t i, int d) -> std::int64_t {
+    const double c = std::floor((p.x[d][i] - lo[d]) / cutoff);
+    return 1 + std::int64_t(std::clamp(c, 0.0, double(kCellMax)));
   };
-  const std::size_t ncells = std::size_t(nc[0] * nc[1] * nc[2]);
-  std::vector<std::uint32_t> start(ncells + 1, 0), members(n);
-  std::vector<std::uint32_t> cell(n);
+  auto key_of = [](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
+    return std::uint64_t(cx) | std::uint64_t(cy) << kCellBits |
+           std::uint64_t(cz) << (2 * kCellBits);
+  };
+  std::vector<std::array<std::int64_t, 3>> cell(n);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(n);
   for (std::size_t i = 0; i < n; ++i) {
-    long c = 0;
-    for (int d = D - 1; d >= 0; --d)
-      c = c * nc[d] + cell_of(i, d);
-    cell[i] = std::uint32_t(c);
-    ++start[c + 1];
+    for (int d = 0; d < 3; ++d)
+      cell[i][std::size_t(d)] = d < D ? cell_of(i, d) : 1;
+    sorted[i] = {key_of(cell[i][0], cell[i][1], cell[i][2]), std::uint32_t(i)};
   }
-  for (std::size_t c = 0; c < ncells; ++c)
-    start[c + 1] += start[c];
-  {
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      members[fill[cell[i]]++] = std::uint32_t(i);
-  }
+  std::sort(sorted.begin(), sorted.end());
   const double cut2 = cutoff * cutoff;
   std::vector<std::uint32_t> found;
   for (std::size_t i = 0; i < n; ++i) {
-    const long ci[3] = {cell_of(i, 0), D > 1 ? cell_of(i, 1) : 0, D > 2 ? cell_of(i, 2) : 0};
+    const auto& c = cell[i];
     found.clear();
-    for (long dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long c0 = ci[0] + dx, c1 = ci[1] + dy, c2 = ci[2] + dz;
-          if (c0 < 0 || c1 < 0 || c2 < 0 || c0 >= nc[0] || c1 >= nc[1] || c2 >= nc[2])
+    for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
+      for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy) {
+        // The row of cells (c0 - 1 .. c0 + 1, c1 + dy, c2 + dz): consecutive keys.
+        const std::uint64_t first = key_of(c[0] - 1, c[1] + dy, c[2] + dz);
+        const std::uint64_t last = key_of(c[0] + 1, c[1] + dy, c[2] + dz);
+        auto it = std::lower_bound(sorted.begin(), sorted.end(),
+                                   std::pair<std::uint64_t, std::uint32_t>{first, 0});
+        for (; it != sorted.end() && it->first <= last; ++it) {
+          const std::uint32_t j = it->second;
+          if (j <= i)
             continue;
-          const std::size_t c = std::size_t((c2 * nc[1] + c1) * nc[0] + c0);
-          for (std::uint32_t m = start[c]; m < start[c + 1]; ++m) {
-            const std::uint32_t j = members[m];
-            if (j <= i)
-              continue;
-            double r2 = 0;
-            for (int d = 0; d < D; ++d) {
-              const double e = p.x[d][i] - p.x[d][j];
-              r2 += e * e;
-            }
-            if (r2 <= cut2)
-              found.push_back(j);
+          double r2 = 0;
+          for (int d = 0; d < D; ++d) {
+            const double e = p.x[d][i] - p.x[d][j];
+            r2 += e * e;
           }
+          if (r2 <= cut2)
+            found.push_back(j);
         }
+      }
     std::sort(found.begin(), found.end());
     for (std::uint32_t j : found)
       emit(std::uint32_t(i), j);
