@@ -1,0 +1,130 @@
+"""The report as data, independent of the output format: built from a summary record
+(summary.py) or from the run files of a plain run directory, with every figure rendered
+into the figure folder. html_writer and markdown_writer only lay it out."""
+import os
+import platform
+import urllib.parse
+
+from . import figures as fig_mod
+from . import run_pictures
+from .errors import ReportError
+from .run_file import RunFile, is_run_file
+
+
+def _unique(seq):
+    seen, out = set(), []
+    for s in seq:
+        if s and s not in seen:
+            seen.add(s)
+            out.append(s)
+    return out
+
+
+class Document:
+    def __init__(self, directory, report_dir):
+        self.directory = os.path.abspath(directory)
+        self.report_dir = os.path.abspath(report_dir)
+        self.title = ""
+        self.kind = ""
+        self.written = ""
+        self.checks = None      # list of check dicts, or None when the kind has no checks
+        self.run_facts = []     # [(label, [(name, value)])]
+        self.groups = {}        # group name -> [figure dicts], in first-use order
+        self.limits, self.notes = [], []
+        self.result_toml = ""
+        self.inputs = []        # [(file, text)]
+        self.versions = []      # [(name, value)]
+        self.machine = []       # [(name, value)]
+        self.files = []         # [(name, href, exists)]
+        self.problems = []      # what could not be rendered, shown in the report
+
+    def add_figures(self, group, figs):
+        self.groups.setdefault(group or "Figures", []).extend(figs)
+
+    def link(self, name):
+        """Relative link from the report folder to a file of the directory."""
+        path = os.path.join(self.directory, name)
+        rel = os.path.relpath(path, self.report_dir).replace(os.sep, "/")
+        return urllib.parse.quote(rel), os.path.exists(path)
+
+    def set_files(self, names):
+        self.files = [(n, *self.link(n)) for n in _unique(names)]
+
+
+def _try(doc, what, make):
+    """make() or, on a ReportError, a problem entry (the report is still written)."""
+    try:
+        return make()
+    except ReportError as e:
+        doc.problems.append(f"{what}: {e}")
+        return None
+
+
+def _run_pictures(doc, figs, path, label, time, group, all_frames):
+    def make():
+        run = RunFile(path)
+        try:
+            doc.run_facts.append((label, run_pictures.run_facts(run)))
+            doc.add_figures(group, run_pictures.pictures(figs, run, label, time, all_frames))
+            return run
+        finally:
+            run.close()
+    return _try(doc, f"run {label}", make)
+
+
+def from_summary(rec, directory, report_dir, figs):
+    doc = Document(directory, report_dir)
+    doc.title, doc.kind, doc.written = rec["title"], rec["kind"], rec["written"]
+    doc.checks = rec["checks"]
+    doc.limits, doc.notes, doc.result_toml = rec["limits"], rec["notes"], rec["result_toml"]
+    if rec["input"]["file"] or rec["input"]["text"]:
+        doc.inputs = [(rec["input"]["file"], rec["input"]["text"])]
+    doc.versions = [("pmfrag", rec["pmfrag_version"]), ("summary written", rec["written"]),
+                    ("build", rec["build_info"])]
+    doc.machine = [(k, str(v)) for k, v in rec["machine"].items()]
+    for s in rec["series"]:
+        f = _try(doc, f"series {s['name']}", lambda s=s: fig_mod.series_figure(figs, directory, s))
+        if f:
+            doc.add_figures(s["group"], [f])
+    for fl in rec["fields"]:
+        f = _try(doc, f"field {fl['name']}", lambda fl=fl: fig_mod.field_figure(figs, directory, fl))
+        if f:
+            doc.add_figures(fl["group"], [f])
+    for r in rec["runs"]:
+        path = os.path.join(directory, r["file"])
+        if not os.path.exists(path):
+            doc.problems.append(f"run {r['label']}: {r['file']} does not exist")
+            continue
+        _run_pictures(doc, figs, path, r["label"], r["time"], r["group"], all_frames=False)
+    doc.set_files(["summary.json"] + rec["files"] + [s["file"] for s in rec["series"]]
+                  + [f["file"] for f in rec["fields"]] + [r["file"] for r in rec["runs"]])
+    for name, _, exists in doc.files:
+        if not exists:
+            doc.problems.append(f"file {name} named by summary.json does not exist")
+    return doc
+
+
+def run_files_of(directory):
+    """The pmfrag run files (format "pmfrag-run") directly in the directory."""
+    names = sorted(n for n in os.listdir(directory) if n.endswith(".h5"))
+    return [n for n in names if is_run_file(os.path.join(directory, n))]
+
+
+def from_run_directory(directory, report_dir, figs, runs):
+    doc = Document(directory, report_dir)
+    stems = [os.path.splitext(n)[0] for n in runs]
+    doc.title = "Run report: " + ", ".join(stems)
+    doc.kind = "run"
+    for name, stem in zip(runs, stems):
+        run = _run_pictures(doc, figs, os.path.join(directory, name), stem, None, stem,
+                            all_frames=True)
+        if run is not None:
+            doc.inputs.append((run.case_path or name, run.case_toml))
+            doc.versions += [(f"{stem}: pmfrag", run.version), (f"{stem}: created", run.created),
+                             (f"{stem}: build", run.build_info)]
+    doc.machine = [("rendered on", f"{platform.node()} ({platform.machine()}); the run file "
+                    "records no machine")]
+    skip = os.path.relpath(doc.report_dir, doc.directory)
+    doc.set_files(n for n in sorted(os.listdir(directory))
+                  if os.path.isfile(os.path.join(directory, n)) and n != skip)
+    return doc

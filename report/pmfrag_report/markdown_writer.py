@@ -1,0 +1,63 @@
+"""The Markdown twin of the HTML report: the same sections, the same PNGs (relative links)."""
+from .text_format import kind_title, num, verdict_line
+
+
+def _cell(s):
+    return str(s).replace("|", "\\|").replace("\n", " ")
+
+
+def _table(rows, header):
+    out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    out += ["| " + " | ".join(_cell(v) for v in r) + " |" for r in rows]
+    return out
+
+
+def _fence(text, lang=""):
+    ticks = "```"
+    while ticks in text:
+        ticks += "`"
+    return [ticks + lang, text.rstrip("\n"), ticks]
+
+
+def render(doc):
+    m = [f"# {doc.title}", "", f"{kind_title(doc.kind)} report"
+         + (f", written {doc.written}" if doc.written else "") + ".", ""]
+    if doc.problems:
+        m += ["**Problems while rendering this report:**", ""]
+        m += [f"- {p}" for p in doc.problems] + [""]
+    m += ["## Verdict", ""]
+    if doc.checks is None:
+        m += ["This report kind carries no checks.", ""]
+    elif not doc.checks:
+        m += ["No checks were recorded.", ""]
+    else:
+        passed, failed = verdict_line(doc.checks)
+        m += [f"**{'PASS' if failed == 0 else 'FAIL'}**: {passed} of {len(doc.checks)} checks "
+              "pass" + (f", **{failed} fail**" if failed else "") + ".", ""]
+        m += _table([(c["quantity"], num(c["value"]), num(c["reference"]), c["unit"],
+                      num(c["error"], 3), num(c["tolerance"], 3),
+                      "pass" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
+                    ["quantity", "value", "reference", "unit", "error", "tolerance", "result",
+                     "note"]) + [""]
+    for label, rows in doc.run_facts:
+        m += [f"### Run {label}", ""] + _table(rows, ["", ""]) + [""]
+    for group, figs in doc.groups.items():
+        m += [f"## Figures: {group}", ""]
+        for f in figs:
+            m += [f"![{_cell(f['title'])}]({f['src']})", "", f"*{f['title']}*. {f['caption']}", ""]
+    if doc.limits:
+        m += ["## Limits", ""] + [f"- {s}" for s in doc.limits] + [""]
+    if doc.notes:
+        m += ["## Notes", ""] + [f"- {s}" for s in doc.notes] + [""]
+    if doc.result_toml:
+        m += ["## Result (TOML)", ""] + _fence(doc.result_toml, "toml") + [""]
+    if doc.inputs:
+        m += ["## Inputs", ""]
+        for name, text in doc.inputs:
+            m += [f"`{name}`", ""] + _fence(text, "toml") + [""]
+    m += ["## Versions, build and machine", ""]
+    m += _table([(k, v) for k, v in doc.versions + doc.machine if v], ["", ""]) + [""]
+    m += ["## Files", ""]
+    for name, href, exists in doc.files:
+        m.append(f"- [{name}]({href})" if exists else f"- {name} (missing)")
+    return "\n".join(m) + "\n"
