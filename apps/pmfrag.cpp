@@ -12,6 +12,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "apps/report_command.hpp"
 #include "bridge/bridge_cli.hpp"
 #include "bridge/case_targets.hpp"
 #include "pm/build_info.hpp"
@@ -57,6 +58,12 @@ Usage:
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
+  pmfrag report DIR [--out FILE_OR_DIR]
+      HTML report (DIR/report/report.html, one file + figures/, no network) and its Markdown
+      twin report.md of a workflow's directory (its summary.json: checks with the verdict,
+      figures, limits, result TOML, inputs, versions, files) or of a plain run directory
+      (snapshots by phase, damage and force with the bonds, probes, energy ledger, breaks;
+      3-D as mid-plane slices). --out DIR or --out FILE.html puts it elsewhere (doc/report.md).
   pmfrag --help | --version
 
 Threads:
@@ -291,6 +298,8 @@ int dispatch(std::vector<std::string> args) {
   }
   if (cmd == "bridge")
     return bridge::run_bridge_command(args, std::cout, std::cerr);
+  if (cmd == "report")
+    return pmfrag_app::run_report_command(args);
   throw pm::UsageError("unknown command '" + cmd + "'");
 }
 
