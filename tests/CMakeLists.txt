@@ -47,6 +47,24 @@ if(PMFRAG_SYSTEM_PYTHON)
                        ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
+# pmfrag report (report/, doc/report.md): tiny 2-D and 3-D runs reported and checked against
+# their run files (report.runs), and a calibration-like renderer fixture loaded in headless
+# Chromium (report.chromium; skipped, exit 77, only when chromium is not installed).
+if(PMFRAG_SYSTEM_PYTHON)
+  foreach(_t runs fixture)
+    set(_name report.${_t})
+    if(_t STREQUAL "fixture")
+      set(_name report.chromium)
+    endif()
+    add_test(NAME ${_name}
+             COMMAND ${PMFRAG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report_${_t}.py
+                     $<TARGET_FILE:pmfrag> ${CMAKE_CURRENT_SOURCE_DIR}/report/cases
+                     ${CMAKE_BINARY_DIR}/test_scratch/report_${_t})
+    set_tests_properties(${_name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                         ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()
+
 # The Python module (python/, doc/python.md): unittest suites run by the interpreter the module
 # is built for, against the package directory in the build tree.
 if(PMFRAG_BUILD_PYTHON)
