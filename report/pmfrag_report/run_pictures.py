@@ -3,13 +3,17 @@ with the intact bonds drawn as line segments (broken bonds are absent; their cur
 midpoints are marked red on the damage panel), probe force histories, the energy ledger and
 the break count over time. 3-D runs are drawn as the three mid-plane slices (particles
 within r0 of x, y or z = mid of the initial bounding box)."""
+import os
+
 import numpy as np
 from matplotlib.collections import LineCollection
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
 from .plotting import plt
 
-PANEL_IN = 4.2          # panel width [in]
+PANEL_IN = 4.2          # smallest panel width [in]
+PX_PER_R0 = 5           # pixels per r0 across a panel (at 100 dpi), up to the widest panel
+WIDE_PANEL_IN = 5.5     # 2-D panels wider than this are stacked (one column) not side by side
 MAX_BOND_LINES = 400000  # above this the bonds are not drawn (the picture would be a smear)
 PLANES = (("x", "y", 2), ("x", "z", 1), ("y", "z", 0))  # (horizontal, vertical, normal axis)
 
@@ -104,16 +108,26 @@ def snapshot_figure(figs, run, k, label):
             idx = np.nonzero(np.abs(run.x0[:, nrm] - mid[nrm]) <= run.r0)[0]
             rows.append(((["xyz".index(a), "xyz".index(b)]), idx,
                          f"{a}{b} slice, |{'xyz'[nrm]} - {mid[nrm]:.4g}| <= r0"))
+    # panel width: about PX_PER_R0 pixels per r0 across the specimen (+1 in for the colour
+    # bar and labels), so a large lattice is not drawn at a pixel per particle
+    pw = float(np.clip(ext.max() / run.r0 * PX_PER_R0 / 100 + 1.0, PANEL_IN, 8.0))
+    stacked = run.dim == 2 and pw > WIDE_PANEL_IN
+    if not stacked:
+        pw = min(pw, WIDE_PANEL_IN)
     aspects = [ext[list(ax2)[1]] / ext[list(ax2)[0]] for ax2, _, _ in rows]
-    h = [min(max(PANEL_IN * 0.85 * a, 1.6), 8.0) + 0.5 for a in aspects]
-    fig, axes = plt.subplots(len(rows), len(kinds), figsize=(PANEL_IN * len(kinds), sum(h)),
-                             squeeze=False, gridspec_kw={"height_ratios": h})
-    fig.subplots_adjust(left=0.06, right=0.97, top=1 - (0.45 if run.dim == 2 else 0.9) / sum(h),
-                        bottom=0.3 / sum(h),
-                        wspace=0.25, hspace=0.35)
+    if stacked:  # one column: phase, damage, force one below the other
+        h = [min(max((pw - 1.8) * a, 1.6), 8.0) + 0.7 for a in aspects] * len(kinds)
+    else:
+        h = [min(max(0.85 * pw * a, 1.6), 8.0) + 0.5 for a in aspects]
+    nr, nc = (len(kinds), 1) if stacked else (len(rows), len(kinds))
+    fig, axes = plt.subplots(nr, nc, figsize=(pw * nc, sum(h)), squeeze=False,
+                             gridspec_kw={"height_ratios": h})
+    fig.subplots_adjust(left=0.06 if nc > 1 else 0.1, right=0.97,
+                        top=1 - (0.45 if run.dim == 2 else 0.9) / sum(h),
+                        bottom=0.3 / sum(h), wspace=0.25, hspace=0.35 if nc > 1 else 0.25)
     for r, (ax2, idx, where) in enumerate(rows):
         for c, (kind, ktitle) in enumerate(kinds):
-            ax = axes[r][c]
+            ax = axes[c][0] if stacked else axes[r][c]
             if len(idx) == 0:
                 ax.set_axis_off()
                 continue
@@ -207,7 +221,7 @@ def breaks_figure(figs, run, label):
 
 def run_facts(run):
     """(name, value) rows describing the run file."""
-    rows = [("file", run.path), ("dimension", f"{run.dim}-D"), ("particles", str(run.n)),
+    rows = [("file", os.path.basename(run.path)), ("dimension", f"{run.dim}-D"), ("particles", str(run.n)),
             ("r0 [m]", f"{run.r0:.6g}"), ("dt [s]", f"{run.dt:.6g}"),
             ("bonds at creation", str(len(run.bonds))), ("frames", str(len(run.frame_names)))]
     if len(run.frame_times):
