@@ -52,6 +52,22 @@ def _slice_3d(pts):
     return np.nonzero(near <= max(0.5 * h, near.min() * (1 + 1e-9)))[0], zmid
 
 
+def _size_markers(fig, ax, xy):
+    """Marker side = 0.95 of the mean point spacing sqrt(area / n), in points at the axes'
+    final data scale (equal aspect)."""
+    if len(xy) < 2:
+        return
+    span = np.maximum(np.ptp(xy, axis=0), 1e-300)
+    spacing = np.sqrt(span[0] * span[1] / len(xy)) if min(span) > 1e-299 else max(span) / len(xy)
+    ax.apply_aspect()
+    bb = ax.get_position()
+    x0, x1 = ax.get_xlim()
+    scale = bb.width * fig.get_figwidth() * 72 / (x1 - x0)  # points per metre
+    for coll in ax.collections:
+        if coll.get_label() != "not finite":
+            coll.set_sizes([max((0.95 * spacing * scale) ** 2, 1.0)])
+
+
 def field_figure(figs, directory, fl):
     """One scatter map per column over the x, y points of the CSV (3-D: the points near the
     mid plane z = const). A column that changes sign (a difference, an error) gets a
@@ -80,7 +96,8 @@ def field_figure(figs, directory, fl):
             kw = {"cmap": "RdBu_r", "vmin": -m, "vmax": m}
         else:
             kw = {"cmap": "viridis"}
-        sc = ax.scatter(pts[sel, 0][ok], pts[sel, 1][ok], c=vv, s=6, linewidths=0, **kw)
+        sc = ax.scatter(pts[sel, 0][ok], pts[sel, 1][ok], c=vv, s=6, marker="s", linewidths=0,
+                        **kw)
         if np.count_nonzero(~ok):
             ax.scatter(pts[sel, 0][~ok], pts[sel, 1][~ok], c="k", marker="x", s=10,
                        label="not finite")
@@ -92,5 +109,7 @@ def field_figure(figs, directory, fl):
         fig.colorbar(sc, ax=ax, shrink=0.8)
     fig.suptitle(fl["title"] or fl["name"], fontsize=11)
     fig.tight_layout()
+    for ax in axes[0]:  # squares of the points' mean spacing, so the map is filled
+        _size_markers(fig, ax, pts[sel, :2])
     return figs.save(fig, "field_" + fl["name"], fl["title"] or fl["name"],
                      f"{fl['file']}: {', '.join(fl['columns'])}{where}")

@@ -86,9 +86,18 @@ def make(d, run_file=None):
     u_pm = u_fem * (1 + 0.02 * np.sin(2 * math.pi * ys / 0.024))
     write_csv(os.path.join(d, "displacement.csv"), ["x", "y", "u_pm", "u_fem", "difference"],
               zip(xs, ys, u_pm, u_fem, u_pm - u_fem))
+    # a 3-D field on a 9 x 9 x 5 grid: the report draws the mid layer z = 0.005 (81 points);
+    # sigma_yy of a bar under its own weight, rho g (L - y), one point not finite
+    g3 = np.meshgrid(np.linspace(0, 0.01, 9), np.linspace(0, 0.01, 9), np.linspace(0, 0.01, 5),
+                     indexing="ij")
+    x3, y3, z3 = (c.ravel() for c in g3)
+    s_yy = 2700 * 9.81 * (0.01 - y3)
+    s_yy[np.argmin(np.abs(x3 - 0.005) + np.abs(y3 - 0.005) + np.abs(z3 - 0.005))] = math.nan
+    write_csv(os.path.join(d, "stress_3d.csv"), ["x", "y", "z", "s_yy"], zip(x3, y3, z3, s_yy))
     spec = ("# renderer fixture: analytic curves, not a calibration\n[lattice]\nkind = \"hex2d\"\n"
             f"r0 = {A}\nthickness = {T}\n[target]\nE = {E:.6g}\nnu = 0.3333\n")
-    files = ["stress_strain.csv", "dispersion.csv", "convergence.csv", "displacement.csv"]
+    files = ["stress_strain.csv", "dispersion.csv", "convergence.csv", "displacement.csv",
+             "stress_3d.csv"]
     runs = []
     if run_file:
         stem = os.path.splitext(run_file)[0]
@@ -133,6 +142,8 @@ def make(d, run_file=None):
             {"name": "displacement", "title": "Displacement u_x: PM, FEM, difference",
              "file": "displacement.csv", "columns": ["u_pm", "u_fem", "difference"],
              "unit": "m", "group": "elastic"},
+            {"name": "stress_3d", "title": "sigma_yy of a block under its own weight (3-D)",
+             "file": "stress_3d.csv", "columns": ["s_yy"], "unit": "Pa", "group": "elastic"},
         ],
         "runs": runs,
         "result_toml": f"[[bond]]\nphases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = {K_BOND:.6g}\n",

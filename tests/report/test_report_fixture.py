@@ -93,7 +93,9 @@ def main():
 
     parser, problems = check_page.static_links(out)
     srcs = [i["src"] for i in parser.imgs]
-    expect(len(srcs) == 3 + 1 + 4, f"{len(srcs)} figures == 3 series + 1 field + 4 run pictures")
+    expect(len(srcs) == 3 + 2 + 4, f"{len(srcs)} figures == 3 series + 2 fields + 4 run pictures")
+    expect("stress_3d.csv: s_yy (slice z = 0.005 m, 81 of 405 points)" in page,
+           "3-D field drawn as its mid layer (81 of 405 grid points)")
     expect(not problems, f"every href/src resolves ({len(parser.refs)} links) {problems}")
     files_listed = {os.path.basename(ref) for tag, ref in parser.refs if tag == "a"}
     expect(set(rec["files"]) | {"summary.json"} <= files_listed, "every file of the record linked")
