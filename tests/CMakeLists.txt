@@ -63,6 +63,18 @@ if(PMFRAG_SYSTEM_PYTHON)
     set_tests_properties(${_name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                          ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # The contract from the writer's side: summary.json written by validation::write_summary.
+  if(PMFRAG_BUILD_FEM)
+    add_executable(report_summary_sample report/write_summary_sample.cpp)
+    target_link_libraries(report_summary_sample PRIVATE pmfrag::validation pmfrag_options)
+    add_test(NAME report.contract
+             COMMAND ${PMFRAG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report_contract.py
+                     $<TARGET_FILE:pmfrag> $<TARGET_FILE:report_summary_sample>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/report/cases
+                     ${CMAKE_BINARY_DIR}/test_scratch/report_contract)
+    set_tests_properties(report.contract PROPERTIES TIMEOUT 300
+                         ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+  endif()
 endif()
 
 # The Python module (python/, doc/python.md): unittest suites run by the interpreter the module
