@@ -35,7 +35,8 @@ std::string interpreter() {
   const char* env = std::getenv("PMFRAG_PYTHON");
   const std::string py = env && *env ? env : "/usr/bin/python3";
   if (access(py.c_str(), X_OK) != 0)
-    throw pm::OutputError("cannot run " + py + " for the report (apt-get install python3 "
+    throw pm::OutputError("cannot run " + py +
+                          " for the report (apt-get install python3 "
                           "python3-matplotlib python3-h5py python3-numpy; scripts/setup.sh)");
   return py;
 }
@@ -72,7 +73,7 @@ void check_directory(const std::string& dir) {
     if (e.path().extension() == ".h5")
       return;
   throw pm::OutputError(dir + ": neither a summary.json (written by calibrate or validate) "
-                        "nor a run file NAME.h5 (written by pmfrag run) to report");
+                              "nor a run file NAME.h5 (written by pmfrag run) to report");
 }
 
 } // namespace

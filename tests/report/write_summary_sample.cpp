@@ -44,8 +44,8 @@ int main(int argc, char** argv) {
   r.title = "Contract sample written by validation::write_summary";
   r.input_file = "sample_spec.toml";
   r.input_text = "[target]\nE = 5e10\n";
-  r.checks.push_back(validation::relative_check("E at width 80 r0 vs bulk", E * (1 + 3.0 / 6400),
-                                                E, "Pa", 1e-3));
+  r.checks.push_back(
+      validation::relative_check("E at width 80 r0 vs bulk", E * (1 + 3.0 / 6400), E, "Pa", 1e-3));
   r.checks.push_back(validation::relative_check("E at width 5 r0 vs bulk", E * (1 + 3.0 / 25), E,
                                                 "Pa", 1e-3, "size effect 3/N^2: fails"));
   r.checks.push_back(validation::relative_check(
