@@ -80,4 +80,6 @@ if(PMFRAG_BUILD_FEM)
   find_package(nlohmann_json 3.10 REQUIRED)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
+  pmfrag_add_test(test_strength SOURCES validation/test_strength.cpp
+    LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
 endif()

@@ -5,8 +5,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
   report_record.cpp
+  strength_calibration.cpp
+  strength_spec.cpp
+  strength_specimen.cpp
+  strength_test.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(validation PUBLIC pmfrag::pm pmfrag::bridge_case pmfrag::fem_case
                       PRIVATE pmfrag_options nlohmann_json::nlohmann_json)
+# Eigen's GEMM under GCC 12 with -march=native: the bridge's workaround (bridge/CMakeLists.txt).
+target_compile_options(validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})

@@ -1,0 +1,282 @@
+#include "strength_calibration.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+#include "bridge/bond_properties.hpp"
+#include "bridge/calibration.hpp"
+#include "bridge/cauchy_born.hpp"
+#include "bridge/elastic_constants.hpp"
+#include "bridge/forward_report.hpp"
+#include "bridge/fracture_energy.hpp"
+#include "bridge/strength.hpp"
+#include "pm/errors.hpp"
+
+namespace validation {
+namespace {
+
+std::string num(double v, int digits = 4) {
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+std::string mpa(double v) { return num(v / 1e6) + " MPa"; }
+
+std::string label(StrengthTest t, LoadOrientation o) {
+  return to_string(t) + " " + to_string(o);
+}
+
+bridge::LatticeMaterial with_stretch(bridge::LatticeMaterial m, double s) {
+  m.bond.rule = pm::BreakRule::CriticalStretch;
+  m.bond.critical_stretch = s;
+  return m;
+}
+
+double young(const bridge::LatticeMaterial& m) {
+  return bridge::plate_constants(bridge::elastic_stiffness(m)).E;
+}
+
+double gamma_min(const bridge::LatticeMaterial& m) {
+  double g = 0;
+  for (const bridge::FractureEnergy& f : bridge::fracture_energies(m))
+    g = g == 0 ? f.energy : std::min(g, f.energy);
+  return g;
+}
+
+SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientation o) {
+  SpecimenOptions so;
+  so.test = t;
+  so.orientation = o;
+  so.size_r0 = spec.size_r0;
+  so.bar_length = spec.bar_length;
+  so.name = to_string(t) + "_" + to_string(o);
+  return so;
+}
+
+} // namespace
+
+// Gamma = (bonds cut per length) dU / t with dU = U(r0 (1 + s)) - U(r0). At fixed E and
+// sigma_t the stiffness k = sqrt(3) E t / 2 and the critical stretch s (a function of
+// sigma_t / E and (p, q) only) do not depend on r0, and dU = k r0^2 phi(s; p, q) (the force
+// law is self-similar in r / r0), so with 2 / r0 bonds per length (crack along a row)
+//   Gamma = (2 / r0) k r0^2 phi / t = sqrt(3) E r0 phi:  Gamma is proportional to r0.
+double fracture_energy_scaling(const bridge::LatticeMaterial& m, double factor) {
+  bridge::CalibrationTarget t;
+  t.lattice = m.lattice;
+  t.E = young(m);
+  t.sigma_t = bridge::tensile_strength(m).tensile_strength;
+  t.density = m.density;
+  t.p = m.bond.nearest.p;
+  t.q = m.bond.nearest.q;
+  t.r0 = m.r0;
+  t.thickness = m.thickness;
+  const double g1 = gamma_min(bridge::calibrate(t).material);
+  t.r0 = m.r0 * factor;
+  const double g2 = gamma_min(bridge::calibrate(t).material);
+  return g2 / g1;
+}
+
+StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const StrengthSpec& spec,
+                                       const std::string& out_dir, ReportRecord& record,
+                                       int threads) {
+  StrengthCalibration cal;
+  const auto t0 = std::chrono::steady_clock::now();
+  cal.target = spec.target ? *spec.target : bridge::tensile_strength(m0).tensile_strength;
+  cal.start_stretch = bridge::critical_stretch_for_strength(m0, cal.target);
+  const double s_peak = bridge::bond_properties(bridge::resolve_shells(m0)[0]).peak_strain;
+  const SpecimenOptions chosen = specimen(spec, spec.test, spec.orientation);
+
+  auto evaluate = [&](double s) {
+    const auto a = std::chrono::steady_clock::now();
+    const StrengthResult r = run_strength_test(with_stretch(m0, s), chosen, spec.loading, "", threads);
+    cal.iterations.push_back(
+        {s, r.strength, std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count()});
+    return r.strength;
+  };
+  auto done = [&](double sigma) { return std::abs(sigma / cal.target - 1) <= spec.tolerance; };
+
+  // The test strength grows monotonically with s, nearly in proportion at small stretch: a
+  // proportional first step, then secants through the last two points, bisection when a
+  // secant leaves the bracket [lo, hi] found so far.
+  std::optional<std::pair<double, double>> lo, hi; // (s, sigma) below / above the target
+  double s = std::min(cal.start_stretch, 0.999 * s_peak);
+  double sigma = evaluate(s);
+  for (int it = 1; !done(sigma) && it < spec.max_iterations; ++it) {
+    (sigma < cal.target ? lo : hi) = std::make_pair(s, sigma);
+    double next;
+    const std::size_t n = cal.iterations.size();
+    if (n >= 2 && cal.iterations[n - 1].strength != cal.iterations[n - 2].strength) {
+      const StrengthIteration &a = cal.iterations[n - 2], &b = cal.iterations[n - 1];
+      next = b.critical_stretch + (cal.target - b.strength) * (b.critical_stretch - a.critical_stretch) /
+                                      (b.strength - a.strength);
+    } else {
+      next = s * cal.target / sigma;
+    }
+    if (lo && hi && !(next > lo->first && next < hi->first))
+      next = 0.5 * (lo->first + hi->first);
+    if (next >= s_peak) {
+      if (s >= 0.999 * s_peak)
+        break; // the peak-force rule is the strongest the bond can be
+      next = 0.999 * s_peak;
+    }
+    if (!(next > 0))
+      next = 0.5 * s;
+    s = next;
+    sigma = evaluate(s);
+  }
+  cal.converged = done(sigma);
+  if (!cal.converged)
+    throw pm::ModelError("strength calibration: " + label(spec.test, spec.orientation) +
+                         " reached " + mpa(sigma) + " after " +
+                         std::to_string(cal.iterations.size()) + " runs, target " +
+                         mpa(cal.target) + " (tolerance " + num(spec.tolerance) + ")");
+  cal.material = with_stretch(m0, s);
+
+  // The calibrated bond in every test and orientation, with files.
+  std::vector<std::pair<StrengthTest, LoadOrientation>> cases = {{spec.test, spec.orientation}};
+  for (StrengthTest t : {StrengthTest::Brazilian, StrengthTest::Tension})
+    for (LoadOrientation o : {LoadOrientation::Across, LoadOrientation::Along})
+      if (!(t == spec.test && o == spec.orientation))
+        cases.push_back({t, o});
+  for (const auto& [t, o] : cases)
+    cal.results.push_back(
+        run_strength_test(cal.material, specimen(spec, t, o), spec.loading, out_dir, threads));
+
+  auto result = [&](StrengthTest t, LoadOrientation o) -> const StrengthResult& {
+    for (const StrengthResult& r : cal.results)
+      if (r.test == t && r.orientation == o)
+        return r;
+    throw std::logic_error("missing strength result");
+  };
+  auto spread = [&](StrengthTest t) {
+    const double a = result(t, LoadOrientation::Across).strength;
+    const double b = result(t, LoadOrientation::Along).strength;
+    return std::max(a, b) / std::min(a, b);
+  };
+  cal.orientation_spread_brazilian = spread(StrengthTest::Brazilian);
+  cal.orientation_spread_tension = spread(StrengthTest::Tension);
+
+  // Fracture energy of the calibrated bond, and the r0 a target toughness needs.
+  const double E = young(cal.material);
+  for (const bridge::FractureEnergy& f : bridge::fracture_energies(cal.material))
+    (f.normal[1] > 0.5 ? cal.fracture_energy_row : cal.fracture_energy_across) = f.energy;
+  cal.fracture_energy = std::min(cal.fracture_energy_row, cal.fracture_energy_across);
+  cal.K_IC = std::sqrt(E * cal.fracture_energy);
+  cal.energy_per_r0 = cal.fracture_energy / cal.material.r0;
+  std::optional<double> Gc_target = spec.G_c;
+  if (spec.K_IC)
+    Gc_target = *spec.K_IC * *spec.K_IC / E;
+  if (Gc_target)
+    cal.r0_for_target = *Gc_target / cal.energy_per_r0;
+
+  // The record.
+  const StrengthResult& main = cal.results.front();
+  {
+    std::ostringstream it;
+    for (const StrengthIteration& i : cal.iterations)
+      it << " s = " << num(i.critical_stretch, 6) << " -> " << mpa(i.strength) << ";";
+    record.checks.push_back(relative_check(
+        label(spec.test, spec.orientation) + " strength, calibrated bond", main.strength,
+        cal.target, "Pa", spec.tolerance,
+        std::to_string(cal.iterations.size()) + " runs of the loop:" + it.str() +
+            " start from the bridge's s = " + num(cal.start_stretch, 6)));
+  }
+  for (const StrengthResult& r : cal.results) {
+    const std::string l = label(r.test, r.orientation);
+    record.checks.push_back(relative_check(
+        l + ": F_top / F_bottom at the peak", r.reaction_ratio_at_peak, 1.0, "-",
+        spec.loading.quasi_static_tolerance,
+        "quasi-static: largest |F_top/F_bottom - 1| from " +
+            num(spec.loading.quasi_static_from) + " x peak to the peak = " +
+            num(r.max_reaction_mismatch, 3) + "; peak after " + num(r.transits_to_peak, 3) +
+            " wave transit times"));
+    record.notes.push_back(l + ": strength " + mpa(r.strength) + " (elastic maximum-strain "
+                           "estimate " + mpa(r.estimate) + "), peak force " +
+                           num(r.peak_force) + " N at " + num(r.peak_displacement, 4) +
+                           " m, first bond broke at " + mpa(r.first_break_stress) + "; " +
+                           std::to_string(r.particles) + " particles, " +
+                           std::to_string(r.steps) + " steps, " + num(r.wall_seconds, 3) + " s");
+    if (!r.csv_file.empty()) {
+      Series se;
+      se.name = "strength_" + to_string(r.test) + "_" + to_string(r.orientation);
+      se.title = l + " (load " + to_string(r.orientation) + " the rows): end reactions";
+      se.file = r.csv_file;
+      se.x = "displacement";
+      se.y = {"top_force", "bottom_force"};
+      se.xlabel = r.test == StrengthTest::Brazilian ? "platen approach [m]" : "grip separation [m]";
+      se.ylabel = "force [N]";
+      se.group = "strength";
+      record.series.push_back(se);
+      record.files.push_back(r.csv_file);
+    }
+    if (!r.run_file.empty()) {
+      record.runs.push_back({l + " at the peak", r.run_file, r.peak_time, "strength"});
+      record.runs.push_back({l + " after the drop", r.run_file, r.stop_time, "strength"});
+      record.files.push_back(r.run_file);
+    }
+  }
+  record.limits.push_back(
+      "Orientation: with one bond, the Brazilian disc splits at " +
+      mpa(result(StrengthTest::Brazilian, LoadOrientation::Across).strength) +
+      " loaded across the lattice rows and " +
+      mpa(result(StrengthTest::Brazilian, LoadOrientation::Along).strength) +
+      " along them (max/min " + num(cal.orientation_spread_brazilian, 3) +
+      "); direct tension gives " +
+      mpa(result(StrengthTest::Tension, LoadOrientation::Across).strength) + " across and " +
+      mpa(result(StrengthTest::Tension, LoadOrientation::Along).strength) + " along (max/min " +
+      num(cal.orientation_spread_tension, 3) +
+      "). A regular lattice with a stretch criterion is anisotropic in strength; only the "
+      "calibrated test and orientation meet the target.");
+  {
+    const StrengthTest other =
+        spec.test == StrengthTest::Brazilian ? StrengthTest::Tension : StrengthTest::Brazilian;
+    const double so = result(other, spec.orientation).strength;
+    record.limits.push_back(
+        "Test dependence: calibrated on " + label(spec.test, spec.orientation) + " to " +
+        mpa(cal.target) + ", the same bond gives " + mpa(so) + " in " +
+        label(other, spec.orientation) + " (ratio " + num(so / main.strength, 3) +
+        "): a maximum-strain bond cannot reproduce both the tensile and the splitting strength "
+        "of a rock with one parameter.");
+  }
+  {
+    std::string text =
+        "Fracture energy: the calibrated bond separates at " + num(cal.fracture_energy_row, 4) +
+        " J/m^2 (crack along a row) and " + num(cal.fracture_energy_across, 4) +
+        " J/m^2 (across the rows); G_c = " + num(cal.fracture_energy, 4) +
+        " J/m^2, K_IC = sqrt(E G_c) = " + num(cal.K_IC / 1e6, 4) +
+        " MPa m^0.5 (plane stress, E = " + num(E / 1e9, 4) +
+        " GPa). At fixed E and sigma_t, G_c = " + num(cal.energy_per_r0, 4) +
+        " J/m^3 x r0 (proportional to r0; the bridge gives G_c(2 r0)/G_c(r0) = " +
+        num(fracture_energy_scaling(cal.material, 2.0), 6) + ")";
+    if (Gc_target)
+      text += "; the target G_c = " + num(*Gc_target, 4) + " J/m^2" +
+           (spec.K_IC ? " (K_IC = " + num(*spec.K_IC / 1e6, 4) + " MPa m^0.5)" : std::string()) +
+           " needs r0 = " + num(cal.r0_for_target, 4) + " m (now " + num(cal.material.r0, 4) +
+           " m), i.e. a " + num(spec.size_r0, 3) + " r0 specimen of " +
+           num(spec.size_r0 * cal.r0_for_target, 4) +
+           " m: strength and toughness fix r0, so the lattice spacing is a material length, not "
+           "a free resolution.";
+    else
+      text += "; no target G_c or K_IC was given.";
+    record.limits.push_back(text);
+  }
+  {
+    std::ostringstream b;
+    b << "# break parameter calibrated on the " << label(spec.test, spec.orientation)
+      << " test to " << cal.target << " Pa (validation/strength_calibration.cpp)\n";
+    bridge::write_bond_toml(cal.material, b);
+    record.result_toml += (record.result_toml.empty() ? "" : "\n") + b.str();
+  }
+  record.notes.push_back("strength calibration: " + num(std::chrono::duration<double>(
+                                                            std::chrono::steady_clock::now() - t0)
+                                                            .count(),
+                                                        3) +
+                         " s wall in all");
+  return cal;
+}
+
+} // namespace validation

@@ -1,0 +1,36 @@
+// The [strength] table of a calibration spec (doc/calibration_strength.md): which virtual test
+// the break parameter is calibrated on, its target, the specimen size and the loading.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <toml++/toml.h>
+
+#include "strength_test.hpp"
+
+namespace validation {
+
+struct StrengthSpec {
+  StrengthTest test = StrengthTest::Brazilian;
+  LoadOrientation orientation = LoadOrientation::Across;
+  std::optional<double> target; // [Pa]; unset: the material's tensile strength (bridge)
+  double size_r0 = 36;          // disc diameter / bar width [r0]
+  double bar_length = 3;        // bar length between grips / width [-]
+  double tolerance = 0.02;      // |strength / target - 1| to stop [-]
+  int max_iterations = 12;
+  LoadingOptions loading;       // transit_times from `loading`
+  // Fracture toughness to compare the calibrated bond with (at most one): G_c [J/m^2] or
+  // K_IC [Pa m^0.5] (G_c = K_IC^2 / E, plane stress).
+  std::optional<double> G_c, K_IC;
+};
+
+// Reads a [strength] table with pm's checked-key reader: every key's file:line on error,
+// unknown keys named (pm::CaseError). `where` is the table's name in messages ("strength").
+//   test = "brazilian" | "tension"      orientation = "across" | "along"
+//   target = <Pa> | "sigma_t"           size_r0, bar_length, tolerance, max_iterations,
+//   loading = <transit times to failure>, quasi_static_tolerance, G_c | K_IC
+StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file,
+                                     const std::string& where = "strength");
+
+} // namespace validation

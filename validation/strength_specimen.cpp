@@ -1,0 +1,215 @@
+#include "strength_specimen.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "bridge/forward_report.hpp"
+
+namespace validation {
+namespace {
+
+// pm anchors the hex2d lattice at the lower corner of the specimen's bounding box: site
+// (i, j) at lo + ((i + (j odd) / 2) r0, j h), h = sqrt(3)/2 r0 (pm/lattice.cpp). Every shape
+// below puts that corner at (0, 0), so the sites are known here before pm builds them.
+struct Hex {
+  double r0, h;
+  double x(int i, int j) const { return (i + 0.5 * (j & 1)) * r0; }
+  double y(int j) const { return j * h; }
+};
+
+// Extent of the flattened disc (radius R, flats at R cos(alpha) across the load axis) centred
+// on the site (ic, jc), jc even: the largest row offset and the largest x offset of a site
+// inside (pm keeps sites within 1e-6 r0). `axis` is the load axis (flats normal to it).
+void disc_extent(const Hex& g, double R, double cut, int axis, int& rows, double& x_half) {
+  rows = 0;
+  x_half = 0;
+  const double tol = 1e-6 * g.r0;
+  for (int dj = 0; dj * g.h <= R + tol; ++dj) {
+    if (axis == 1 && dj * g.h > cut + tol)
+      break;
+    double half = std::sqrt(std::max(0.0, (R + tol) * (R + tol) - dj * g.h * dj * g.h));
+    if (axis == 0)
+      half = std::min(half, cut + tol);
+    const double shift = (dj & 1) ? 0.5 * g.r0 : 0.0;
+    // largest |x| among shift + n r0 (n integer) with |x| <= half
+    const double xmax = shift + std::floor((half - shift) / g.r0 + 1e-12) * g.r0;
+    if (xmax < -1e-12 * g.r0)
+      continue; // no site in this row
+    rows = dj;
+    x_half = std::max(x_half, xmax);
+  }
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(12);
+  s << v;
+  return s.str();
+}
+
+std::string rect(double x0, double y0, double x1, double y1) {
+  return "{ type = \"rectangle\", lo = [" + num(x0) + ", " + num(y0) + "], hi = [" + num(x1) +
+         ", " + num(y1) + "] }";
+}
+
+// v(t): 0 -> v over the ramp, then constant.
+std::string ramp(double v, const SpecimenOptions& o) {
+  return "{ t = [0.0, " + num(o.ramp_time) + ", " + num(std::max(o.end_time, o.ramp_time) * 2) +
+         "], value = [0.0, " + num(v) + ", " + num(v) + "] }";
+}
+
+} // namespace
+
+std::string to_string(StrengthTest t) {
+  return t == StrengthTest::Brazilian ? "brazilian" : "tension";
+}
+std::string to_string(LoadOrientation o) {
+  return o == LoadOrientation::Across ? "across" : "along";
+}
+
+std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenOptions& o,
+                               SpecimenGeometry* geometry) {
+  bridge::validate(m);
+  if (m.lattice != pm::LatticeKind::Hex2D)
+    throw std::invalid_argument("the strength specimens are hex2d plates");
+  if (!(o.size_r0 >= 8) || !(o.speed > 0) || !(o.ramp_time >= 0) || !(o.end_time > 0) ||
+      o.platen_rows < 1 || o.grip_rows < 1 || !(o.bar_length >= 1))
+    throw std::invalid_argument("strength specimen: size >= 8 r0, speed > 0, end time > 0, "
+                                "platen and grip rows >= 1 and bar length >= 1 width expected");
+  const Hex g{m.r0, std::sqrt(3.0) / 2.0 * m.r0};
+  const bool across = o.orientation == LoadOrientation::Across;
+  const std::string rock = m.bond.phase_a;
+  if (m.bond.phase_b != rock || rock == "platen")
+    throw std::invalid_argument("strength specimen: a single-phase bond other than 'platen'");
+
+  SpecimenGeometry geo;
+  geo.axis = across ? 1 : 0;
+  std::ostringstream t;
+  t.precision(12);
+  t << "# Virtual strength test (validation/strength_specimen.cpp): " << to_string(o.test)
+    << ", load " << to_string(o.orientation) << " the lattice rows.\n";
+  t << "[run]\nname = \"" << o.name << "\"\nend_time = " << o.end_time << "\n\n";
+  t << "[lattice]\nkind = \"hex2d\"\nr0 = " << m.r0 << "\nthickness = " << m.thickness << "\n\n";
+  t << "[[phase]]\nname = \"" << rock << "\"\ndensity = " << m.density << "\n\n";
+  bridge::write_bond_toml(m, t);
+  t << "\n";
+
+  std::string specimen_shape, top_region, bottom_region, vtop, vbottom;
+  const double v = o.speed; // the top end moves, the bottom end is held
+  if (o.test == StrengthTest::Brazilian) {
+    const double R = 0.5 * o.size_r0 * m.r0;
+    const double cut = R * std::cos(o.flat_angle);
+    int rows = 0;
+    double x_half = 0;
+    disc_extent(g, R, cut, geo.axis, rows, x_half);
+    const int np = o.platen_rows;
+    int ic = 0, jc = 0;
+    std::string top_rect, bottom_rect;
+    if (across) {
+      // Platen rows j = 0..np-1 below the disc's lowest row, np rows above its highest: the
+      // platens' nearest sites are lattice neighbours (r0) of the disc's end facets.
+      ic = int(std::ceil(R / m.r0)) + 1;
+      jc = np + rows;
+      if (jc & 1) { // keep the centre row even (x_half was computed for an even centre row)
+        ++jc;
+        // one extra platen row below keeps the disc touching the bottom platen
+      }
+      const double W = 2.0 * ic * m.r0;
+      const int bottom_top_row = jc - rows - 1;
+      bottom_rect = rect(0, 0, W, g.y(bottom_top_row) + 0.5 * g.h);
+      top_rect = rect(0, g.y(jc + rows) + 0.5 * g.h, W, g.y(jc + rows + np) + 0.5 * g.h);
+    } else {
+      // Platen sites at x <= cx - x_half - 0.75 r0 and x >= cx + x_half + 0.75 r0: in the rows
+      // where the disc reaches x_half its outermost site has a platen neighbour at r0.
+      jc = int(std::ceil(R / g.h)) + 1;
+      if (jc & 1)
+        ++jc;
+      ic = int(std::ceil((x_half + 0.75 * m.r0 + (np - 0.5) * m.r0) / m.r0));
+      const double cx = ic * m.r0;
+      const double H = 2.0 * jc * g.h;
+      bottom_rect = rect(0, 0, cx - x_half - 0.75 * m.r0, H);
+      top_rect = rect(cx + x_half + 0.75 * m.r0, 0, cx + x_half + 0.75 * m.r0 + (np - 0.5) * m.r0,
+                      H);
+    }
+    const double cx = g.x(ic, jc), cy = g.y(jc);
+    geo.diameter = 2 * R;
+    geo.load_length = 2 * R;
+    // The flats: the disc cut by a slab |x_load - c| <= R cos(alpha).
+    const double big = 4 * R;
+    const std::string slab = across ? rect(cx - big, cy - cut, cx + big, cy + cut)
+                                    : rect(cx - cut, cy - big, cx + cut, cy + big);
+    const std::string disc = "{ type = \"intersection\", of = [{ type = \"disc\", center = [" +
+                             num(cx) + ", " + num(cy) + "], radius = " + num(R) + " }, " + slab +
+                             "] }";
+    specimen_shape = "{ type = \"union\", of = [" + disc + ", " + bottom_rect + ", " + top_rect + "] }";
+    t << "[[phase]]\nname = \"platen\"\ndensity = " << m.density << "\n\n";
+    // Rigid platens (every particle prescribed): their own bonds never break and carry no
+    // load; they touch the disc only through the contact law.
+    t << "[[bond]]\nname = \"platen\"\nphases = [\"platen\", \"platen\"]\np = "
+      << m.bond.nearest.p << "\nq = " << m.bond.nearest.q
+      << "\nk = " << bridge::resolve_shells(m)[0].law.stiffness(m.r0) << "\nbreak = \"never\"\n\n";
+    t << "[[contact_pair]]\nphases = [\"platen\", \"" << rock << "\"]\n\n";
+    // Contact from the lattice spacing on: a platen site one r0 from a disc site starts to
+    // push as soon as the gap closes (k_c = the bond's k, the default); broken disc bonds
+    // also resist closing.
+    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0 << "\n\n";
+    t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";
+    t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << bottom_rect << "\n\n";
+    t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << top_rect << "\n\n";
+    top_region = top_rect;
+    bottom_region = bottom_rect;
+    // Compression: the top (right) platen moves down (left), the bottom one is held; both
+    // rigid (every component prescribed).
+    const std::string zero = "0.0";
+    vtop = across ? "vx = " + zero + "\nvy = " + ramp(-v, o) : "vx = " + ramp(-v, o) + "\nvy = " + zero;
+    vbottom = "vx = 0.0\nvy = 0.0";
+  } else {
+    const double W = o.size_r0 * m.r0;
+    const int ng = o.grip_rows;
+    if (across) {
+      // Bar along y: rows j = 0..nr-1, grips the ng lowest and highest rows.
+      const int nr = int(std::lround(o.bar_length * W / g.h)) + 2 * ng;
+      const double top = g.y(nr - 1);
+      specimen_shape = rect(0, 0, W, top);
+      bottom_region = rect(-m.r0, -0.5 * g.h, W + m.r0, g.y(ng - 1) + 0.5 * g.h);
+      top_region = rect(-m.r0, g.y(nr - ng) - 0.5 * g.h, W + m.r0, top + 0.5 * g.h);
+      geo.load_length = top - 2 * g.y(ng - 1);
+      vtop = "vy = " + ramp(v, o);
+      vbottom = "vy = 0.0";
+    } else {
+      // Bar along x: rows j = 0..nr-1 spanning the width; grips the outer columns.
+      const int nr = int(std::lround(W / g.h)) + 1;
+      const int n = int(std::lround(o.bar_length * W / m.r0)) + 2 * ng;
+      const double L = n * m.r0, H = g.y(nr - 1);
+      specimen_shape = rect(0, 0, L, H);
+      const double grip = (ng - 0.75) * m.r0;
+      bottom_region = rect(-0.5 * m.r0, -0.5 * g.h, grip, H + 0.5 * g.h);
+      top_region = rect(L - grip, -0.5 * g.h, L + 0.5 * m.r0, H + 0.5 * g.h);
+      geo.load_length = L - 2 * grip;
+      vtop = "vx = " + ramp(v, o);
+      vbottom = "vx = 0.0";
+    }
+    geo.width = W;
+    t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";
+  }
+  t << "[[group]]\nname = \"top\"\nregion = " << top_region << "\n\n";
+  t << "[[group]]\nname = \"bottom\"\nregion = " << bottom_region << "\n\n";
+  t << "[[boundary]]\ngroup = \"top\"\ntype = \"velocity\"\n" << vtop << "\n\n";
+  t << "[[boundary]]\ngroup = \"bottom\"\ntype = \"velocity\"\n" << vbottom << "\n\n";
+  t << "[[probe]]\nname = \"top\"\ntype = \"group\"\ngroup = \"top\"\n\n";
+  t << "[[probe]]\nname = \"bottom\"\ntype = \"group\"\ngroup = \"bottom\"\n\n";
+  t << "[output]\nbreak_events = false\n";
+  if (!o.frame_times.empty()) {
+    t << "frame_times = [";
+    for (std::size_t k = 0; k < o.frame_times.size(); ++k)
+      t << (k ? ", " : "") << o.frame_times[k];
+    t << "]\n";
+  }
+  if (geometry)
+    *geometry = geo;
+  return t.str();
+}
+
+} // namespace validation

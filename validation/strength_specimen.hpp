@@ -1,0 +1,58 @@
+// Virtual strength specimens as pm cases: a Brazilian disc between two rigid platens and a
+// direct-tension bar pulled by its end grips, on the hex2d lattice (rows along x), loaded
+// across the rows (along y) or along them (along x). The loading is rotated, not the
+// lattice. Each specimen is written as case TOML text, so it runs through the same case
+// reader, run plan and output as `pmfrag run` (doc/calibration_strength.md).
+#pragma once
+
+#include <string>
+
+#include "bridge/lattice_material.hpp"
+
+namespace validation {
+
+enum class StrengthTest { Brazilian, Tension };
+// Across: load along y, across the lattice rows; Along: load along x, along the rows.
+enum class LoadOrientation { Across, Along };
+
+std::string to_string(StrengthTest t);     // "brazilian", "tension"
+std::string to_string(LoadOrientation o);  // "across", "along"
+
+// Geometry in units of r0, and how the load is applied in time.
+struct SpecimenOptions {
+  StrengthTest test = StrengthTest::Brazilian;
+  LoadOrientation orientation = LoadOrientation::Across;
+  double size_r0 = 36;      // disc diameter / bar width [r0]
+  double bar_length = 3;    // bar length between the grips / bar width [-]
+  int platen_rows = 2;      // rows (across) or columns (along) of each rigid platen
+  // Brazilian disc: flats of half-angle alpha [rad] where the platens bear (a flattened
+  // Brazilian disc), so that several lattice rows touch the platen, not one site.
+  double flat_angle = 10.0 * 3.14159265358979323846 / 180.0;
+  int grip_rows = 3;        // lattice rows (columns) of each tension grip
+  // Loading: the top (high) end approaches (disc) or leaves (bar) the held bottom (low) end at
+  // a speed that ramps linearly from 0 to `speed` over `ramp_time`, then stays constant. The
+  // one-sided drive keeps the test honest: a symmetric drive would make the two reactions
+  // equal by symmetry whatever the rate.
+  double speed = 0;        // relative end speed [m/s]
+  double ramp_time = 0;    // [s]
+  double end_time = 0;     // [s]
+  std::string name = "strength";
+  std::vector<double> frame_times; // [s]; empty: the case's default frames
+};
+
+// Geometry facts the driver needs beside the case: the load axis (0 = x, 1 = y), the
+// specimen's length along the load (for the wave transit time), and the stress measure.
+struct SpecimenGeometry {
+  int axis = 1;
+  double load_length = 0; // disc diameter or the bar's length between the grips [m]
+  double diameter = 0;    // disc: 2 R of the shape [m]
+  double width = 0;       // bar: nominal width [m]
+};
+
+// The case text (one [[bond]] from the material, a rigid "platen" phase for the disc with a
+// contact-only pair, groups "top" and "bottom" at the high and low end of the load axis,
+// probes on both). Throws std::invalid_argument on bad options.
+std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenOptions& o,
+                               SpecimenGeometry* geometry = nullptr);
+
+} // namespace validation

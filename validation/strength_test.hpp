@@ -1,0 +1,86 @@
+// The quasi-static driver of one virtual strength test: builds the specimen case
+// (strength_specimen.hpp), steps it in-process, records the force-displacement curve from the
+// group probes on both ends, and stops at the first macroscopic force drop. The load rate is
+// chosen from the wave transit time; the test is quasi-static when the two end reactions agree
+// (doc/calibration_strength.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bridge/lattice_material.hpp"
+#include "strength_specimen.hpp"
+
+namespace validation {
+
+struct LoadingOptions {
+  // The estimated failure is reached after this many longitudinal wave transit times
+  // t_w = (length along the load) / c_L.
+  double transit_times = 40;
+  double ramp_transits = 4;  // the end speed ramps from 0 over this many transit times
+  double drop = 0.3;         // failure: the force falls below (1 - drop) x its maximum
+  double time_limit = 4;     // give up at this multiple of the estimated failure time
+  // Quasi-static criterion: |F_top / F_bottom - 1| <= tolerance on every step from the first
+  // time the mean force reaches `quasi_static_from` x the peak, up to the peak.
+  double quasi_static_from = 0.25;
+  double quasi_static_tolerance = 0.02;
+  // A test whose peak comes before half the intended transit times is run again slower
+  // (speed scaled to hit `transit_times`), at most this often.
+  int retries = 2;
+};
+
+struct CurvePoint {
+  double time = 0;         // [s]
+  double displacement = 0; // approach (disc) or separation (bar) of the two ends [m]
+  double top = 0;          // reaction on the high end along the load axis [N] (> 0 loading)
+  double bottom = 0;       // reaction on the low end [N]
+  double stress = 0;       // the test's stress from the mean of the two [Pa]
+  std::uint64_t broken = 0;
+};
+
+struct StrengthResult {
+  StrengthTest test = StrengthTest::Brazilian;
+  LoadOrientation orientation = LoadOrientation::Across;
+  double critical_stretch = 0; // of the bond used [-]
+  double strength = 0;         // peak stress [Pa]: 2 F/(pi D t) or F/(W t)
+  double peak_force = 0;       // mean of the two ends at the peak [N]
+  double peak_time = 0, peak_displacement = 0;
+  double reaction_ratio_at_peak = 0; // F_top / F_bottom at the peak
+  double max_reaction_mismatch = 0;  // max |F_top/F_bottom - 1| over the compared window
+  bool quasi_static = false;
+  double transit_time = 0;     // t_w [s]
+  double transits_to_peak = 0; // peak_time / t_w
+  double first_break_stress = 0; // stress on the step the first bond broke [Pa]
+  double first_break_x = 0, first_break_y = 0; // its bond's midpoint from the specimen centre [r0]
+  double estimate = 0;         // elastic estimate of the strength [Pa]
+  double speed = 0;            // relative end speed after the ramp [m/s]
+  double stress_per_force = 0; // stress = stress_per_force * F [1/m^2]
+  double stop_time = 0;        // [s]
+  std::uint64_t steps = 0;
+  int runs = 0;                // runs needed (1 + slower reruns)
+  double wall_seconds = 0;     // of all runs
+  std::size_t particles = 0;
+  std::vector<CurvePoint> curve;
+  std::string case_toml;       // the case of the final run
+  std::string csv_file, run_file; // names relative to out_dir (when written)
+};
+
+// Elastic estimates from the bond's critical stretch s_c (or peak strain) and the lattice's
+// small-strain compliance S: the stress state at the point that fails first, per unit of the
+// test stress (tension bar: uniaxial; Brazilian disc centre: +1 across the load, -3 along it),
+// its strain e = S sigma, and the stretch n.e.n of each bond direction n; the strength is
+// s_c over the largest stretch (maximum-strain criterion). Tension uses the bridge's nonlinear
+// Cauchy-Born uniaxial strength instead.
+double elastic_strength_estimate(const bridge::LatticeMaterial& m, StrengthTest test,
+                                 LoadOrientation orientation);
+
+// Runs one test. `options` gives the specimen (test, orientation, size); its speed, ramp and
+// end time are chosen here from `loading`. out_dir empty: nothing is written; otherwise
+// NAME.csv (time, displacement, top, bottom, stress, broken) and the run file NAME.h5 (a second
+// pass with frames at 0, the peak and the end) are written there. threads <= 0: as set.
+StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptions options,
+                                 const LoadingOptions& loading, const std::string& out_dir,
+                                 int threads = 1);
+
+} // namespace validation
