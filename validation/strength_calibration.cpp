@@ -53,6 +53,7 @@ SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientati
   so.orientation = o;
   so.size_r0 = spec.size_r0;
   so.bar_length = spec.bar_length;
+  so.flat_angle = spec.flat_angle * 3.14159265358979323846 / 180.0;
   so.name = to_string(t) + "_" + to_string(o);
   return so;
 }
@@ -187,17 +188,20 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
   }
   for (const StrengthResult& r : cal.results) {
     const std::string l = label(r.test, r.orientation);
+    // Quasi-static: the absolute mismatch of the two end reactions up to the peak.
     record.checks.push_back(relative_check(
-        l + ": F_top / F_bottom at the peak", r.reaction_ratio_at_peak, 1.0, "-",
+        l + ": max |F_top / F_bottom - 1| up to the peak", r.max_reaction_mismatch, 0.0, "-",
         spec.loading.quasi_static_tolerance,
-        "quasi-static: largest |F_top/F_bottom - 1| from " +
-            num(spec.loading.quasi_static_from) + " x peak to the peak = " +
-            num(r.max_reaction_mismatch, 3) + "; peak after " + num(r.transits_to_peak, 3) +
+        "quasi-static criterion from " + num(spec.loading.quasi_static_from) +
+            " x peak force to the peak (absolute); F_top / F_bottom at the peak = " +
+            num(r.reaction_ratio_at_peak, 5) + "; peak after " + num(r.transits_to_peak, 3) +
             " wave transit times"));
-    record.notes.push_back(l + ": strength " + mpa(r.strength) + " (elastic maximum-strain "
-                           "estimate " + mpa(r.estimate) + "), peak force " +
+    record.notes.push_back(l + ": strength " + mpa(r.strength) + " (elastic estimate " +
+                           mpa(r.estimate) + "), peak force " +
                            num(r.peak_force) + " N at " + num(r.peak_displacement, 4) +
-                           " m, first bond broke at " + mpa(r.first_break_stress) + "; " +
+                           " m, first bond broke at " + mpa(r.first_break_stress) + " at (" +
+                           num(r.first_break_x, 3) + ", " + num(r.first_break_y, 3) +
+                           ") r0 from the centre; " +
                            std::to_string(r.particles) + " particles, " +
                            std::to_string(r.steps) + " steps, " + num(r.wall_seconds, 3) + " s");
     if (!r.csv_file.empty()) {
@@ -217,6 +221,9 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
       record.runs.push_back({l + " at the peak", r.run_file, r.peak_time, "strength"});
       record.runs.push_back({l + " after the drop", r.run_file, r.stop_time, "strength"});
       record.files.push_back(r.run_file);
+      const std::string stem = r.run_file.substr(0, r.run_file.size() - 3); // NAME.h5
+      record.files.push_back(stem + ".xmf");
+      record.files.push_back(stem + "_series.csv");
     }
   }
   record.limits.push_back(

@@ -121,16 +121,17 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       bottom_rect = rect(0, 0, W, g.y(bottom_top_row) + 0.5 * g.h);
       top_rect = rect(0, g.y(jc + rows) + 0.5 * g.h, W, g.y(jc + rows + np) + 0.5 * g.h);
     } else {
-      // Platen sites at x <= cx - x_half - 0.75 r0 and x >= cx + x_half + 0.75 r0: in the rows
-      // where the disc reaches x_half its outermost site has a platen neighbour at r0.
+      // Platen sites at x <= cx - x_half - r0/4 and x >= cx + x_half + r0/4: the platen's face
+      // is the lattice's own zig-zag face, so every row at the flat has a platen site one r0
+      // away (as across, where the platen's first row is the disc's next row).
       jc = int(std::ceil(R / g.h)) + 1;
       if (jc & 1)
         ++jc;
-      ic = int(std::ceil((x_half + 0.75 * m.r0 + (np - 0.5) * m.r0) / m.r0));
+      ic = int(std::ceil((x_half + 0.25 * m.r0 + (np - 0.5) * m.r0) / m.r0)) + 1;
       const double cx = ic * m.r0;
       const double H = 2.0 * jc * g.h;
-      bottom_rect = rect(0, 0, cx - x_half - 0.75 * m.r0, H);
-      top_rect = rect(cx + x_half + 0.75 * m.r0, 0, cx + x_half + 0.75 * m.r0 + (np - 0.5) * m.r0,
+      bottom_rect = rect(0, 0, cx - x_half - 0.25 * m.r0, H);
+      top_rect = rect(cx + x_half + 0.25 * m.r0, 0, cx + x_half + 0.25 * m.r0 + (np - 0.25) * m.r0,
                       H);
     }
     const double cx = g.x(ic, jc), cy = g.y(jc);

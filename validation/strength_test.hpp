@@ -17,7 +17,7 @@ namespace validation {
 struct LoadingOptions {
   // The estimated failure is reached after this many longitudinal wave transit times
   // t_w = (length along the load) / c_L.
-  double transit_times = 40;
+  double transit_times = 60;
   double ramp_transits = 4;  // the end speed ramps from 0 over this many transit times
   double drop = 0.3;         // failure: the force falls below (1 - drop) x its maximum
   double time_limit = 4;     // give up at this multiple of the estimated failure time

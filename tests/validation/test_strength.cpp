@@ -1,28 +1,230 @@
+// Virtual strength tests (validation/strength_*.hpp): the specimen cases, the quasi-static
+// driver against the elastic maximum-strain estimate, the orientation dependence, the
+// calibration loop and its record, the [strength] spec parser and the fracture-energy scaling.
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
+
 #include "bridge/calibration.hpp"
-#include "validation/strength_test.hpp"
+#include "pm/case/case_file.hpp"
+#include "pm/case/toml_reader.hpp"
+#include "pm/errors.hpp"
+#include "pm/run/run_plan.hpp"
+#include "validation/strength_calibration.hpp"
 
 using namespace validation;
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A rock bond by the bridge: E = 30 GPa, sigma_t = 10 MPa, rho = 2650, r0 = 2 mm, t = r0.
 bridge::LatticeMaterial rock() {
   bridge::CalibrationTarget t;
-  t.E = 3e10; t.sigma_t = 1e7; t.density = 2650; t.r0 = 0.002; t.p = 7; t.q = 14;
+  t.E = 3e10;
+  t.sigma_t = 1e7;
+  t.density = 2650;
+  t.r0 = 0.002;
+  t.p = 7;
+  t.q = 14;
   return bridge::calibrate(t).material;
 }
+
+SpecimenOptions options(StrengthTest t, LoadOrientation o, double size) {
+  SpecimenOptions so;
+  so.test = t;
+  so.orientation = o;
+  so.size_r0 = size;
+  so.name = to_string(t) + "_" + to_string(o);
+  return so;
 }
 
-TEST(Strength, Probe) {
-  const auto m = rock();
-  for (auto test : {StrengthTest::Brazilian, StrengthTest::Tension})
-    for (auto o : {LoadOrientation::Across, LoadOrientation::Along}) {
-      SpecimenOptions so; so.test = test; so.orientation = o; so.size_r0 = 36;
-      so.name = to_string(test) + "_" + to_string(o);
-      LoadingOptions L;
-      StrengthResult r = run_strength_test(m, so, L, "", 1);
-      std::cout << so.name << " sigma " << r.strength/1e6 << " est " << r.estimate/1e6 << " ratio " << r.reaction_ratio_at_peak
-        << " mism " << r.max_reaction_mismatch << " transits " << r.transits_to_peak << " runs " << r.runs
-        << " first " << r.first_break_stress/1e6 << " at " << r.first_break_x << "," << r.first_break_y << " n " << r.particles << " steps " << r.steps << " wall " << r.wall_seconds << "\n";
+void print(const StrengthResult& r) {
+  std::cout << to_string(r.test) << " " << to_string(r.orientation) << ": strength "
+            << r.strength / 1e6 << " MPa (estimate " << r.estimate / 1e6 << "), ratio at peak "
+            << r.reaction_ratio_at_peak << ", max mismatch " << r.max_reaction_mismatch << ", "
+            << r.transits_to_peak << " transits, first break " << r.first_break_stress / 1e6
+            << " MPa at (" << r.first_break_x << ", " << r.first_break_y << ") r0, "
+            << r.particles << " particles, " << r.steps << " steps, " << r.runs << " runs, "
+            << r.wall_seconds << " s\n";
+}
+
+} // namespace
+
+// The disc case: the lattice disc holds the area of the shape (flats included), the platens
+// are rigid, and nothing is loaded at t = 0.
+TEST(StrengthSpecimen, DiscCaseHasTheDiscsAreaAndUnloadedPlatens) {
+  const bridge::LatticeMaterial m = rock();
+  for (LoadOrientation o : {LoadOrientation::Across, LoadOrientation::Along}) {
+    SpecimenOptions so = options(StrengthTest::Brazilian, o, 36);
+    so.speed = 1e-3;
+    so.ramp_time = 1e-6;
+    so.end_time = 1e-5;
+    SpecimenGeometry g;
+    const std::string text = strength_case_toml(m, so, &g);
+    pm::RunPlan plan = pm::make_run_plan(pm::read_case_text(text, "disc.toml"));
+    std::size_t rock_n = 0;
+    for (const auto& [phase, n] : plan.counts.particles_per_phase)
+      if (phase == m.bond.phase_a)
+        rock_n = n;
+    // Area of the disc with two flats of half-angle a: R^2 (pi - 2 (a - sin a cos a)).
+    const double R = 18 * m.r0, a = so.flat_angle;
+    const double area = R * R * (kPi - 2 * (a - std::sin(a) * std::cos(a)));
+    const double site = std::sqrt(3.0) / 2 * m.r0 * m.r0;
+    EXPECT_NEAR(double(rock_n) * site / area, 1.0, 0.03) << to_string(o);
+    EXPECT_EQ(g.axis, o == LoadOrientation::Across ? 1 : 0);
+    EXPECT_EQ(plan.counts.bonds_per_type.size(), 2u); // rock and platen, none between them
+    for (const pm::ResolvedProbe& p : plan.probes)
+      EXPECT_LT(norm(pm::probe_force(p, plan.simulation->state().particles)), 1e-6); // [N]
+  }
+}
+
+// The disc loaded across the rows splits at the centre stress of the maximum-strain estimate
+// (s_c over the worst bond stretch under sigma_xx = sigma, sigma_yy = -3 sigma, nu = 1/3:
+// sigma = E s_c / 2 = 5.02 MPa here) within 15 % (measured: +6 %, the bond law's softening
+// and the flats), nothing breaks below 0.9 of it, and the two platen reactions agree.
+TEST(StrengthTest, BrazilianAcrossSplitsAtTheMaximumStrainEstimate) {
+  const bridge::LatticeMaterial m = rock();
+  const StrengthResult r =
+      run_strength_test(m, options(StrengthTest::Brazilian, LoadOrientation::Across, 32), {}, "");
+  print(r);
+  EXPECT_NEAR(r.estimate, 3e10 * m.bond.critical_stretch / 2, 0.01 * r.estimate);
+  EXPECT_NEAR(r.strength / r.estimate, 1.0, 0.15);
+  for (const CurvePoint& c : r.curve) {
+    if (c.time <= r.peak_time && c.stress < 0.9 * r.estimate) {
+      EXPECT_EQ(c.broken, 0u) << "bond broken at " << c.stress << " Pa";
     }
+  }
+  EXPECT_GE(r.first_break_stress, 0.9 * r.estimate);
+  EXPECT_TRUE(r.quasi_static) << r.max_reaction_mismatch;
+  EXPECT_NEAR(r.reaction_ratio_at_peak, 1.0, 0.02);
+  EXPECT_GE(r.transits_to_peak, 20.0);
+  // The crack starts inside the disc on the load line, not at a platen.
+  EXPECT_LT(std::abs(r.first_break_x), 2.0);
+  EXPECT_LT(std::abs(r.first_break_y), 0.75 * 16);
+}
+
+// The criterion can fail: loading in a few transit times (no slower rerun) leaves the two
+// reactions apart by more than 2 % before the peak.
+TEST(StrengthTest, FastLoadingFailsTheQuasiStaticCriterion) {
+  LoadingOptions fast;
+  fast.transit_times = 4;
+  fast.ramp_transits = 0.5;
+  fast.retries = 0;
+  const StrengthResult r = run_strength_test(
+      rock(), options(StrengthTest::Brazilian, LoadOrientation::Across, 32), fast, "");
+  print(r);
+  EXPECT_FALSE(r.quasi_static);
+  EXPECT_GT(r.max_reaction_mismatch, 0.02);
+}
+
+// Direct tension: across the rows the bar is stronger than along them (linear theory: the
+// bonds along the load stretch by the strain eps when pulled along x, by 2/3 eps when pulled
+// along y, so 1.5); the measured ratio is > 1, the strengths below the bridge's ideal-lattice
+// estimates (the bar breaks at its grip corners), and nothing breaks before 0.7 of them.
+TEST(StrengthTest, TensionAcrossTheRowsIsStrongerThanAlong) {
+  const bridge::LatticeMaterial m = rock();
+  const StrengthResult a =
+      run_strength_test(m, options(StrengthTest::Tension, LoadOrientation::Across, 16), {}, "");
+  const StrengthResult b =
+      run_strength_test(m, options(StrengthTest::Tension, LoadOrientation::Along, 16), {}, "");
+  print(a);
+  print(b);
+  EXPECT_GT(a.strength / b.strength, 1.0);
+  EXPECT_NEAR(b.estimate, 1e7, 1e4); // the bridge's calibrated sigma_t is the along-row one
+  for (const StrengthResult* r : {&a, &b}) {
+    EXPECT_LE(r->strength, 1.01 * r->estimate);
+    EXPECT_GE(r->first_break_stress, 0.7 * r->estimate);
+    EXPECT_TRUE(r->quasi_static) << r->max_reaction_mismatch;
+  }
+}
+
+// The loop: calibrated on the Brazilian disc across the rows to 10 MPa, within 2 %; then the
+// other test and orientation with the same bond, and the record.
+TEST(StrengthCalibration, HitsTheTargetAndFillsTheRecord) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::filesystem::path dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "strength_cal";
+  std::filesystem::remove_all(dir);
+  StrengthSpec spec;
+  spec.target = 1e7;
+  spec.size_r0 = 24;
+  spec.bar_length = 2;
+  spec.K_IC = 1e6; // 1 MPa m^0.5
+  ReportRecord record;
+  const StrengthCalibration c = calibrate_strength(rock(), spec, dir.string(), record, 1);
+  for (const StrengthIteration& i : c.iterations)
+    std::cout << "  s = " << i.critical_stretch << " -> " << i.strength / 1e6 << " MPa ("
+              << i.wall_seconds << " s)\n";
+  for (const StrengthResult& r : c.results)
+    print(r);
+  for (const std::string& l : record.limits)
+    std::cout << "limit: " << l << "\n";
+  ASSERT_TRUE(c.converged);
+  EXPECT_LE(c.iterations.size(), std::size_t(spec.max_iterations));
+  EXPECT_NEAR(c.results.front().strength / 1e7, 1.0, 0.02);
+  EXPECT_EQ(c.material.bond.critical_stretch, c.iterations.back().critical_stretch);
+  // The disc is weaker than the bridge's tension estimate: the loop must raise s.
+  EXPECT_GT(c.material.bond.critical_stretch, c.start_stretch);
+  ASSERT_EQ(c.results.size(), 4u);
+  ASSERT_EQ(record.series.size(), 4u);
+  for (const Series& s : record.series) {
+    EXPECT_EQ(s.group, "strength");
+    EXPECT_TRUE(std::filesystem::exists(dir / s.file)) << s.file;
+  }
+  ASSERT_EQ(record.runs.size(), 8u);
+  for (const RunPicture& p : record.runs)
+    EXPECT_TRUE(std::filesystem::exists(dir / p.file)) << p.file;
+  ASSERT_EQ(record.limits.size(), 3u);
+  EXPECT_TRUE(record.checks.front().pass);
+  EXPECT_GT(c.orientation_spread_brazilian, 1.0);
+  EXPECT_GT(c.orientation_spread_tension, 1.0);
+  // K_IC = sqrt(E G_c); the target r0 scales the present one by G_c(target) / G_c.
+  EXPECT_NEAR(c.K_IC, std::sqrt(3e10 * c.fracture_energy), 1e-6 * c.K_IC);
+  EXPECT_NEAR(c.r0_for_target / 0.002, (1e12 / 3e10) / c.fracture_energy, 1e-9);
+  EXPECT_NE(record.result_toml.find("critical_stretch"), std::string::npos);
+  std::cout << "calibration wall time "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
+            << " s\n";
+}
+
+// G_c of the lattice at fixed E and sigma_t is proportional to r0 (bridge, recalibrated).
+TEST(StrengthCalibration, FractureEnergyScalesWithR0) {
+  const bridge::LatticeMaterial m = rock();
+  EXPECT_NEAR(fracture_energy_scaling(m, 2.0), 2.0, 1e-9);
+  EXPECT_NEAR(fracture_energy_scaling(m, 0.25), 0.25, 1e-9);
+}
+
+TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
+  toml::table t = pm::parse_toml_text(
+      "test = \"tension\"\norientation = \"along\"\ntarget = 8e6\nsize_r0 = 30\n"
+      "tolerance = 0.01\nloading = 60\nK_IC = 1.5e6\n",
+      "spec.toml");
+  const StrengthSpec s = strength_spec_from_toml(t, "spec.toml");
+  EXPECT_EQ(s.test, StrengthTest::Tension);
+  EXPECT_EQ(s.orientation, LoadOrientation::Along);
+  EXPECT_DOUBLE_EQ(*s.target, 8e6);
+  EXPECT_DOUBLE_EQ(s.size_r0, 30);
+  EXPECT_DOUBLE_EQ(s.tolerance, 0.01);
+  EXPECT_DOUBLE_EQ(s.loading.transit_times, 60);
+  EXPECT_DOUBLE_EQ(*s.K_IC, 1.5e6);
+  EXPECT_FALSE(s.G_c);
+
+  toml::table d = pm::parse_toml_text("target = \"sigma_t\"\n", "spec.toml");
+  const StrengthSpec defaults = strength_spec_from_toml(d, "spec.toml");
+  EXPECT_FALSE(defaults.target);
+  EXPECT_EQ(defaults.test, StrengthTest::Brazilian);
+
+  toml::table bad = pm::parse_toml_text("test = \"brazilian\"\ntolerence = 0.01\n", "spec.toml");
+  try {
+    strength_spec_from_toml(bad, "spec.toml");
+    FAIL() << "unknown key accepted";
+  } catch (const pm::CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("spec.toml:2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("tolerence"), std::string::npos) << e.what();
+  }
+  toml::table wrong = pm::parse_toml_text("test = \"shear\"\n", "spec.toml");
+  EXPECT_THROW(strength_spec_from_toml(wrong, "spec.toml"), pm::CaseError);
 }
