@@ -95,7 +95,8 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
     const auto a = std::chrono::steady_clock::now();
     const StrengthResult r = run_strength_test(with_stretch(m0, s), chosen, spec.loading, "", threads);
     cal.iterations.push_back(
-        {s, r.strength, std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count()});
+        {s, r.strength, r.max_reaction_mismatch,
+         std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count()});
     return r.strength;
   };
   auto done = [&](double sigma) { return std::abs(sigma / cal.target - 1) <= spec.tolerance; };

@@ -17,6 +17,7 @@ namespace validation {
 struct StrengthIteration {
   double critical_stretch = 0; // [-]
   double strength = 0;         // of the calibrated test [Pa]
+  double max_reaction_mismatch = 0; // the quasi-static measure of that run [-]
   double wall_seconds = 0;
 };
 

@@ -265,6 +265,19 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
     pm::CaseFile cf = pm::read_case_text(r.case_toml, o.name + ".toml");
     pm::RunPlan plan = pm::make_run_plan(cf);
     pm::RunOptions ro;
+    const pm::ResolvedProbe& top = probe_named(plan, "top");
+    const pm::ResolvedProbe& bottom = probe_named(plan, "bottom");
+    const std::uint64_t peak_step = pass.peak + 1; // curve point k is after step k + 1
+    const double sign = o.test == StrengthTest::Brazilian ? 1.0 : -1.0;
+    ro.callback_every = 1;
+    ro.callback = [&](const pm::Simulation& sim) {
+      if (sim.state().step == peak_step) {
+        const pm::Particles& p = sim.state().particles;
+        r.run_file_peak_force = 0.5 * sign *
+                                (pm::probe_force(top, p)[g.axis] - pm::probe_force(bottom, p)[g.axis]);
+      }
+      return true;
+    };
     ro.out_dir = out_dir;
     ro.progress = false;
     ro.overwrite = true;

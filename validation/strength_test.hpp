@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,9 @@ struct StrengthResult {
   std::vector<CurvePoint> curve;
   std::string case_toml;       // the case of the final run
   std::string csv_file, run_file; // names relative to out_dir (when written)
+  // The run file's pass retraces the measured one: its mean end force on the peak step
+  // (equal to peak_force for a deterministic run; NaN when no file was written) [N].
+  double run_file_peak_force = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Elastic estimates from the bond's critical stretch s_c (or peak strain) and the lattice's

@@ -177,6 +177,9 @@ TEST(StrengthCalibration, HitsTheTargetAndFillsTheRecord) {
   ASSERT_EQ(record.runs.size(), 8u);
   for (const RunPicture& p : record.runs)
     EXPECT_TRUE(std::filesystem::exists(dir / p.file)) << p.file;
+  // The run files retrace the measured passes (deterministic), so their frame is at the peak.
+  for (const StrengthResult& r : c.results)
+    EXPECT_NEAR(r.run_file_peak_force, r.peak_force, 1e-9 * r.peak_force);
   ASSERT_EQ(record.limits.size(), 3u);
   EXPECT_TRUE(record.checks.front().pass);
   EXPECT_GT(c.orientation_spread_brazilian, 1.0);
