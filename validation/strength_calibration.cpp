@@ -54,6 +54,7 @@ SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientati
   so.size_r0 = spec.size_r0;
   so.bar_length = spec.bar_length;
   so.flat_angle = spec.flat_angle * 3.14159265358979323846 / 180.0;
+  so.contact_stiffness = spec.contact_stiffness;
   so.name = to_string(t) + "_" + to_string(o);
   return so;
 }

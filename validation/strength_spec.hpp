@@ -18,6 +18,7 @@ struct StrengthSpec {
   double size_r0 = 36;          // disc diameter / bar width [r0]
   double bar_length = 3;        // bar length between grips / width [-]
   double flat_angle = 10;       // Brazilian disc: half-angle of the loaded flats [degrees]
+  double contact_stiffness = 1; // Brazilian disc: platen contact k_c / bond k [-]
   double tolerance = 0.02;      // |strength / target - 1| to stop [-]
   int max_iterations = 12;
   LoadingOptions loading;       // transit_times from `loading`
@@ -29,7 +30,8 @@ struct StrengthSpec {
 // Reads a [strength] table with pm's checked-key reader: every key's file:line on error,
 // unknown keys named (pm::CaseError). `where` is the table's name in messages ("strength").
 //   test = "brazilian" | "tension"      orientation = "across" | "along"
-//   target = <Pa> | "sigma_t"           size_r0, bar_length, flat_angle, tolerance, max_iterations,
+//   target = <Pa> | "sigma_t"           size_r0, bar_length, flat_angle, contact_stiffness,
+//   tolerance, max_iterations,
 //   loading = <transit times to failure>, quasi_static_tolerance, G_c | K_IC
 StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file,
                                      const std::string& where = "strength");

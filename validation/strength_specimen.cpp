@@ -155,7 +155,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     // Contact from the lattice spacing on: a platen site one r0 from a disc site starts to
     // push as soon as the gap closes (k_c = the bond's k, the default); broken disc bonds
     // also resist closing.
-    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0 << "\n\n";
+    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0 << "\nstiffness = "
+      << o.contact_stiffness * bridge::resolve_shells(m)[0].law.stiffness(m.r0) << "\n\n";
     t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << bottom_rect << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << top_rect << "\n\n";

@@ -28,6 +28,8 @@ struct SpecimenOptions {
   // Brazilian disc: flats of half-angle alpha [rad] where the platens bear (a flattened
   // Brazilian disc), so that several lattice rows touch the platen, not one site.
   double flat_angle = 10.0 * 3.14159265358979323846 / 180.0;
+  // Platen contact stiffness k_c over the bond's k at rest.
+  double contact_stiffness = 1.0;
   int grip_rows = 3;        // lattice rows (columns) of each tension grip
   // Loading: the top (high) end approaches (disc) or leaves (bar) the held bottom (low) end at
   // a speed that ramps linearly from 0 to `speed` over `ramp_time`, then stays constant. The

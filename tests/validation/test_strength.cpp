@@ -203,7 +203,7 @@ TEST(StrengthCalibration, FractureEnergyScalesWithR0) {
 TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
   toml::table t = pm::parse_toml_text(
       "test = \"tension\"\norientation = \"along\"\ntarget = 8e6\nsize_r0 = 30\n"
-      "tolerance = 0.01\nloading = 60\nK_IC = 1.5e6\n",
+      "tolerance = 0.01\nloading = 60\nK_IC = 1.5e6\ncontact_stiffness = 0.5\n",
       "spec.toml");
   const StrengthSpec s = strength_spec_from_toml(t, "spec.toml");
   EXPECT_EQ(s.test, StrengthTest::Tension);
@@ -213,6 +213,7 @@ TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
   EXPECT_DOUBLE_EQ(s.tolerance, 0.01);
   EXPECT_DOUBLE_EQ(s.loading.transit_times, 60);
   EXPECT_DOUBLE_EQ(*s.K_IC, 1.5e6);
+  EXPECT_DOUBLE_EQ(s.contact_stiffness, 0.5);
   EXPECT_FALSE(s.G_c);
 
   toml::table d = pm::parse_toml_text("target = \"sigma_t\"\n", "spec.toml");
