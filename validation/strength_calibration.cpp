@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <sstream>
 
@@ -178,6 +180,29 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
 
   // The record.
   const StrengthResult& main = cal.results.front();
+  if (!out_dir.empty()) {
+    const std::string name = "strength_iterations.csv";
+    const std::string path = (std::filesystem::path(out_dir) / name).string();
+    std::ofstream out(path);
+    out.precision(10);
+    out << "iteration,critical_stretch,strength,target,max_reaction_mismatch\n";
+    for (std::size_t k = 0; k < cal.iterations.size(); ++k)
+      out << k << "," << cal.iterations[k].critical_stretch << "," << cal.iterations[k].strength
+          << "," << cal.target << "," << cal.iterations[k].max_reaction_mismatch << "\n";
+    if (!out)
+      throw pm::OutputError("cannot write " + path);
+    Series se;
+    se.name = "strength_iterations";
+    se.title = "Break-parameter loop on the " + label(spec.test, spec.orientation) + " test";
+    se.file = name;
+    se.x = "critical_stretch";
+    se.y = {"strength", "target"};
+    se.xlabel = "critical stretch [-]";
+    se.ylabel = "strength [Pa]";
+    se.group = "strength";
+    record.series.push_back(se);
+    record.files.push_back(name);
+  }
   {
     std::ostringstream it;
     for (const StrengthIteration& i : cal.iterations)

@@ -111,11 +111,11 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       // Platen rows j = 0..np-1 below the disc's lowest row, np rows above its highest: the
       // platens' nearest sites are lattice neighbours (r0) of the disc's end facets.
       ic = int(std::ceil(R / m.r0)) + 1;
+      // The centre row is kept even (disc_extent assumes it); an odd np + rows gives the
+      // bottom platen one more row, still touching the disc's lowest row.
       jc = np + rows;
-      if (jc & 1) { // keep the centre row even (x_half was computed for an even centre row)
+      if (jc & 1)
         ++jc;
-        // one extra platen row below keeps the disc touching the bottom platen
-      }
       const double W = 2.0 * ic * m.r0;
       const int bottom_top_row = jc - rows - 1;
       bottom_rect = rect(0, 0, W, g.y(bottom_top_row) + 0.5 * g.h);

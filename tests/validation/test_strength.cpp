@@ -169,7 +169,7 @@ TEST(StrengthCalibration, HitsTheTargetAndFillsTheRecord) {
   // The disc is weaker than the bridge's tension estimate: the loop must raise s.
   EXPECT_GT(c.material.bond.critical_stretch, c.start_stretch);
   ASSERT_EQ(c.results.size(), 4u);
-  ASSERT_EQ(record.series.size(), 4u);
+  ASSERT_EQ(record.series.size(), 5u); // four curves and the loop
   for (const Series& s : record.series) {
     EXPECT_EQ(s.group, "strength");
     EXPECT_TRUE(std::filesystem::exists(dir / s.file)) << s.file;
