@@ -188,6 +188,10 @@ TEST(StrengthCalibration, HitsTheTargetAndFillsTheRecord) {
   EXPECT_NEAR(c.K_IC, std::sqrt(3e10 * c.fracture_energy), 1e-6 * c.K_IC);
   EXPECT_NEAR(c.r0_for_target / 0.002, (1e12 / 3e10) / c.fracture_energy, 1e-9);
   EXPECT_NE(record.result_toml.find("critical_stretch"), std::string::npos);
+  record.kind = "calibration";
+  record.title = "strength";
+  write_summary(dir.string(), record);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
   std::cout << "calibration wall time "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
             << " s\n";
