@@ -17,6 +17,7 @@
 #include "pm/build_info.hpp"
 #if PMFRAG_WITH_FEM
 #include "fem_reference/fem_cli.hpp"
+#include "validation/validate_cli.hpp"
 #endif
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
@@ -54,6 +55,11 @@ Usage:
   pmfrag fem static|dynamic CASE.toml [--out DIR] [--refine N] [--degree 1|2] [...]
       The deal.II linear-elastic reference solve of a case's specimen (doc/fem.md;
       `pmfrag fem --help` lists the options): VTU/PVD for ParaView and an HDF5 record.
+  pmfrag validate waves CASE.toml [--out DIR] [--threads N] [--mesh-size H] [...]
+      A pulse on one face of a hex2d rectangle run by the engine and the FEM reference: probe
+      histories, P/S arrivals against the analytic speeds, the PM-FEM L2 difference before
+      the first reflection, the lattice dispersion; CSVs and DIR/summary.json
+      (doc/validation.md; `pmfrag validate --help` lists the options).
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
@@ -285,6 +291,13 @@ int dispatch(std::vector<std::string> args) {
   if (cmd == "fem") {
 #if PMFRAG_WITH_FEM
     return fem::run_fem_command(args, std::cout, std::cerr);
+#else
+    throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
+#endif
+  }
+  if (cmd == "validate") {
+#if PMFRAG_WITH_FEM
+    return validation::run_validate_command(args, std::cout, std::cerr);
 #else
     throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
 #endif

@@ -5,6 +5,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
   report_record.cpp
+  arrival.cpp
+  lattice_dispersion.cpp
+  wave_validation.cpp
+  validate_cli.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,142 @@
+#include "validation/validate_cli.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+#include "bridge/case_targets.hpp"
+#include "pm/errors.hpp"
+#include "validation/wave_validation.hpp"
+
+namespace validation {
+
+const char* const kValidateUsage =
+    "usage: pmfrag validate waves CASE.toml [--out DIR] [--threads N] [--mesh-size H]\n"
+    "                             [--degree 1|2] [--fraction F] [--l2-tolerance X]\n"
+    "  A pulse on one face of a hex2d rectangle run by the engine and the FEM reference with\n"
+    "  the same loading: probe histories (DIR/waves_PROBE_L.csv, _T.csv), P and S arrivals\n"
+    "  against the analytic speeds (arrivals.csv), the PM-FEM L2 difference before the first\n"
+    "  reflection, the lattice dispersion (dispersion.csv) and DIR/summary.json for `pmfrag\n"
+    "  report` (doc/validation.md). DIR defaults to NAME_waves.\n"
+    "  --mesh-size H   FEM element size [m] (default r0)     --degree   FEM order (default 1)\n"
+    "  --fraction F    detector level, fraction of the peak (default 0.5)\n"
+    "  --l2-tolerance X  pass limit of the relative L2 (default 0.10)\n";
+
+namespace {
+
+double number(const std::string& key, const std::string& v) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(v, &used);
+    if (used == v.size())
+      return x;
+  } catch (const std::exception&) {
+  }
+  throw pm::UsageError("validate: " + key + " expects a number, got '" + v + "'");
+}
+
+int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  WaveOptions opt;
+  std::string case_path;
+  bool out_given = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& {
+      if (i + 1 >= args.size())
+        throw pm::UsageError("validate: " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--out") {
+      opt.out_dir = value(), out_given = true;
+    } else if (a == "--threads") {
+      const double n = number(a, value());
+      if (!(n >= 1 && n == static_cast<int>(n)))
+        throw pm::UsageError("validate: --threads expects a positive integer");
+      opt.threads = static_cast<int>(n);
+    } else if (a == "--mesh-size") {
+      opt.fem_mesh_size = number(a, value());
+      if (!(opt.fem_mesh_size > 0))
+        throw pm::UsageError("validate: --mesh-size must be positive");
+    } else if (a == "--degree") {
+      const double d = number(a, value());
+      if (d != 1 && d != 2)
+        throw pm::UsageError("validate: --degree must be 1 or 2");
+      opt.fem_degree = static_cast<unsigned>(d);
+    } else if (a == "--fraction") {
+      opt.fraction = number(a, value());
+      if (!(opt.fraction > 0 && opt.fraction < 1))
+        throw pm::UsageError("validate: --fraction must lie in (0, 1)");
+    } else if (a == "--l2-tolerance") {
+      opt.l2_tolerance = number(a, value());
+      if (!(opt.l2_tolerance > 0))
+        throw pm::UsageError("validate: --l2-tolerance must be positive");
+    } else if (!a.empty() && a[0] == '-') {
+      throw pm::UsageError("validate: unknown option '" + a + "'");
+    } else if (case_path.empty()) {
+      case_path = a;
+    } else {
+      throw pm::UsageError("validate: more than one case file given");
+    }
+  }
+  if (case_path.empty())
+    throw pm::UsageError("validate waves: no case file given");
+  const pm::CaseFile cf = bridge::read_resolved_case(case_path);
+  if (!out_given)
+    opt.out_dir = cf.name + "_waves";
+  const WaveResult r = run_wave_validation(cf, opt, err);
+  const double r0 = cf.model.specimen.r0;
+  out << std::setprecision(5) << "pmfrag validate waves: case '" << cf.name << "' (" << cf.path
+      << ")\n  c_L = " << r.c_L << " m/s, c_T = " << r.c_T << " m/s (bridge), t_ref P "
+      << r.t_ref_L << " s, S " << r.t_ref_T << " s\n";
+  out << "  PM " << r.particles << " particles, " << r.pm_steps << " steps, " << r.pm_wall_s
+      << " s;  FEM " << r.fem_dofs << " DoFs, " << r.fem_steps << " steps, " << r.fem_wall_s
+      << " s\n";
+  out << "  probe      depth[r0]  window[s]    P: t_pm       t_fem        S: t_pm       t_fem"
+         "        L2 P     L2 S\n";
+  for (const ProbeHistory& h : r.probes)
+    out << "  " << std::left << std::setw(10) << h.name << std::right << std::setw(9)
+        << h.depth / r0 << "  " << std::setw(11) << h.window_end << "  " << std::setw(11)
+        << h.pm_P.arrival.time << "  " << std::setw(11) << h.fem_P.arrival.time << "  "
+        << std::setw(11) << h.pm_S.arrival.time << "  " << std::setw(11) << h.fem_S.arrival.time
+        << "  " << std::setw(7) << h.l2_L << "  " << std::setw(7)
+        << (h.l2_T_valid ? h.l2_T : 0.0) << "\n";
+  int passed = 0;
+  for (const Check& c : r.record.checks) {
+    passed += c.pass;
+    out << "  " << (c.pass ? "pass " : "FAIL ") << c.quantity << ": " << c.value << " vs "
+        << c.reference << " " << c.unit << ", error " << c.error << " (tolerance " << c.tolerance
+        << ")\n";
+  }
+  for (const std::string& s : r.record.limits)
+    out << "  limit: " << s << "\n";
+  for (const std::string& s : r.record.notes)
+    out << "  note: " << s << "\n";
+  out << "  " << passed << " of " << r.record.checks.size() << " checks pass; files in "
+      << opt.out_dir << "\n";
+  return pm::kExitOk;
+}
+
+} // namespace
+
+int run_validate_command(const std::vector<std::string>& args, std::ostream& out,
+                         std::ostream& err) {
+  try {
+    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+      out << kValidateUsage;
+      return args.empty() ? pm::kExitUsage : pm::kExitOk;
+    }
+    if (args[0] == "waves")
+      return run_waves(args, out, err);
+    throw pm::UsageError("validate: unknown workflow '" + args[0] + "' (expected waves)");
+  } catch (const pm::UsageError& e) {
+    err << "pmfrag validate: " << e.what() << "\n" << kValidateUsage;
+    return e.exit_code();
+  } catch (const pm::Error& e) {
+    err << "pmfrag validate: " << e.kind() << ": " << e.what() << "\n";
+    return e.exit_code();
+  } catch (const std::exception& e) {
+    err << "pmfrag validate: internal error: " << e.what() << "\n";
+    return pm::kExitInternal;
+  }
+}
+
+} // namespace validation
