@@ -79,5 +79,6 @@ if(PMFRAG_BUILD_FEM)
   # The workflows that use pm, bridge and the FEM together (validation/).
   find_package(nlohmann_json 3.10 REQUIRED)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
+    validation/test_waves.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
 endif()

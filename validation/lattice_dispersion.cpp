@@ -25,9 +25,13 @@ Branches hex_branches(const HexSprings& s, double qx, double qy) {
   const double mean = (dxx + dyy) / 2, diff = (dxx - dyy) / 2;
   const double rad = std::sqrt(diff * diff + dxy * dxy);
   const double l1 = mean + rad, l2 = std::max(mean - rad, 0.0);
-  double vx = dxy, vy = l1 - dxx; // eigenvector of l1
-  if (std::abs(vx) + std::abs(vy) < 1e-300 * (1 + std::abs(l1)))
-    vx = dxx >= dyy ? 1 : 0, vy = dxx >= dyy ? 0 : 1;
+  // Eigenvector of l1: (dxy, l1 - dxx) or (l1 - dyy, dxy), whichever is longer (one of them
+  // vanishes when D is diagonal, e.g. q along a lattice axis).
+  double vx = dxy, vy = l1 - dxx;
+  if (std::hypot(l1 - dyy, dxy) > std::hypot(vx, vy))
+    vx = l1 - dyy, vy = dxy;
+  if (vx == 0 && vy == 0) // l1 = l2: isotropic point, either labelling is right
+    vx = qx, vy = qy;
   const double qn = std::hypot(qx, qy);
   const double cos_l1 = qn > 0 ? std::abs(vx * qx + vy * qy) / (std::hypot(vx, vy) * qn) : 1;
   Branches b;

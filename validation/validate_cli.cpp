@@ -19,7 +19,7 @@ const char* const kValidateUsage =
     "  report` (doc/validation.md). DIR defaults to NAME_waves.\n"
     "  --mesh-size H   FEM element size [m] (default r0)     --degree   FEM order (default 1)\n"
     "  --fraction F    detector level, fraction of the peak (default 0.5)\n"
-    "  --l2-tolerance X  pass limit of the relative L2 (default 0.10)\n";
+    "  --l2-tolerance X  pass limit of the relative L2 (default 0.03)\n";
 
 namespace {
 

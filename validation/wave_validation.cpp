@@ -200,6 +200,8 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
                                                           })))
       throw case_fault(cf, pulse_subject, "the pulse velocity must return to zero before [run] "
                                           "end_time (a pulse, not a step)");
+  if (!res.has_P && !res.has_S)
+    throw case_fault(cf, pulse_subject, "the pulse velocity is zero at every time");
   if (LL.nonzero)
     res.t_ref_L = detect_arrival(LL.t, LL.v, opt.fraction, cf.end_time).time;
   if (LT.nonzero)

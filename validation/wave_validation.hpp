@@ -31,7 +31,8 @@ struct WaveOptions {
   unsigned fem_degree = 1;    // Q1 or Q2
   double fraction = 0.5;      // detector: first crossing of fraction x peak
   double speed_tolerance = 0.02; // arrival speed vs analytic (issue 8, section 4)
-  double l2_tolerance = 0.10;    // relative L2 of PM - FEM before the first reflection
+  double l2_tolerance = 0.03;    // relative L2 of PM - FEM before the first reflection
+                                 // (measured 0.5 .. 1.4 % on the shipped cases)
 };
 
 // One wave (P or S) at one probe, from one model.
