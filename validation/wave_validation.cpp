@@ -400,7 +400,15 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
        << fmt(ds.springs.mass) << " kg. Phase speeds are within 1 % of the continuum for "
        << "wavelengths above " << fmt(ds.lambda_1pct_L / r0, 3) << " r0 (P) and "
        << fmt(ds.lambda_1pct_T / r0, 3) << " r0 (S); shorter waves are slower (zone edge at "
-       << (ax == 0 ? "2 r0" : "sqrt(3) r0") << ").";
+       << (ax == 0 ? "2 r0" : "sqrt(3) r0") << "). The other lattice axis ("
+       << (ax == 0 ? "y, across the rows" : "x, along the rows") << "): "
+       << fmt(wavelength_within(ds.springs, std::numbers::pi / 2 - ds.angle, true, 0.01) / r0, 3)
+       << " r0 (P), "
+       << fmt(wavelength_within(ds.springs, std::numbers::pi / 2 - ds.angle, false, 0.01) / r0, 3)
+       << " r0 (S). A wave of 5 r0 across the rows runs "
+       << fmt(100 * (1 - hex_speed_ratio(ds.springs, std::numbers::pi / 2, 5 * r0).longitudinal), 3)
+       << " % slow (the engine's measured phase speed there agrees to 0.1 %: "
+          "tests/validation/test_waves.cpp).";
   rec.limits.push_back(disp.str());
   std::ostringstream spec;
   spec << "The pulse's spectrum: 99 % of its energy lies at wavelengths above ";
@@ -447,9 +455,9 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
         rec.series.push_back(s);
       }
     }
-    std::vector<std::vector<double>> cols(12);
+    std::vector<std::vector<double>> cols(13);
     for (const ProbeHistory& h : res.probes) {
-      const double vals[12] = {h.depth,
+      const double vals[13] = {h.depth,
                                h.depth / r0,
                                h.window_end,
                                res.t_ref_L + h.depth / res.c_L,
@@ -460,13 +468,15 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
                                h.fem_S.arrival.time,
                                h.pm_P.speed / res.c_L - 1,
                                h.fem_P.speed / res.c_L - 1,
-                               h.pm_S.arrival.resolved ? h.pm_S.speed / res.c_T - 1 : 0};
-      for (int c = 0; c < 12; ++c)
+                               h.pm_S.arrival.resolved ? h.pm_S.speed / res.c_T - 1 : 0,
+                               h.fem_S.arrival.resolved ? h.fem_S.speed / res.c_T - 1 : 0};
+      for (int c = 0; c < 13; ++c)
         cols[c].push_back(vals[c]);
     }
     write_csv(path("arrivals.csv"),
               {"depth_m", "depth_r0", "window_end_s", "t_P_analytic", "t_P_pm", "t_P_fem",
-               "t_S_analytic", "t_S_pm", "t_S_fem", "err_c_P_pm", "err_c_P_fem", "err_c_S_pm"},
+               "t_S_analytic", "t_S_pm", "t_S_fem", "err_c_P_pm", "err_c_P_fem", "err_c_S_pm",
+               "err_c_S_fem"},
               cols);
     rec.series.push_back(Series{"arrivals", "Arrival times against depth (analytic: t_ref + d/c)",
                                 "arrivals.csv", "depth_r0",
