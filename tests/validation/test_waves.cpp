@@ -230,10 +230,20 @@ TEST(LatticeDispersion, MeasuredPhaseSpeedOfAMonochromaticWaveInTheEngine) {
 
 TEST(WaveValidation, RefusesACaseWithoutAPulse) {
   const double omega = 2 * kPi / 1e-6;
+  auto message = [](const pm::CaseFile& cf) -> std::string {
+    try {
+      run_wave_validation(cf, {}, std::cerr);
+    } catch (const pm::ModelError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
   const pm::CaseFile zero = pm::read_case_text(monochromatic_case(omega, 0.0, 4e-6, false), "z.toml");
-  EXPECT_THROW(run_wave_validation(zero, {}, std::cerr), pm::ModelError);
+  EXPECT_NE(message(zero).find("zero at every time"), std::string::npos) << message(zero);
   const pm::CaseFile step = pm::read_case_text(monochromatic_case(omega, 0.1, 4e-6, true), "s.toml");
-  EXPECT_THROW(run_wave_validation(step, {}, std::cerr), pm::ModelError);
+  const std::string m = message(step);
+  EXPECT_NE(m.find("return to zero"), std::string::npos) << m;
+  EXPECT_EQ(m.rfind("s.toml:", 0), 0u) << m; // points at the boundary's line
 }
 
 TEST(WaveValidation, ReducedCaseEndToEnd) {
