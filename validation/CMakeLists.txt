@@ -5,10 +5,14 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
   report_record.cpp
+  arrival.cpp
+  lattice_dispersion.cpp
   strength_calibration.cpp
   strength_spec.cpp
   strength_specimen.cpp
   strength_test.cpp
+  validate_cli.cpp
+  wave_validation.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
