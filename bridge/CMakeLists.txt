@@ -4,6 +4,7 @@
 # `bridge_case` is case-file handling and the CLI (needs pm_case).
 add_library(bridge
   bond_properties.cpp
+  bond_tangent.cpp
   calibration.cpp
   cauchy_born.cpp
   elastic_constants.cpp

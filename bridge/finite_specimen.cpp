@@ -8,6 +8,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include "bond_tangent.hpp"
 #include "forward_report.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/shapes.hpp"
@@ -50,31 +51,16 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
     near_grip = rows.begin()->second;
     far_grip = rows.rbegin()->second;
   }
-  // Linearised stiffness K (2n x 2n).
-  std::vector<Eigen::Triplet<double>> trip;
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < slots.stride; ++k) {
-      const std::size_t s = slots.slot(i, k);
-      const std::size_t j = slots.neighbour[s];
-      const int c = slots.bond_class[s];
-      if (c == 0 || j < i)
-        continue;
-      const pm::BondClass& bc = built.model.classes.classes[c];
-      const double kb = bc.law.stiffness(bc.rest_length);
-      Eigen::Vector2d d(p.x[0][j] - p.x[0][i], p.x[1][j] - p.x[1][i]);
-      d.normalize();
-      const Eigen::Matrix2d Kb = kb * d * d.transpose();
-      for (int a = 0; a < 2; ++a)
-        for (int bb = 0; bb < 2; ++bb) {
-          trip.emplace_back(2 * i + a, 2 * i + bb, Kb(a, bb));
-          trip.emplace_back(2 * j + a, 2 * j + bb, Kb(a, bb));
-          trip.emplace_back(2 * i + a, 2 * j + bb, -Kb(a, bb));
-          trip.emplace_back(2 * j + a, 2 * i + bb, -Kb(a, bb));
-        }
-    }
+  // Linearised stiffness K (2n x 2n): the shared bond assembly at the rest positions, where
+  // every bond is at its rest length (T = 0) and K_b = k n n^T.
+  Eigen::VectorXd x0(long(2 * n));
+  for (std::size_t i = 0; i < n; ++i) {
+    x0[long(2 * i)] = p.x[0][i];
+    x0[long(2 * i + 1)] = p.x[1][i];
+  }
+  const Eigen::SparseMatrix<double> K =
+      assemble_bond_system(slots, built.model.classes, 2, n, x0, Eigen::VectorXd::Zero(x0.size())).K;
   const long ndof = long(2 * n);
-  Eigen::SparseMatrix<double> K(ndof, ndof);
-  K.setFromTriplets(trip.begin(), trip.end());
 
   // Prescribed dofs and values.
   const int lateral = 1 - axis;

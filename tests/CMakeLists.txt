@@ -79,5 +79,7 @@ if(PMFRAG_BUILD_FEM)
   # The workflows that use pm, bridge and the FEM together (validation/).
   find_package(nlohmann_json 3.10 REQUIRED)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
+    validation/test_static_equilibrium.cpp validation/test_elastic_test.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
+  target_compile_options(test_validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 endif()

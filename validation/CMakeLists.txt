@@ -4,9 +4,14 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
+  elastic_test.cpp
+  fem_comparison.cpp
   report_record.cpp
+  static_equilibrium.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(validation PUBLIC pmfrag::pm pmfrag::bridge_case pmfrag::fem_case
                       PRIVATE pmfrag_options nlohmann_json::nlohmann_json)
+# Eigen's AVX-512 GEMM under GCC 12 (see bridge/CMakeLists.txt).
+target_compile_options(validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
