@@ -17,6 +17,7 @@
 #include "pm/build_info.hpp"
 #if PMFRAG_WITH_FEM
 #include "fem_reference/fem_cli.hpp"
+#include "validation/calibrate_command.hpp"
 #endif
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
@@ -54,6 +55,11 @@ Usage:
   pmfrag fem static|dynamic CASE.toml [--out DIR] [--refine N] [--degree 1|2] [...]
       The deal.II linear-elastic reference solve of a case's specimen (doc/fem.md;
       `pmfrag fem --help` lists the options): VTU/PVD for ParaView and an HDF5 record.
+  pmfrag calibrate SPEC_OR_CASE.toml [--out DIR] [--threads N]
+      Calibrate a bond to target properties and check it by virtual tests on pm-built
+      specimens (static uniaxial test vs the bridge and the deal.II continuum, size, (p, q)
+      and r0 sweeps), or test each phase of a case file (doc/calibration.md). Writes
+      DIR/calibration.h5, CSV tables, calibrated_bond.toml and summary.json.
   pmfrag bridge forward|inverse|md-map|sweep ...
       Lattice parameters <-> continuum properties and the four-condition calibration
       (doc/bridge.md; `pmfrag bridge help` lists the options).
@@ -285,6 +291,13 @@ int dispatch(std::vector<std::string> args) {
   if (cmd == "fem") {
 #if PMFRAG_WITH_FEM
     return fem::run_fem_command(args, std::cout, std::cerr);
+#else
+    throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
+#endif
+  }
+  if (cmd == "calibrate") {
+#if PMFRAG_WITH_FEM
+    return validation::run_calibrate_command(args, std::cout, std::cerr);
 #else
     throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
 #endif

@@ -4,6 +4,9 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
+  calibrate_command.cpp
+  calibration_output.cpp
+  calibration_spec.cpp
   elastic_test.cpp
   fem_comparison.cpp
   report_record.cpp
@@ -12,6 +15,6 @@ add_library(validation
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(validation PUBLIC pmfrag::pm pmfrag::bridge_case pmfrag::fem_case
-                      PRIVATE pmfrag_options nlohmann_json::nlohmann_json)
+                      PRIVATE pmfrag_options nlohmann_json::nlohmann_json hdf5::hdf5)
 # Eigen's AVX-512 GEMM under GCC 12 (see bridge/CMakeLists.txt).
 target_compile_options(validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})

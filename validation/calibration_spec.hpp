@@ -1,0 +1,48 @@
+// The calibration spec (`pmfrag calibrate SPEC.toml`, doc/calibration.md): target properties
+// of one lattice material, the virtual elastic test's specimen, and the sweeps. Read with
+// pm's checked TOML reader (file:line on every bad value, unknown keys named).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bridge/calibration.hpp"
+
+namespace validation {
+
+struct ElasticSettings {
+  double width_r0 = 40, height_r0 = 40, depth_r0 = 0; // nominal specimen [r0]; depth: bcc
+  double strain = 1e-4;
+  int axis = 1; // 0 x, 1 y, 2 z
+  double boundary_layer_r0 = 3;
+  double fem_cells_per_r0 = 0.5;
+};
+
+struct SweepSettings {
+  std::vector<double> sizes_r0;            // square (cube) specimens, same axis and strain
+  std::vector<std::pair<int, int>> pq;     // (p, q), recalibrated to the same targets
+  std::vector<double> r0_list;             // [m], at the calibrated G (not recalibrated)
+};
+
+struct CalibrationSpec {
+  std::string path, text;
+  std::string name;
+  bridge::CalibrationTarget target;
+  // The target nu as given. bcc3d: passed to the bridge (fixes k_next / k); hex2d: its nu is
+  // 1/3 (plane stress) by geometry, so the target is only compared (a limit), not imposed.
+  std::optional<double> nu;
+  std::optional<double> G_c;  // target fracture energy [J/m^2]
+  std::optional<double> K_IC; // target toughness [Pa m^0.5]
+  ElasticSettings elastic;
+  SweepSettings sweep;
+  bool has_strength = false;  // a [strength] table is present (virtual strength tests)
+};
+
+// True if the TOML file has a [calibrate] table (a spec), false for a case file.
+bool is_calibration_spec(const std::string& path);
+// Throws pm::CaseError with file:line.
+CalibrationSpec read_calibration_spec(const std::string& path);
+
+} // namespace validation
