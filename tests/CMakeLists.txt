@@ -82,4 +82,8 @@ if(PMFRAG_BUILD_FEM)
     validation/test_static_equilibrium.cpp validation/test_elastic_test.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
   target_compile_options(test_validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
+  pmfrag_add_test(test_calibrate_cli SOURCES validation/test_calibrate_cli.cpp
+    LIBS nlohmann_json::nlohmann_json PkgConfig::TOMLPP PREFIX "validation.")
+  target_compile_definitions(test_calibrate_cli PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
+  add_dependencies(test_calibrate_cli pmfrag)
 endif()

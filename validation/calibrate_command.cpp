@@ -364,6 +364,7 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
         const ElasticTestResult t = run_elastic_test(specimen(c.material, el));
         log_test(log, "(" + std::to_string(p) + ", " + std::to_string(q) + ")", t);
         const pm::PowerLaw law = pm::resolve_shell_law(c.material.bond.nearest, c.material.r0);
+        groups.push_back(test_group("tests/pq_" + std::to_string(p) + "_" + std::to_string(q), t));
         rows.push_back({double(p), double(q), law.G, c.material.bond.critical_stretch,
                         c.ideal_strength, t.E_eff, t.E_bridge, t.E_eff / t.E_bridge,
                         t.E_eff / spec.target.E, t.nu_eff});
@@ -401,6 +402,7 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       }
       const ElasticTestResult t = run_elastic_test(specimen(m, el));
       log_test(log, "r0 = " + fmt(r0, 4) + " m", t);
+      groups.push_back(test_group("tests/r0_" + std::to_string(rows.size()), t));
       const pm::PowerLaw l = pm::resolve_shell_law(m.bond.nearest, r0);
       rows.push_back({r0, l.stiffness(r0), t.E_bridge, t.E_eff, t.E_eff / t.E_bridge,
                       t.E_eff / spec.target.E});

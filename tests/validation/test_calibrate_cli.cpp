@@ -1,0 +1,126 @@
+// `pmfrag calibrate` end to end: the shipped ore spec writes every file with a valid
+// summary.json whose checks pass; a case file tests each phase; spec errors carry file:line.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include <toml++/toml.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int run(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string(PMFRAG_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int st = std::system(cmd.c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::set<std::string> csv_header(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line, cell;
+  std::getline(in, line);
+  std::set<std::string> cols;
+  std::stringstream ss(line);
+  while (std::getline(ss, cell, ','))
+    cols.insert(cell);
+  return cols;
+}
+
+TEST(CalibrateCli, ShippedOreSpecWritesEveryFileAndPasses) {
+  const fs::path out = fs::path(PMFRAG_TEST_OUT_DIR) / "calibrate_ore";
+  fs::remove_all(out);
+  const int rc = run(std::string("calibrate ") + PMFRAG_SOURCE_DIR +
+                         "/cases/calibration/ore.toml --out " + out.string() + " --threads 1",
+                     out.string() + ".log");
+  ASSERT_EQ(rc, 0) << slurp(out.string() + ".log");
+  for (const char* f : {"summary.json", "calibration.h5", "calibrated_bond.toml", "size_sweep.csv",
+                        "pq_sweep.csv", "r0_sweep.csv", "displacements.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j["kind"], "calibration");
+  ASSERT_GE(j["checks"].size(), 8u);
+  for (const auto& c : j["checks"])
+    EXPECT_TRUE(c["pass"].get<bool>()) << c.dump();
+  // Every file the record names exists, and series / fields name real columns.
+  for (const auto& f : j["files"])
+    EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
+  ASSERT_EQ(j["series"].size(), 3u);
+  for (const auto& s : j["series"]) {
+    const auto cols = csv_header(out / s["file"].get<std::string>());
+    EXPECT_TRUE(cols.count(s["x"].get<std::string>())) << s.dump();
+    for (const auto& y : s["y"])
+      EXPECT_TRUE(cols.count(y.get<std::string>())) << s.dump();
+  }
+  ASSERT_EQ(j["fields"].size(), 1u);
+  const auto cols = csv_header(out / j["fields"][0]["file"].get<std::string>());
+  for (const auto& c : j["fields"][0]["columns"])
+    EXPECT_TRUE(cols.count(c.get<std::string>()));
+  // The limits state the nu reading and the fracture energy.
+  const std::string limits = j["limits"].dump();
+  EXPECT_NE(limits.find("plane-strain reading"), std::string::npos);
+  EXPECT_NE(limits.find("Gamma"), std::string::npos);
+  // The calibrated bond is a [[bond]] table a case takes, with the ore's k.
+  const toml::table bond = toml::parse_file((out / "calibrated_bond.toml").string());
+  const auto k = bond["bond"][0]["k"].value<double>();
+  ASSERT_TRUE(k.has_value());
+  EXPECT_NEAR(*k, 8.6603e7, 1e3);
+  EXPECT_NEAR(*bond["bond"][0]["critical_stretch"].value<double>(), 0.01, 1e-5);
+}
+
+TEST(CalibrateCli, CaseFileTestsEveryPhaseWithItsOwnBond) {
+  const fs::path out = fs::path(PMFRAG_TEST_OUT_DIR) / "calibrate_case";
+  fs::remove_all(out);
+  const int rc = run(std::string("calibrate ") + PMFRAG_SOURCE_DIR +
+                         "/cases/drop_weight_hex.toml --out " + out.string(),
+                     out.string() + ".log");
+  ASSERT_EQ(rc, 0) << slurp(out.string() + ".log");
+  EXPECT_TRUE(fs::exists(out / "displacements_ore.csv"));
+  EXPECT_TRUE(fs::exists(out / "displacements_plate.csv"));
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(j["kind"], "calibration");
+  EXPECT_GE(j["checks"].size(), 10u);
+}
+
+TEST(CalibrateCli, SpecErrorsNameFileAndLineAndStrengthIsSkipped) {
+  const fs::path dir = fs::path(PMFRAG_TEST_OUT_DIR) / "calibrate_bad";
+  fs::create_directories(dir);
+  const std::string base = "[calibrate]\nname = \"r\"\n[target]\nE = 5e10\nsigma_t = 4e8\n"
+                           "density = 2700\nr0 = 0.002\np = 3\nq = 5\n"
+                           "[elastic]\nwidth_r0 = 12\nheight_r0 = 12\n";
+  {
+    std::ofstream(dir / "typo.toml") << base << "strian = 1e-4\n";
+    const int rc = run("calibrate " + (dir / "typo.toml").string() + " --out " +
+                           (dir / "o1").string(),
+                       dir / "typo.log");
+    EXPECT_EQ(rc, 2);
+    const std::string msg = slurp(dir / "typo.log");
+    EXPECT_NE(msg.find("typo.toml:13"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("strian"), std::string::npos) << msg;
+  }
+  {
+    std::ofstream(dir / "strength.toml") << base << "[strength]\nanything = 1\n";
+    const int rc = run("calibrate " + (dir / "strength.toml").string() + " --out " +
+                           (dir / "o2").string(),
+                       dir / "strength.log");
+    EXPECT_EQ(rc, 0) << slurp(dir / "strength.log");
+    EXPECT_NE(slurp(dir / "strength.log").find("strength tests: not in this build"),
+              std::string::npos);
+  }
+}
+
+} // namespace
