@@ -15,6 +15,7 @@
 #include "pm/errors.hpp"
 #include "pm/run/threads.hpp"
 #include "validation/calibration_output.hpp"
+#include "validation/dynamic_check.hpp"
 #include "validation/elastic_test.hpp"
 #include "validation/fem_comparison.hpp"
 
@@ -296,6 +297,29 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
                         {std::string("u_pm_") + ax, std::string("u_fem_") + ax, "diff_norm"},
                         "m", "elastic"});
   rec.files.push_back("displacements.csv");
+
+  // 2b. The slow dynamic cross-check (hex2d, a 16 r0 specimen across the rows).
+  if (mat.lattice == pm::LatticeKind::Hex2D) {
+    const DynamicCheck d = dynamic_elastic_check(mat, 16, el.strain);
+    log << "  dynamic cross-check (16 r0, " << d.particles << " particles, " << d.steps
+        << " steps): <F> = " << fmt(d.F_mean) << " N (std " << fmt(d.F_std, 3)
+        << " N), E_dyn / E_static = " << fmt(d.E_dyn / d.E_static, 6) << ", " << fmt(d.wall_s, 3)
+        << " s\n";
+    rec.checks.push_back(relative_check(
+        "E from a slow dynamic run (16 r0, y) vs the static test", d.E_dyn, d.E_static, "Pa",
+        0.005,
+        "pm::make_run_plan + Simulation::step: bottom row held in y, top row v_y a triangle over "
+        "8 T1 (T1 = 2L/c), held 8 T1; reaction averaged from 1 T1 after the ramp"));
+    H5Group g;
+    g.path = "tests/dynamic";
+    g.numbers = {{"size_r0", d.size_r0}, {"strain", d.strain}, {"particles", double(d.particles)},
+                 {"dt", d.dt}, {"period", d.period}, {"ramp_time", d.ramp_time},
+                 {"end_time", d.end_time}, {"steps", double(d.steps)}, {"F_mean", d.F_mean},
+                 {"F_std", d.F_std}, {"E_dyn", d.E_dyn}, {"E_static", d.E_static},
+                 {"wall_s", d.wall_s}};
+    g.strings = {{"case", d.case_text}};
+    groups.push_back(g);
+  }
 
   // 3. Size sweep: E_eff -> E_bridge as the free surfaces matter less.
   if (!spec.sweep.sizes_r0.empty()) {

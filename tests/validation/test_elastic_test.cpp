@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "bridge/lattice_material.hpp"
+#include "validation/dynamic_check.hpp"
 #include "validation/elastic_test.hpp"
 #include "validation/fem_comparison.hpp"
 
@@ -77,6 +78,17 @@ TEST(ElasticTest, PmMatchesFemDisplacements) {
   EXPECT_NEAR(c.E_fit, t.E_eff, 1e-3 * t.E_eff); // the FEM box is the nominal specimen
   EXPECT_LT(c.all.l2, 0.02);
   EXPECT_LT(c.interior.l2, c.all.l2);
+}
+
+// The slow dynamic run (pm::make_run_plan, Simulation::step) averages to the static modulus.
+TEST(ElasticTest, SlowDynamicRunAveragesToTheStaticModulus) {
+  const auto d = validation::dynamic_elastic_check(hex(16, 1, 1e-4).material, 16, 1e-4);
+  std::printf("dynamic 16 r0: %zu particles, %llu steps (dt %.3e s, T1 %.3e s), <F> = %.5e N "
+              "(std %.2e), E_dyn/E_static = %.5f, E_static/E_CB = %.5f, %.2f s\n",
+              d.particles, (unsigned long long)d.steps, d.dt, d.period, d.F_mean, d.F_std,
+              d.E_dyn / d.E_static, d.E_static / d.E_bridge, d.wall_s);
+  EXPECT_NEAR(d.E_dyn / d.E_static, 1.0, 0.003);
+  EXPECT_LT(d.F_std, 0.02 * d.F_mean); // the slow ramp leaves little ringing
 }
 
 } // namespace
