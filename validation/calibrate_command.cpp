@@ -170,9 +170,14 @@ void fem_checks(ReportRecord& rec, const std::string& label, const ElasticTestRe
   rec.checks.push_back(plain_check(label + "PM-FEM displacement, relative L2 (all particles)",
                                    c.all.l2, 0.02,
                                    "sqrt(sum |u_pm - u_fem|^2 / sum |u_fem|^2) at the particles"));
-  rec.checks.push_back(plain_check(
-      label + "PM-FEM displacement, relative L2 (beyond " + fmt(layer_r0, 3) + " r0 of the faces)",
-      c.interior.l2, 0.02, fmt(double(c.interior.points), 8) + " particles"));
+  if (c.interior.points > 0)
+    rec.checks.push_back(plain_check(label + "PM-FEM displacement, relative L2 (beyond " +
+                                         fmt(layer_r0, 3) + " r0 of the faces)",
+                                     c.interior.l2, 0.02,
+                                     fmt(double(c.interior.points), 8) + " particles"));
+  else
+    rec.notes.push_back(label + "no particle lies beyond " + fmt(layer_r0, 3) +
+                        " r0 of the faces: no interior PM-FEM error");
   rec.checks.push_back(relative_check(label + "E fitted to the PM reaction (FEM) vs E_eff",
                                       c.E_fit, t.E_eff, "Pa", 1e-3,
                                       "E_fit = E_in F_pm / F_fem; the FEM box is the nominal "

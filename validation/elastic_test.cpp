@@ -71,10 +71,12 @@ ElasticTestResult run_elastic_test(const ElasticSpecimen& spec, const StaticOpti
   const int a = spec.axis;
   const std::size_t ua = std::size_t(a);
   // Grips: hex along x takes the first / last particle of every row (two x positions r0/2
-  // apart); otherwise one row / layer.
-  const double tol = (m.lattice == pm::LatticeKind::Hex2D && a == 0)
-                         ? 0.75 * r0
-                         : 0.5 * layer_spacing(m.lattice, r0, a);
+  // apart), hex along y one row; bcc the two end layers (a/2 apart), so that both simple-cubic
+  // sublattices are held (a single layer holds one sublattice only, and the next layer's
+  // edge sites then hang on two diagonal bonds).
+  const double tol = m.lattice == pm::LatticeKind::Hex2D
+                         ? (a == 0 ? 0.75 * r0 : 0.5 * layer_spacing(m.lattice, r0, a))
+                         : 1.5 * layer_spacing(m.lattice, r0, a);
   pm::Group glo{"grip_lo", {}}, ghi{"grip_hi", {}};
   out.grip.assign(n, 0);
   double mean_lo = 0, mean_hi = 0;

@@ -12,8 +12,8 @@
 //            particles in the middle region |X_a - c_a| <= L/4 (L: grip distance), averaged
 //            over the lateral directions;
 //   E_energy = 2 U / (eps^2 L A): the bond energy of the solution, a cross-check.
-// Grips: one row (hex, axis y), the first / last particle of each row (hex, axis x), one
-// lattice layer (bcc). The grips are added to the built model as groups "grip_lo" and
+// Grips: one row (hex, axis y), the first / last particle of each row (hex, axis x), the two
+// end layers (bcc: both sublattices). The grips are added to the built model as groups "grip_lo" and
 // "grip_hi".
 #pragma once
 

@@ -51,7 +51,7 @@ TEST(ElasticTest, AcrossRowsConvergesToTheBridgeFromBelow) {
 
 TEST(ElasticTest, BccBoxApproachesTheBridge) {
   double prev_err = 1e9;
-  for (double size : {4.0, 6.0, 8.0}) {
+  for (double size : {4.0, 8.0, 12.0}) {
     validation::ElasticSpecimen s;
     s.material = bridge::make_bcc_material(7, 14, kb, 7, 14, 0.5 * kb, r0, rho);
     s.width_r0 = s.height_r0 = s.depth_r0 = size;
