@@ -9,6 +9,8 @@
 namespace validation {
 
 bool is_calibration_spec(const std::string& path) {
+  if (!std::ifstream(path))
+    throw pm::OutputError("cannot read " + path);
   toml::table root = pm::parse_toml_file(path);
   return root.contains("calibrate");
 }
