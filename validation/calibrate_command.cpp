@@ -554,7 +554,7 @@ ReportRecord run_case_calibration(const std::string& case_path, const CalibrateO
   const int dim = pm::lattice_dim(ms.specimen.lattice);
   el.axis = dim == 3 ? 2 : 1;
   if (dim == 3)
-    el.width_r0 = el.height_r0 = el.depth_r0 = 6;
+    el.width_r0 = el.height_r0 = el.depth_r0 = 12;
   for (const pm::PhaseSpec& ph : ms.phases) {
     const pm::BondTypeSpec* own = nullptr;
     for (const pm::BondTypeSpec& b : ms.bond_types)
@@ -578,7 +578,8 @@ ReportRecord run_case_calibration(const std::string& case_path, const CalibrateO
     groups.push_back(std::move(g));
     rec.files.push_back("displacements_" + ph.name + ".csv");
     const std::string label = ph.name + ": ";
-    rec.checks.push_back(relative_check(label + "E_eff 40 r0 (" + std::string(axis_name(el.axis)) +
+    rec.checks.push_back(relative_check(label + "E_eff " + fmt(el.width_r0, 4) + " r0 (" +
+                                            std::string(axis_name(el.axis)) +
                                             ") vs bridge",
                                         t.E_eff, t.E_bridge, "Pa", 0.02,
                                         "a finite specimen: the free surfaces lower E_eff"));

@@ -89,6 +89,10 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     tg.phase = s.name;
     t.finish();
   }
+  // Defaults by lattice: hex2d 40 x 40 r0 across the rows, bcc3d a 12 r0 cube along z.
+  s.elastic.axis = dim == 3 ? 2 : 1;
+  if (dim == 3)
+    s.elastic.width_r0 = s.elastic.height_r0 = s.elastic.depth_r0 = 12;
   if (auto e = top.optional_table("elastic")) {
     ElasticSettings& el = s.elastic;
     el.width_r0 = e->number_or("width_r0", el.width_r0, pm::in_range(3, 2000));
@@ -104,10 +108,6 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     el.fem_cells_per_r0 = e->number_or("fem_cells_per_r0", el.fem_cells_per_r0,
                                        pm::in_range(0.05, 4));
     e->finish();
-  } else {
-    s.elastic.axis = dim == 3 ? 2 : 1;
-    if (dim == 3)
-      s.elastic.width_r0 = s.elastic.height_r0 = s.elastic.depth_r0 = 6;
   }
   if (auto w = top.optional_table("sweep")) {
     if (auto v = w->optional_numbers("sizes_r0", 0)) {
