@@ -18,6 +18,7 @@
 #include "pm/build_info.hpp"
 #if PMFRAG_WITH_FEM
 #include "fem_reference/fem_cli.hpp"
+#include "validation/calibrate_command.hpp"
 #include "validation/validate_cli.hpp"
 #endif
 #include "pm/errors.hpp"
@@ -56,6 +57,11 @@ Usage:
   pmfrag fem static|dynamic CASE.toml [--out DIR] [--refine N] [--degree 1|2] [...]
       The deal.II linear-elastic reference solve of a case's specimen (doc/fem.md;
       `pmfrag fem --help` lists the options): VTU/PVD for ParaView and an HDF5 record.
+  pmfrag calibrate SPEC_OR_CASE.toml [--out DIR] [--threads N]
+      Calibrate a bond to target properties and check it by virtual tests on pm-built
+      specimens (static uniaxial test vs the bridge and the deal.II continuum, size, (p, q)
+      and r0 sweeps), or test each phase of a case file (doc/calibration.md). Writes
+      DIR/calibration.h5, CSV tables, calibrated_bond.toml and summary.json.
   pmfrag validate waves CASE.toml [--out DIR] [--threads N] [--mesh-size H] [...]
       A pulse on one face of a hex2d rectangle run by the engine and the FEM reference: probe
       histories, P/S arrivals against the analytic speeds, the PM-FEM L2 difference before
@@ -302,9 +308,10 @@ int dispatch(std::vector<std::string> args) {
     throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
 #endif
   }
-  if (cmd == "validate") {
+  if (cmd == "calibrate" || cmd == "validate") {
 #if PMFRAG_WITH_FEM
-    return validation::run_validate_command(args, std::cout, std::cerr);
+    return cmd == "calibrate" ? validation::run_calibrate_command(args, std::cout, std::cerr)
+                              : validation::run_validate_command(args, std::cout, std::cerr);
 #else
     throw pm::UsageError("this pmfrag was built without the FEM reference (PMFRAG_BUILD_FEM=OFF)");
 #endif

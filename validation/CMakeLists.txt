@@ -4,6 +4,12 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 
 add_library(validation
+  calibrate_command.cpp
+  calibration_output.cpp
+  calibration_spec.cpp
+  dynamic_check.cpp
+  elastic_test.cpp
+  fem_comparison.cpp
   report_record.cpp
   arrival.cpp
   lattice_dispersion.cpp
@@ -13,10 +19,11 @@ add_library(validation
   strength_test.cpp
   validate_cli.cpp
   wave_validation.cpp
+  static_equilibrium.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(validation PUBLIC pmfrag::pm pmfrag::bridge_case pmfrag::fem_case
-                      PRIVATE pmfrag_options nlohmann_json::nlohmann_json)
+                      PRIVATE pmfrag_options nlohmann_json::nlohmann_json hdf5::hdf5)
 # Eigen's GEMM under GCC 12 with -march=native: the bridge's workaround (bridge/CMakeLists.txt).
 target_compile_options(validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
