@@ -18,6 +18,7 @@
 #include "validation/dynamic_check.hpp"
 #include "validation/elastic_test.hpp"
 #include "validation/fem_comparison.hpp"
+#include "validation/strength_calibration.hpp"
 
 namespace validation {
 
@@ -63,28 +64,29 @@ H5Group test_group(const std::string& path, const ElasticTestResult& t) {
   g.strings = {{"lattice", pm::to_string(t.spec.material.lattice)},
                {"axis", axis_name(t.spec.axis)},
                {"solver", t.solve.solver}};
-  g.numbers = {{"width_r0", t.spec.width_r0},
-               {"height_r0", t.spec.height_r0},
-               {"depth_r0", t.dim == 3 ? (t.spec.depth_r0 > 0 ? t.spec.depth_r0 : t.spec.width_r0) : 0.0},
-               {"particles", double(t.particles)},
-               {"strain", t.spec.strain},
-               {"grip_length", t.grip_length},
-               {"area", t.area},
-               {"reaction_lo", t.F_lo},
-               {"reaction_hi", t.F_hi},
-               {"reaction", t.F},
-               {"E_eff", t.E_eff},
-               {"nu_eff", t.nu_eff},
-               {"E_energy", t.E_energy},
-               {"E_bridge", t.E_bridge},
-               {"nu_bridge", t.nu_bridge},
-               {"newton_iterations", double(t.solve.iterations)},
-               {"residual", t.solve.residual},
-               {"reaction_norm", t.solve.reaction_norm},
-               {"solve_wall_s", t.solve.wall_s}};
+  g.numbers = {
+      {"width_r0", t.spec.width_r0},
+      {"height_r0", t.spec.height_r0},
+      {"depth_r0", t.dim == 3 ? (t.spec.depth_r0 > 0 ? t.spec.depth_r0 : t.spec.width_r0) : 0.0},
+      {"particles", double(t.particles)},
+      {"strain", t.spec.strain},
+      {"grip_length", t.grip_length},
+      {"area", t.area},
+      {"reaction_lo", t.F_lo},
+      {"reaction_hi", t.F_hi},
+      {"reaction", t.F},
+      {"E_eff", t.E_eff},
+      {"nu_eff", t.nu_eff},
+      {"E_energy", t.E_energy},
+      {"E_bridge", t.E_bridge},
+      {"nu_bridge", t.nu_bridge},
+      {"newton_iterations", double(t.solve.iterations)},
+      {"residual", t.solve.residual},
+      {"reaction_norm", t.solve.reaction_norm},
+      {"solve_wall_s", t.solve.wall_s}};
   g.data.push_back({"nominal_extent", {3}, {t.nominal[0], t.nominal[1], t.nominal[2]}});
-  g.data.push_back({"newton_residuals", {t.solve.residual_history.size()},
-                    t.solve.residual_history});
+  g.data.push_back(
+      {"newton_residuals", {t.solve.residual_history.size()}, t.solve.residual_history});
   return g;
 }
 
@@ -147,9 +149,10 @@ void add_fields(H5Group& g, const ElasticTestResult& t, const FemComparison& c,
 
 void log_test(std::ostream& log, const std::string& label, const ElasticTestResult& t) {
   log << "  " << label << ": " << t.particles << " particles, E_eff = " << fmt(t.E_eff)
-      << " Pa (E_eff / E_bridge = " << fmt(t.E_eff / t.E_bridge, 7) << "), nu_eff = "
-      << fmt(t.nu_eff, 5) << ", Newton " << t.solve.iterations << " (|R| " << fmt(t.solve.residual, 3)
-      << " N of " << fmt(t.solve.reaction_norm, 3) << " N), " << fmt(t.solve.wall_s, 3) << " s\n";
+      << " Pa (E_eff / E_bridge = " << fmt(t.E_eff / t.E_bridge, 7)
+      << "), nu_eff = " << fmt(t.nu_eff, 5) << ", Newton " << t.solve.iterations << " (|R| "
+      << fmt(t.solve.residual, 3) << " N of " << fmt(t.solve.reaction_norm, 3) << " N), "
+      << fmt(t.solve.wall_s, 3) << " s\n";
 }
 
 Check plain_check(std::string quantity, double value, double tolerance, std::string note) {
@@ -178,8 +181,8 @@ void fem_checks(ReportRecord& rec, const std::string& label, const ElasticTestRe
   else
     rec.notes.push_back(label + "no particle lies beyond " + fmt(layer_r0, 3) +
                         " r0 of the faces: no interior PM-FEM error");
-  rec.checks.push_back(relative_check(label + "E fitted to the PM reaction (FEM) vs E_eff",
-                                      c.E_fit, t.E_eff, "Pa", 1e-3,
+  rec.checks.push_back(relative_check(label + "E fitted to the PM reaction (FEM) vs E_eff", c.E_fit,
+                                      t.E_eff, "Pa", 1e-3,
                                       "E_fit = E_in F_pm / F_fem; the FEM box is the nominal "
                                       "specimen, so it must equal E_eff"));
 }
@@ -249,13 +252,20 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
     const pm::PowerLaw law = pm::resolve_shell_law(mat.bond.nearest, mat.r0);
     H5Group g;
     g.path = "bond";
-    g.numbers = {{"k", cal.k},           {"k_next", cal.k_next},
-                 {"G", law.G},           {"H", law.H},
-                 {"p", double(law.p)},   {"q", double(law.q)},
-                 {"r0", mat.r0},         {"thickness", mat.thickness},
-                 {"density", mat.density}, {"critical_stretch", mat.bond.critical_stretch},
-                 {"ideal_strength", cal.ideal_strength}, {"E_bridge", E_bridge},
-                 {"nu_bridge", nu_bridge}, {"sigma_t_bridge", sigma_bridge}};
+    g.numbers = {{"k", cal.k},
+                 {"k_next", cal.k_next},
+                 {"G", law.G},
+                 {"H", law.H},
+                 {"p", double(law.p)},
+                 {"q", double(law.q)},
+                 {"r0", mat.r0},
+                 {"thickness", mat.thickness},
+                 {"density", mat.density},
+                 {"critical_stretch", mat.bond.critical_stretch},
+                 {"ideal_strength", cal.ideal_strength},
+                 {"E_bridge", E_bridge},
+                 {"nu_bridge", nu_bridge},
+                 {"sigma_t_bridge", sigma_bridge}};
     g.strings = {{"toml", rec.result_toml}};
     groups.push_back(g);
     H5Group tg;
@@ -284,8 +294,8 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
   FemOptions fo;
   fo.cells_per_r0 = el.fem_cells_per_r0;
   const FemComparison cmp = compare_with_fem(base, el.boundary_layer_r0 * mat.r0, fo);
-  log << "  FEM (" << cmp.material << "): F_fem = " << fmt(cmp.F_fem) << " N, E_fit = "
-      << fmt(cmp.E_fit) << " Pa; PM-FEM L2 " << fmt(cmp.all.l2, 4) << " (beyond "
+  log << "  FEM (" << cmp.material << "): F_fem = " << fmt(cmp.F_fem)
+      << " N, E_fit = " << fmt(cmp.E_fit) << " Pa; PM-FEM L2 " << fmt(cmp.all.l2, 4) << " (beyond "
       << el.boundary_layer_r0 << " r0: " << fmt(cmp.interior.l2, 4) << "), max "
       << fmt(cmp.all.max, 4) << " (" << fmt(cmp.interior.max, 4) << "), " << fmt(cmp.wall_s, 3)
       << " s\n";
@@ -297,10 +307,12 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
   fem_checks(rec, "", base, cmp, el.boundary_layer_r0);
   rec.checks.push_back(relative_check("nu_eff (middle half, " + ax + " test) vs bridge nu",
                                       base.nu_eff, nu_bridge, "-", 0.02));
-  rec.fields.push_back({"displacements", "PM and FEM displacement along " + ax + " and |difference|",
+  rec.fields.push_back({"displacements",
+                        "PM and FEM displacement along " + ax + " and |difference|",
                         "displacements.csv",
                         {std::string("u_pm_") + ax, std::string("u_fem_") + ax, "diff_norm"},
-                        "m", "elastic"});
+                        "m",
+                        "elastic"});
   rec.files.push_back("displacements.csv");
 
   // 2b. The slow dynamic cross-check (hex2d, a 16 r0 specimen across the rows).
@@ -311,16 +323,23 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
         << " N), E_dyn / E_static = " << fmt(d.E_dyn / d.E_static, 6) << ", " << fmt(d.wall_s, 3)
         << " s\n";
     rec.checks.push_back(relative_check(
-        "E from a slow dynamic run (16 r0, y) vs the static test", d.E_dyn, d.E_static, "Pa",
-        0.005,
+        "E from a slow dynamic run (16 r0, y) vs the static test", d.E_dyn, d.E_static, "Pa", 0.005,
         "pm::make_run_plan + Simulation::step: bottom row held in y, top row v_y a triangle over "
         "8 T1 (T1 = 2L/c), held 8 T1; reaction averaged from 1 T1 after the ramp"));
     H5Group g;
     g.path = "tests/dynamic";
-    g.numbers = {{"size_r0", d.size_r0}, {"strain", d.strain}, {"particles", double(d.particles)},
-                 {"dt", d.dt}, {"period", d.period}, {"ramp_time", d.ramp_time},
-                 {"end_time", d.end_time}, {"steps", double(d.steps)}, {"F_mean", d.F_mean},
-                 {"F_std", d.F_std}, {"E_dyn", d.E_dyn}, {"E_static", d.E_static},
+    g.numbers = {{"size_r0", d.size_r0},
+                 {"strain", d.strain},
+                 {"particles", double(d.particles)},
+                 {"dt", d.dt},
+                 {"period", d.period},
+                 {"ramp_time", d.ramp_time},
+                 {"end_time", d.end_time},
+                 {"steps", double(d.steps)},
+                 {"F_mean", d.F_mean},
+                 {"F_std", d.F_std},
+                 {"E_dyn", d.E_dyn},
+                 {"E_static", d.E_static},
                  {"wall_s", d.wall_s}};
     g.strings = {{"case", d.case_text}};
     groups.push_back(g);
@@ -341,22 +360,28 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       ratio.push_back(t.E_eff / t.E_bridge);
       groups.push_back(test_group("tests/size_" + std::to_string(k), t));
     }
-    write_csv(file("size_sweep.csv"),
-              {"size_r0", "particles", "E_eff", "E_bridge", "E_ratio", "nu_eff", "newton",
-               "wall_s"},
-              rows);
+    write_csv(
+        file("size_sweep.csv"),
+        {"size_r0", "particles", "E_eff", "E_bridge", "E_ratio", "nu_eff", "newton", "wall_s"},
+        rows);
     rec.files.push_back("size_sweep.csv");
-    rec.series.push_back({"size_sweep", "E_eff / E_bridge against specimen size", "size_sweep.csv",
-                          "size_r0", {"E_ratio"}, "specimen size [r0]", "E_eff / E_bridge", true,
-                          false, "sweeps"});
+    rec.series.push_back({"size_sweep",
+                          "E_eff / E_bridge against specimen size",
+                          "size_sweep.csv",
+                          "size_r0",
+                          {"E_ratio"},
+                          "specimen size [r0]",
+                          "E_eff / E_bridge",
+                          true,
+                          false,
+                          "sweeps"});
     std::size_t big = 0;
     for (std::size_t k = 1; k < sizes.size(); ++k)
       if (sizes[k] > sizes[big])
         big = k;
-    rec.checks.push_back(relative_check("E_eff " + fmt(sizes[big], 4) + " r0 (" + ax +
-                                            ") vs bridge",
-                                        ratio[big] * E_bridge, E_bridge, "Pa", 0.005,
-                                        "largest specimen of the size sweep"));
+    rec.checks.push_back(relative_check(
+        "E_eff " + fmt(sizes[big], 4) + " r0 (" + ax + ") vs bridge", ratio[big] * E_bridge,
+        E_bridge, "Pa", 0.005, "largest specimen of the size sweep"));
     if (sizes.size() >= 2) {
       // E(n) = E_inf (1 - c/n): extrapolate from the two largest sizes.
       std::vector<std::size_t> idx(sizes.size());
@@ -366,10 +391,10 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       const std::size_t i1 = idx[idx.size() - 2], i2 = idx.back();
       const double r_inf =
           (sizes[i2] * ratio[i2] - sizes[i1] * ratio[i1]) / (sizes[i2] - sizes[i1]);
-      rec.checks.push_back(relative_check(
-          "E_eff extrapolated to infinite size (1/n, " + fmt(sizes[i1], 4) + " and " +
-              fmt(sizes[i2], 4) + " r0) vs bridge",
-          r_inf * E_bridge, E_bridge, "Pa", 0.005, "E(n) = E_inf (1 - c/n)"));
+      rec.checks.push_back(
+          relative_check("E_eff extrapolated to infinite size (1/n, " + fmt(sizes[i1], 4) +
+                             " and " + fmt(sizes[i2], 4) + " r0) vs bridge",
+                         r_inf * E_bridge, E_bridge, "Pa", 0.005, "E(n) = E_inf (1 - c/n)"));
       bool monotone = true;
       for (std::size_t k = 1; k < idx.size(); ++k)
         monotone = monotone && std::abs(ratio[idx[k]] - 1) <= std::abs(ratio[idx[k - 1]] - 1);
@@ -404,13 +429,20 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       }
     }
     write_csv(file("pq_sweep.csv"),
-              {"p", "q", "G", "critical_stretch", "ideal_strength", "E_eff", "E_bridge",
-               "E_ratio", "E_over_target", "nu_eff"},
+              {"p", "q", "G", "critical_stretch", "ideal_strength", "E_eff", "E_bridge", "E_ratio",
+               "E_over_target", "nu_eff"},
               rows);
     rec.files.push_back("pq_sweep.csv");
-    rec.series.push_back({"pq_sweep", "E_eff / E_target against q (each (p, q) calibrated)",
-                          "pq_sweep.csv", "q", {"E_over_target"}, "q", "E_eff / E_target",
-                          false, false, "sweeps"});
+    rec.series.push_back({"pq_sweep",
+                          "E_eff / E_target against q (each (p, q) calibrated)",
+                          "pq_sweep.csv",
+                          "q",
+                          {"E_over_target"},
+                          "q",
+                          "E_eff / E_target",
+                          false,
+                          false,
+                          "sweeps"});
   }
 
   // 5. r0 sweep at the calibrated G (paper I: E ~ G / r0^(p+1) at fixed G).
@@ -436,11 +468,19 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       rows.push_back({r0, l.stiffness(r0), t.E_bridge, t.E_eff, t.E_eff / t.E_bridge,
                       t.E_eff / spec.target.E});
     }
-    write_csv(file("r0_sweep.csv"),
-              {"r0", "k", "E_bridge", "E_eff", "E_ratio", "E_over_target"}, rows);
+    write_csv(file("r0_sweep.csv"), {"r0", "k", "E_bridge", "E_eff", "E_ratio", "E_over_target"},
+              rows);
     rec.files.push_back("r0_sweep.csv");
-    rec.series.push_back({"r0_sweep", "E against r0 at the calibrated G", "r0_sweep.csv", "r0",
-                          {"E_eff", "E_bridge"}, "r0 [m]", "E [Pa]", true, true, "sweeps"});
+    rec.series.push_back({"r0_sweep",
+                          "E against r0 at the calibrated G",
+                          "r0_sweep.csv",
+                          "r0",
+                          {"E_eff", "E_bridge"},
+                          "r0 [m]",
+                          "E [Pa]",
+                          true,
+                          true,
+                          "sweeps"});
   }
 
   // 6. What the lattice cannot do.
@@ -451,11 +491,13 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
                   ? "the target nu = " + fmt(*spec.nu, 4) + " matches the plane-stress reading"
               : std::abs(*spec.nu - 0.25) < 1e-3
                   ? "the target nu = " + fmt(*spec.nu, 4) +
-                        " matches the plane-strain reading (pm's 2-D runs and this calibration use plane stress)"
+                        " matches the plane-strain reading (pm's 2-D runs and this calibration use "
+                        "plane stress)"
                   : "the target nu = " + fmt(*spec.nu, 4) +
                         " matches neither: a central-force hex lattice cannot produce it";
     rec.limits.push_back("hex2d: nu is 1/3 in plane stress and 1/4 in the plane-strain reading "
-                         "(measured nu_eff = " + fmt(base.nu_eff, 5) + "); " + match + ".");
+                         "(measured nu_eff = " +
+                         fmt(base.nu_eff, 5) + "); " + match + ".");
   } else {
     rec.limits.push_back("bcc3d: cubic, not isotropic (Zener A = " +
                          fmt(bridge::forward_report(mat).cubic->zener, 4) +
@@ -485,9 +527,14 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       from = mat.lattice == pm::LatticeKind::Hex2D ? "K_IC^2 / E (plane stress)"
                                                    : "K_IC^2 (1 - nu^2) / E (plane strain)";
     }
-    std::string line = "fracture energy of the calibrated bond (bonds cut to their break "
-                       "length, weakest plane '" + plane + "'): Gamma = " + fmt(gamma, 5) +
-                       " J/m^2";
+    // With [strength] the final bond is the strength test's (its own limit line follows);
+    // this one is the bridge's, calibrated on the Cauchy-Born strength.
+    std::string line = std::string(spec.strength ? "fracture energy of the bridge's bond (before "
+                                                   "the strength tests; critical stretch " +
+                                                       fmt(mat.bond.critical_stretch, 4) + ")"
+                                                 : "fracture energy of the calibrated bond") +
+                       " (bonds cut to their break length, weakest plane '" + plane +
+                       "'): Gamma = " + fmt(gamma, 5) + " J/m^2";
     if (Gc) {
       // Gamma scales as r0^m at fixed E and sigma_t; m measured by recalibrating at 2 r0.
       bridge::CalibrationTarget t2 = spec.target;
@@ -502,7 +549,8 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
       const double r0_match = spec.target.r0 * std::pow(*Gc / gamma, 1.0 / m_exp);
       line += " against the target " + fmt(*Gc, 5) + " J/m^2 (" + from + "): ratio " +
               fmt(gamma / *Gc, 4) + ". At fixed E and sigma_t Gamma ~ r0^" + fmt(m_exp, 4) +
-              ", so r0 = " + fmt(r0_match, 4) + " m would match strength and fracture energy "
+              ", so r0 = " + fmt(r0_match, 4) +
+              " m would match strength and fracture energy "
               "together (then the specimen needs that spacing).";
       g.numbers.push_back({"G_c_target", *Gc});
       g.numbers.push_back({"r0_exponent", m_exp});
@@ -514,14 +562,26 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
     groups.push_back(g);
   }
   rec.limits.push_back("E_eff of a finite specimen is below the bridge's infinite-lattice E by "
-                       "the free surfaces: " + fmt(100 * (1 - base.E_eff / base.E_bridge), 3) +
+                       "the free surfaces: " +
+                       fmt(100 * (1 - base.E_eff / base.E_bridge), 3) +
                        " % at the elastic test's size.");
 
-  // 7. [strength]: the virtual strength tests plug in here (validation/strength_tests,
-  // written separately; the lead wires the call).
-  if (spec.has_strength) {
-    log << "strength tests: not in this build\n";
-    rec.notes.push_back("strength tests: not in this build ([strength] table skipped)");
+  // 7. [strength]: the break parameter calibrated on a virtual strength test; its bond
+  // replaces the bridge's as the result (the bridge's stays in calibration.h5, "spec").
+  if (spec.strength) {
+    log << "strength: calibrating the critical stretch on a virtual test\n";
+    const std::string bridge_bond = rec.result_toml;
+    rec.result_toml.clear();
+    calibrate_strength(mat, *spec.strength, options.out_dir, rec,
+                       options.threads > 0 ? options.threads : 1);
+    std::ofstream out(file("calibrated_bond.toml"));
+    out << "# " << spec.name << ": calibrated by pmfrag calibrate from " << spec.path << "\n"
+        << rec.result_toml;
+    if (!out)
+      throw pm::OutputError("cannot write " + file("calibrated_bond.toml"));
+    rec.notes.push_back("The bond from the bridge alone (strength from the Cauchy-Born "
+                        "estimate), before the strength tests:\n" +
+                        bridge_bond);
   }
 
   write_calibration_h5(file("calibration.h5"), "spec", spec.path, spec.text, groups);
@@ -529,7 +589,8 @@ ReportRecord run_spec_calibration(const CalibrationSpec& spec, const CalibrateOp
   rec.files.push_back("calibrated_bond.toml");
   rec.notes.push_back(
       "method: Newton static equilibrium on the real bond laws (validation/static_equilibrium), "
-      "grips prescribed along " + ax + ", strain " + fmt(el.strain, 3) + "; wall " +
+      "grips prescribed along " +
+      ax + ", strain " + fmt(el.strain, 3) + "; wall " +
       fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count(), 3) +
       " s");
   write_summary(options.out_dir, rec);
@@ -579,15 +640,18 @@ ReportRecord run_case_calibration(const std::string& case_path, const CalibrateO
     rec.files.push_back("displacements_" + ph.name + ".csv");
     const std::string label = ph.name + ": ";
     rec.checks.push_back(relative_check(label + "E_eff " + fmt(el.width_r0, 4) + " r0 (" +
-                                            std::string(axis_name(el.axis)) +
-                                            ") vs bridge",
+                                            std::string(axis_name(el.axis)) + ") vs bridge",
                                         t.E_eff, t.E_bridge, "Pa", 0.02,
                                         "a finite specimen: the free surfaces lower E_eff"));
-    rec.checks.push_back(relative_check(label + "nu_eff vs bridge nu", t.nu_eff, t.nu_bridge, "-",
-                                        0.02));
+    rec.checks.push_back(
+        relative_check(label + "nu_eff vs bridge nu", t.nu_eff, t.nu_bridge, "-", 0.02));
     fem_checks(rec, label, t, c, el.boundary_layer_r0);
-    rec.fields.push_back({"displacements_" + ph.name, ph.name + ": |u_pm - u_fem|",
-                          "displacements_" + ph.name + ".csv", {"diff_norm"}, "m", "elastic"});
+    rec.fields.push_back({"displacements_" + ph.name,
+                          ph.name + ": |u_pm - u_fem|",
+                          "displacements_" + ph.name + ".csv",
+                          {"diff_norm"},
+                          "m",
+                          "elastic"});
   }
   if (groups.empty())
     throw pm::CaseError(case_path + ": no phase has a bond type of its own to test");

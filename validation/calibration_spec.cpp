@@ -60,8 +60,7 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
   {
     pm::TomlReader c = top.table("calibrate");
     s.name = c.string("name");
-    tg.lattice = pm::lattice_kind_from_string(
-        c.string_or("lattice", "hex2d", {"hex2d", "bcc3d"}));
+    tg.lattice = pm::lattice_kind_from_string(c.string_or("lattice", "hex2d", {"hex2d", "bcc3d"}));
     c.finish();
   }
   const int dim = pm::lattice_dim(tg.lattice);
@@ -103,10 +102,10 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
       return v != 0 && std::abs(v) < 0.05 ? "" : "a strain with 0 < |strain| < 0.05";
     });
     el.axis = axis_index(*e, "axis", dim == 3 ? "z" : "y", dim);
-    el.boundary_layer_r0 = e->number_or("boundary_layer_r0", el.boundary_layer_r0,
-                                        pm::non_negative());
-    el.fem_cells_per_r0 = e->number_or("fem_cells_per_r0", el.fem_cells_per_r0,
-                                       pm::in_range(0.05, 4));
+    el.boundary_layer_r0 =
+        e->number_or("boundary_layer_r0", el.boundary_layer_r0, pm::non_negative());
+    el.fem_cells_per_r0 =
+        e->number_or("fem_cells_per_r0", el.fem_cells_per_r0, pm::in_range(0.05, 4));
     e->finish();
   }
   if (auto w = top.optional_table("sweep")) {
@@ -125,11 +124,15 @@ CalibrationSpec read_calibration_spec(const std::string& path) {
     }
     w->finish();
   }
-  // [strength] belongs to the virtual strength tests (validation/strength_tests, wired by
-  // the calibrate command); here only its presence is recorded.
-  if (top.has("strength")) {
-    s.has_strength = true;
+  if (toml::table* st = root["strength"].as_table()) {
+    s.strength = strength_spec_from_toml(*st, path);
+    if (!s.strength->G_c && !s.strength->K_IC) { // the [target]'s toughness, if any
+      s.strength->G_c = s.G_c;
+      s.strength->K_IC = s.K_IC;
+    }
     top.mark_used("strength");
+  } else if (top.has("strength")) {
+    top.fail("strength", "a table of virtual strength test settings");
   }
   top.finish();
   return s;

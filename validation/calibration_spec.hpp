@@ -10,6 +10,8 @@
 
 #include "bridge/calibration.hpp"
 
+#include "strength_spec.hpp"
+
 namespace validation {
 
 struct ElasticSettings {
@@ -21,9 +23,9 @@ struct ElasticSettings {
 };
 
 struct SweepSettings {
-  std::vector<double> sizes_r0;            // square (cube) specimens, same axis and strain
-  std::vector<std::pair<int, int>> pq;     // (p, q), recalibrated to the same targets
-  std::vector<double> r0_list;             // [m], at the calibrated G (not recalibrated)
+  std::vector<double> sizes_r0;        // square (cube) specimens, same axis and strain
+  std::vector<std::pair<int, int>> pq; // (p, q), recalibrated to the same targets
+  std::vector<double> r0_list;         // [m], at the calibrated G (not recalibrated)
 };
 
 struct CalibrationSpec {
@@ -37,7 +39,8 @@ struct CalibrationSpec {
   std::optional<double> K_IC; // target toughness [Pa m^0.5]
   ElasticSettings elastic;
   SweepSettings sweep;
-  bool has_strength = false;  // a [strength] table is present (virtual strength tests)
+  // [strength]: calibrate the break parameter on a virtual strength test (strength_spec.hpp).
+  std::optional<StrengthSpec> strength;
 };
 
 // True if the TOML file has a [calibrate] table (a spec), false for a case file.

@@ -59,7 +59,14 @@ TEST(CalibrateCli, ShippedOreSpecWritesEveryFileAndPasses) {
   // Every file the record names exists, and series / fields name real columns.
   for (const auto& f : j["files"])
     EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
-  ASSERT_EQ(j["series"].size(), 3u);
+  // Three sweeps, and the shipped spec's [strength] adds the loop and one curve per test.
+  int strength_series = 0;
+  for (const auto& s : j["series"])
+    strength_series += s["group"] == "strength";
+  EXPECT_EQ(j["series"].size() - std::size_t(strength_series), 3u);
+  EXPECT_GE(strength_series, 5);
+  // The result is the strength-calibrated bond, written to calibrated_bond.toml.
+  EXPECT_NE(j["result_toml"].get<std::string>().find("brazilian across"), std::string::npos);
   for (const auto& s : j["series"]) {
     const auto cols = csv_header(out / s["file"].get<std::string>());
     EXPECT_TRUE(cols.count(s["x"].get<std::string>())) << s.dump();
@@ -79,7 +86,12 @@ TEST(CalibrateCli, ShippedOreSpecWritesEveryFileAndPasses) {
   const auto k = bond["bond"][0]["k"].value<double>();
   ASSERT_TRUE(k.has_value());
   EXPECT_NEAR(*k, 8.6603e7, 1e3);
-  EXPECT_NEAR(*bond["bond"][0]["critical_stretch"].value<double>(), 0.01, 1e-5);
+  // The shipped spec calibrates the stretch on the Brazilian disc loaded across the rows,
+  // where a maximum-strain bond fails at about sigma = E s_c / 2 (sigma_yy = -3 sigma_xx,
+  // nu = 1/3 at the centre): s_c near 2 sigma_t / E = 0.0191, twice the bridge's 0.01
+  // (which meets sigma_t in uniform tension).
+  const double s_c = *bond["bond"][0]["critical_stretch"].value<double>();
+  EXPECT_NEAR(s_c, 2 * 4.78114e8 / 5.0e10, 0.15 * 2 * 4.78114e8 / 5.0e10);
 }
 
 TEST(CalibrateCli, CaseFileTestsEveryPhaseWithItsOwnBond) {
@@ -104,22 +116,25 @@ TEST(CalibrateCli, SpecErrorsNameFileAndLineAndStrengthIsSkipped) {
                            "[elastic]\nwidth_r0 = 12\nheight_r0 = 12\n";
   {
     std::ofstream(dir / "typo.toml") << base << "strian = 1e-4\n";
-    const int rc = run("calibrate " + (dir / "typo.toml").string() + " --out " +
-                           (dir / "o1").string(),
-                       dir / "typo.log");
+    const int rc =
+        run("calibrate " + (dir / "typo.toml").string() + " --out " + (dir / "o1").string(),
+            dir / "typo.log");
     EXPECT_EQ(rc, 2);
     const std::string msg = slurp(dir / "typo.log");
     EXPECT_NE(msg.find("typo.toml:13"), std::string::npos) << msg;
     EXPECT_NE(msg.find("strian"), std::string::npos) << msg;
   }
   {
-    std::ofstream(dir / "strength.toml") << base << "[strength]\nanything = 1\n";
-    const int rc = run("calibrate " + (dir / "strength.toml").string() + " --out " +
-                           (dir / "o2").string(),
-                       dir / "strength.log");
-    EXPECT_EQ(rc, 0) << slurp(dir / "strength.log");
-    EXPECT_NE(slurp(dir / "strength.log").find("strength tests: not in this build"),
-              std::string::npos);
+    // A misspelt [strength] key is named with its line, like every other key.
+    std::ofstream(dir / "strength.toml")
+        << base << "[strength]\ntest = \"brazilian\"\nsize_rO = 30\n";
+    const int rc =
+        run("calibrate " + (dir / "strength.toml").string() + " --out " + (dir / "o2").string(),
+            dir / "strength.log");
+    EXPECT_EQ(rc, 2) << slurp(dir / "strength.log");
+    const std::string msg = slurp(dir / "strength.log");
+    EXPECT_NE(msg.find("size_rO"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("size_r0"), std::string::npos) << msg; // the suggestion
   }
 }
 
