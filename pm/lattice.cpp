@@ -5,6 +5,7 @@
 
 #include "errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -150,12 +151,89 @@ void check_grid_size(LatticeKind kind, double r0, const Bounds& b) {
 
 } // namespace
 
-LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region) {
+namespace {
+
+// The lattice turned by theta about z through the region's lower bound corner c. In the
+// lattice frame (u, v) the region's bounding box becomes the box of its four corners turned
+// by -theta; integer ranges [lo, lo + n) cover it with one spare cell each side.
+LatticeSites generate_rotated(LatticeKind kind, double r0, const Region& region, double theta) {
+  const Bounds b = region.bounds();
+  const double cs = std::cos(theta), sn = std::sin(theta);
+  const double cx = b.lo[0], cy = b.lo[1];
+  double ulo = 1e300, uhi = -1e300, vlo = 1e300, vhi = -1e300;
+  for (double X : {b.lo[0], b.hi[0]})
+    for (double Y : {b.lo[1], b.hi[1]}) {
+      const double u = cs * (X - cx) + sn * (Y - cy), v = -sn * (X - cx) + cs * (Y - cy);
+      ulo = std::min(ulo, u), uhi = std::max(uhi, u), vlo = std::min(vlo, v), vhi = std::max(vhi, v);
+    }
+  Bounds frame = b; // the lattice-frame box, for the size check
+  frame.lo[0] = cx + ulo, frame.hi[0] = cx + uhi, frame.lo[1] = cy + vlo, frame.hi[1] = cy + vhi;
+  check_grid_size(kind, r0, frame);
+  auto turn = [&](double u, double v, double z) {
+    return Vec3{cx + cs * u - sn * v, cy + sn * u + cs * v, z};
+  };
+  if (kind == LatticeKind::Hex2D) {
+    const double h = std::sqrt(3.0) / 2.0 * r0;
+    const int i0 = int(std::floor(ulo / r0)) - 2;
+    int j0 = int(std::floor(vlo / h)) - 2;
+    j0 -= j0 & 1; // even, so that row parity (j & 1) is the same in the shifted index
+    const int ni = int(std::ceil(uhi / r0)) + 2 - i0 + 1;
+    const int nj = int(std::ceil(vhi / h)) + 2 - j0 + 1;
+    auto pos = [&, i0, j0](int i, int j, int, int) {
+      return turn((i + i0 + 0.5 * (j & 1)) * r0, (j + j0) * h, 0.0);
+    };
+    auto nbrs = [](int i, int j, int, int, auto&& emit) { // as in the unturned lattice
+      const int o = (j & 1) ? 1 : 0;
+      emit(i + 1, j, 0, 0, 0);
+      emit(i - 1, j, 0, 0, 0);
+      emit(i - 1 + o, j + 1, 0, 0, 0);
+      emit(i + o, j + 1, 0, 0, 0);
+      emit(i - 1 + o, j - 1, 0, 0, 0);
+      emit(i + o, j - 1, 0, 0, 0);
+    };
+    return build(2, 6, ni, nj, 1, 1, r0, region, pos, nbrs);
+  }
+  const double a = 2.0 * r0 / std::sqrt(3.0);
+  const int i0 = int(std::floor(ulo / a)) - 1, j0 = int(std::floor(vlo / a)) - 1;
+  const int ni = int(std::ceil(uhi / a)) + 1 - i0 + 1;
+  const int nj = int(std::ceil(vhi / a)) + 1 - j0 + 1;
+  const int nk = int(std::floor((b.hi[2] - b.lo[2]) / a + 1e-9)) + 1;
+  const bool second = kind == LatticeKind::Bcc3D;
+  auto pos = [&, i0, j0](int i, int j, int k, int s) {
+    const double hs = 0.5 * s;
+    return turn((i + i0 + hs) * a, (j + j0 + hs) * a, b.lo[2] + (k + hs) * a);
+  };
+  auto nbrs = [second](int i, int j, int k, int s, auto&& emit) { // as in the unturned lattice
+    const int lo = s == 0 ? -1 : 0;
+    for (int dk = 0; dk < 2; ++dk)
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di)
+          emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
+    if (second) {
+      emit(i + 1, j, k, s, 1);
+      emit(i - 1, j, k, s, 1);
+      emit(i, j + 1, k, s, 1);
+      emit(i, j - 1, k, s, 1);
+      emit(i, j, k + 1, s, 1);
+      emit(i, j, k - 1, s, 1);
+    }
+  };
+  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, nbrs);
+}
+
+} // namespace
+
+LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
+                              double rotation_deg) {
   if (!(r0 > 0))
     throw std::invalid_argument("lattice spacing r0 must be positive");
   if (region.dim() != lattice_dim(kind))
     throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +
                                 to_string(kind) + " lattice");
+  if (!std::isfinite(rotation_deg))
+    throw std::invalid_argument("the lattice rotation must be finite");
+  if (rotation_deg != 0.0)
+    return generate_rotated(kind, r0, region, rotation_deg * (std::acos(-1.0) / 180.0));
   const Bounds b = region.bounds();
   check_grid_size(kind, r0, b);
   if (kind == LatticeKind::Hex2D) {

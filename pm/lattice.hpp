@@ -39,6 +39,14 @@ struct LatticeSites {
 // All sites of the lattice (anchored at the region's lower bound) that lie in the region,
 // with their bonds to the other kept sites. Site order is row-major (x fastest), which keeps
 // bonded particles close in memory.
-LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region);
+//
+// rotation_deg != 0 turns the lattice about the z axis through the anchor (the region's
+// lower bound corner, which stays a site) by that angle [degrees, counter-clockwise]: the
+// sites and bonds are enumerated in the lattice frame over a box that covers the region's
+// bounding box turned back by the angle, then each site is turned, then the region cuts.
+// Bonds, shells and the row-major order (in the lattice frame) are those of the unturned
+// lattice. bcc3d and bcc3d_nearest turn about z as well. 0 is the unturned lattice, bitwise.
+LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
+                              double rotation_deg = 0.0);
 
 } // namespace pm

@@ -63,7 +63,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   // 1. Lattice sites in the shape, phases by region, voids removed.
   LatticeSites sites;
   try {
-    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape, sp.rotation_deg);
   } catch (const std::invalid_argument& e) {
     throw ModelError(std::string("specimen: ") + e.what(), "specimen");
   }

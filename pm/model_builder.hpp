@@ -59,6 +59,7 @@ struct SpecimenSpec {
   LatticeKind lattice = LatticeKind::Hex2D;
   double r0 = 0;                           // [m]
   double thickness = 0;                    // [m], 2-D only
+  double rotation_deg = 0;                 // lattice turned about z (lattice.hpp) [degrees]
   RegionPtr shape;                         // the specimen outline (may be a union of parts)
   std::string base_phase;                  // phase of every particle not in an inclusion
   std::vector<PhaseRegionSpec> inclusions; // later entries win

@@ -201,6 +201,15 @@ ForceLoadSpec read_force_load(TomlReader& t, int dim, const std::string& base_di
   return f;
 }
 
+// [lattice] rotation: degrees about z (absent: the unturned lattice; no default is written
+// back, so a case without the key resolves as before).
+void read_lattice_rotation(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
+  if (auto deg = lat.optional_number("rotation", in_range(-360.0, 360.0))) {
+    sp.rotation_deg = *deg;
+    cf.locations["lattice.rotation"] = lat.location_of("rotation");
+  }
+}
+
 } // namespace
 
 std::string CaseFile::location_of(const std::string& subject) const {
@@ -250,6 +259,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       sp.thickness = lat.number("thickness", positive());
     else if (lat.has("thickness"))
       lat.fail("thickness", "only a 2-D lattice has a plate thickness");
+    read_lattice_rotation(lat, sp, cf);
     lat.finish();
   }
   // [time_step]
