@@ -25,6 +25,9 @@ struct Model {
   std::vector<VelocityConstraint> constraints;
   std::vector<GroupForce> group_forces;
   ContactSettings contacts;
+  // Local non-viscous damping coefficient alpha in [0, 1) ([damping] local; 0 = off):
+  // f_i <- f_i - alpha |f_i| sign(v_i) per particle and component (doc/model.md).
+  double local_damping = 0;
   double dt = 0; // [s]
 };
 
@@ -36,14 +39,16 @@ struct State {
   std::uint64_t step = 0;
   double broken_energy = 0; // bond energy carried off by broken bonds [J]
   double boundary_work = 0; // work done by prescribed motion [J]
+  double damped_energy = 0; // energy taken out by local damping [J] (>= 0 on the whole)
   std::uint64_t broken_bonds = 0;
 };
 
 struct EnergyLedger {
   double kinetic = 0, bond = 0, contact = 0, broken = 0, work = 0;
+  double damped = 0;  // dissipated by local damping (0 when off)
   double initial = 0; // kinetic + bond + contact at t = 0
-  // kinetic + bond + contact + broken - work - initial: zero up to integration error.
-  double residual() const { return kinetic + bond + contact + broken - work - initial; }
+  // kinetic + bond + contact + broken + damped - work - initial: zero up to integration error.
+  double residual() const { return kinetic + bond + contact + broken + damped - work - initial; }
 };
 
 } // namespace pm

@@ -307,6 +307,9 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           p.v[d][i] = c.velocity[d](0.0);
 
   model.contacts = spec.contacts;
+  if (!(spec.local_damping >= 0.0 && spec.local_damping < 1.0))
+    throw ModelError("local damping must be in [0, 1)", "damping");
+  model.local_damping = spec.local_damping;
   if (model.contacts.mode != ContactMode::Off && model.contacts.law.stiffness == 0.0) {
     // Default: the stiffest bond at rest, so that contacts do not shrink the time step.
     for (std::size_t c = 1; c < model.classes.size(); ++c) {

@@ -18,6 +18,8 @@ Simulation::Simulation(Model model, State state)
     force_sources_.push_back(ForceSource::Contacts);
   if (!model_.group_forces.empty())
     force_sources_.push_back(ForceSource::GroupForces);
+  if (model_.local_damping > 0)
+    force_sources_.push_back(ForceSource::LocalDamping);
   compute_forces(state_.time);
   record_constraint_forces(constrained_force_before_);
   const EnergyLedger e = energy();
@@ -38,8 +40,10 @@ void Simulation::step() {
   if (fused_kick()) {
     kick_drift_bonds_and_kick(); // all of the next three, in one parallel region
   } else {
-    kick_and_drift();                          // v += dt/2 f/m; x += dt v
+    kick_and_drift(); // v += dt/2 f/m; x += dt v
+    in_step_ = true;
     compute_forces_and_kick(state_.time + dt); // every force source; v += dt/2 f/m
+    in_step_ = false;
   }
   state_.time += dt;
   ++state_.step;
@@ -146,7 +150,54 @@ void Simulation::compute_forces(double t) {
     case ForceSource::GroupForces:
       add_group_forces(t);
       break;
+    case ForceSource::LocalDamping:
+      apply_local_damping(in_step_);
+      break;
     }
+}
+
+// Local non-viscous damping (Cundall's, as in PFC and YADE): d = -alpha |f| sign(v) per
+// particle and component, added to f after every other source, with v the velocity at the
+// evaluation (v(t + dt/2), the drift's velocity, inside a step; v(0) in the constructor). The
+// damped f then drives both half-kicks, like any force. sign(0) = 0; prescribed components
+// (inverse mass 0) are not damped, so their constraint force and work are unchanged.
+// The work of d is booked like the boundary work, trapezoid over the step:
+//   W_d = dt sum v(t + dt/2) . (d(t) + d(t + dt)) / 2   (<= 0 while no velocity reverses),
+// and damped_energy -= W_d, so kinetic + potential + damped - work = initial closes to the
+// integrator's O(dt^2). Per-block partial sums in a fixed order: the same for any thread count.
+void Simulation::apply_local_damping(bool in_step) {
+  Particles& p = state_.particles;
+  const std::size_t n = p.size();
+  const int dim = p.dim;
+  const double alpha = model_.local_damping, dt = model_.dt;
+  const std::uint8_t* m = p.motion.data();
+  damping_force_.resize(std::size_t(dim) * n, 0.0);
+  const std::size_t nblocks = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(nblocks, 0.0);
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (std::size_t b = 0; b < nblocks; ++b) {
+    double w = 0.0;
+    for (int d = 0; d < dim; ++d) {
+      const double* im = inverse_mass_.table[d].data();
+      double* f = p.f[d].data();
+      const double* v = p.v[d].data();
+      double* dd = damping_force_.data() + std::size_t(d) * n;
+      for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) {
+        const double s = im[m[i]] == 0.0 ? 0.0 : (v[i] > 0.0) - (v[i] < 0.0);
+        const double di = -alpha * std::abs(f[i]) * s;
+        w += v[i] * (dd[i] + di);
+        dd[i] = di;
+        f[i] += di;
+      }
+    }
+    partial[b] = w;
+  }
+  if (!in_step)
+    return; // the first evaluation: d(0) only
+  double w = 0.0;
+  for (double x : partial)
+    w += x; // fixed order
+  state_.damped_energy -= 0.5 * dt * w;
 }
 
 // Each particle of the group gets F(t) / n on the loaded components.
@@ -253,6 +304,7 @@ EnergyLedger Simulation::energy() const {
   e.contact = contacts_.energy(state_.particles, state_.slots);
   e.broken = state_.broken_energy;
   e.work = state_.boundary_work;
+  e.damped = state_.damped_energy;
   e.initial = initial_energy_;
   return e;
 }
@@ -291,6 +343,7 @@ SimulationSnapshot Simulation::snapshot() const {
   s.constrained_force_before = constrained_force_before_;
   s.over_break = over_break_;
   s.contacts = contacts_.save();
+  s.damping_force = damping_force_;
   return s;
 }
 
@@ -314,6 +367,10 @@ void Simulation::restore(SimulationSnapshot s) {
   constrained_force_before_ = std::move(s.constrained_force_before);
   over_break_ = std::move(s.over_break);
   contacts_.restore(s.contacts);
+  if (model_.local_damping > 0 &&
+      s.damping_force.size() != std::size_t(state_.particles.dim) * state_.particles.size())
+    throw ModelError("the checkpoint holds no local-damping forces, but this case damps");
+  damping_force_ = std::move(s.damping_force);
   events_.clear();
 }
 

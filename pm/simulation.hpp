@@ -20,12 +20,16 @@ struct SimulationSnapshot {
   std::vector<double> constrained_force_before; // [N], prescribed components
   std::vector<std::uint8_t> over_break;
   ContactsState contacts;
+  // The local-damping force of the last evaluation, component-major (dim x n) [N]; empty
+  // when damping is off.
+  std::vector<double> damping_force;
 };
 
 // The contributions to the interparticle force f, in the order they are added. The fused
 // bond-force-and-kick kernel is used only when the list is exactly {Bonds}, so a new source
 // added here can never be skipped by it.
-enum class ForceSource { Bonds, Contacts, GroupForces };
+// LocalDamping is last: it acts on the sum of the others.
+enum class ForceSource { Bonds, Contacts, GroupForces, LocalDamping };
 
 class Simulation {
 public:
@@ -72,6 +76,11 @@ private:
   void kick_drift_bonds_and_kick();
   void compute_forces(double t); // f at time t (the new positions' time)
   void add_group_forces(double t);
+  // f <- f + d, d = -alpha |f| sign(v) on every free component, with v the velocity of the
+  // moment (v(t + dt/2) inside a step); books the damping work of the step when in_step.
+  void apply_local_damping(bool in_step);
+  std::vector<double> damping_force_; // d of the last evaluation, dim x n [N]
+  bool in_step_ = false;
   // Mean position of each loaded group (for the work of the group forces).
   std::vector<Vec3> group_force_centroids() const;
   std::vector<Vec3> centroids_before_;   // at the step's start

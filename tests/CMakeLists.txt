@@ -6,6 +6,7 @@ pmfrag_add_test(test_pm_core
 target_compile_definitions(test_pm_core PRIVATE PMFRAG_NATIVE_BUILD=$<BOOL:${PMFRAG_NATIVE}>)
 pmfrag_add_test(test_force_boundary SOURCES pm/test_force_boundary.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_heterogeneity SOURCES pm/test_heterogeneity.cpp LIBS pmfrag::pm)
+pmfrag_add_test(test_physics_options SOURCES pm/test_physics_options.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_fragments SOURCES pm/test_fragments.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_case_file SOURCES pm/test_case_file.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_golden SOURCES pm/test_golden.cpp LIBS pmfrag::pm)

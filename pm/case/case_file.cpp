@@ -210,6 +210,18 @@ void read_lattice_rotation(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
   }
 }
 
+// [damping] (optional): local non-viscous damping, alpha in [0, 1).
+void read_damping(TomlReader& top, CaseFile& cf) {
+  auto t = top.optional_table("damping");
+  if (!t)
+    return;
+  cf.model.local_damping = t->number("local", [](double v) {
+    return v >= 0.0 && v < 1.0 ? std::string() : std::string("a number in [0, 1)");
+  });
+  cf.locations["damping"] = t->location_of("local");
+  t->finish();
+}
+
 } // namespace
 
 std::string CaseFile::location_of(const std::string& subject) const {
@@ -434,6 +446,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     cf.locations["heterogeneity"] = h->location_of("strength");
     h->finish();
   }
+  read_damping(top, cf);
   // [[probe]]
   for (TomlReader& p : top.tables("probe")) {
     ProbeSpec ps;

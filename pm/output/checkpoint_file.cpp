@@ -72,6 +72,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put_u64(g.get(), "step", s.step, path);
     put_f64(g.get(), "broken_energy", s.broken_energy, path);
     put_f64(g.get(), "boundary_work", s.boundary_work, path);
+    put_f64(g.get(), "damped_energy", s.damped_energy, path); // 0 without [damping]
     put_u64(g.get(), "broken_bonds", s.broken_bonds, path);
     for (int d = 0; d < p.dim; ++d) {
       put(g.get(), std::string("position_") + kXyz[d], p.x[d], path);
@@ -90,6 +91,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put_f64(g.get(), "initial_energy", c.simulation.initial_energy, path);
     put(g.get(), "constrained_force_before", c.simulation.constrained_force_before, path);
     put(g.get(), "over_break", c.simulation.over_break, path);
+    put(g.get(), "damping_force", c.simulation.damping_force, path); // empty without [damping]
   }
   {
     const ContactsState& k = c.simulation.contacts;
@@ -168,6 +170,11 @@ CheckpointData read_checkpoint(const std::string& path) {
     s.step = u64("step");
     s.broken_energy = h5::read_double_attribute(g.get(), "broken_energy", path, "/state");
     s.boundary_work = h5::read_double_attribute(g.get(), "boundary_work", path, "/state");
+    // Local damping's accumulator and forces: absent in checkpoints written before [damping]
+    // existed (same format version: an older file simply has no damping, and an older pmfrag
+    // rejects a case with [damping] as an unknown table before it reads a checkpoint).
+    if (H5Aexists(g.get(), "damped_energy") > 0)
+      s.damped_energy = h5::read_double_attribute(g.get(), "damped_energy", path, "/state");
     s.broken_bonds = u64("broken_bonds");
     p.dim = int(dim);
     const auto expect = [&](std::size_t got, std::size_t want, const std::string& what) {
@@ -208,6 +215,11 @@ CheckpointData read_checkpoint(const std::string& path) {
     c.simulation.constrained_force_before =
         get<double>(sim.get(), "constrained_force_before", path);
     c.simulation.over_break = get<std::uint8_t>(sim.get(), "over_break", path);
+    if (h5::link_exists(sim.get(), "damping_force")) {
+      c.simulation.damping_force = get<double>(sim.get(), "damping_force", path);
+      if (!c.simulation.damping_force.empty())
+        expect(c.simulation.damping_force.size(), dim * n, "/simulation/damping_force");
+    }
 
     Handle k = h5::open_group(file.get(), "contacts", path);
     ContactsState& cs = c.simulation.contacts;

@@ -30,7 +30,10 @@ void print_summary(const RunPlan& plan, const RunSummary& r, std::ostream& log) 
       << " particle-steps/s)\n"
       << "  broken bonds " << plan.simulation->state().broken_bonds << " of " << plan.counts.bonds
       << "\n  energy [J]: kinetic " << e.kinetic << ", bond " << e.bond << ", contact " << e.contact
-      << ", broken " << e.broken << ", work in " << e.work << ", balance residual " << e.residual()
+      << ", broken " << e.broken;
+  if (e.damped != 0)
+    log << ", damped " << e.damped;
+  log << ", work in " << e.work << ", balance residual " << e.residual()
       << " (" << e.residual() / energy_scale(e) << " of the energy scale)\n"
       << "  output: " << r.output_path << " (+ .xmf, _series.csv)\n";
 }

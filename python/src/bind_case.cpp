@@ -91,6 +91,7 @@ py::dict energy_to_dict(const pm::EnergyLedger& e) {
   d["contact"] = e.contact;
   d["broken"] = e.broken;
   d["work"] = e.work;
+  d["damped"] = e.damped;
   d["initial"] = e.initial;
   d["residual"] = e.residual();
   d["scale"] = pm::energy_scale(e);
