@@ -109,11 +109,16 @@ pm::ModelSpec make_spec(const Case& c) {
 // checked against the bound for bonds at their rest length (max_compression = 0), as before.
 // The mass is the builder's (density * site measure * thickness), so dt is bit-for-bit the
 // one the bench used when it set model.dt itself.
+// --jitter F: sites perturbed by F r0 ([heterogeneity] site_jitter), which times the bond
+// kernel's per-bond rest-length path; 0 (default): the regular lattice.
+double g_jitter = 0.0;
+
 pm::CaseFile make_case(const Case& c) {
   pm::CaseFile cf;
   cf.name = "bench_" + c.name;
   cf.path = "bench_lattice:" + c.name;
   cf.model = make_spec(c);
+  cf.model.site_jitter = {g_jitter, kSeed};
   const double t = c.lattice == "hex2d" ? kR0 : 1.0;
   const double m = kRho * (pm::site_measure(cf.model.specimen.lattice, kR0) * t);
   cf.time_step.dt = 0.05 * 2.0 * M_PI / std::sqrt(kK / m);
@@ -333,10 +338,12 @@ int main(int argc, char** argv) {
         thread_counts.push_back(t.back() == 't' ? -std::stoi(t) : std::stoi(t));
     } else if (arg == "--loaded")
       with_load = true;
+    else if (arg == "--jitter")
+      g_jitter = std::stod(next());
     else {
       std::fprintf(stderr,
                    "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] "
-                   "[--threads 1,2,2t] [--loaded]\n",
+                   "[--threads 1,2,2t] [--loaded] [--jitter F]\n",
                    argv[0]);
       return 2;
     }

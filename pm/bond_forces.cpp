@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 // The fixed-exponent law (the production case) has an explicit 8-lane AVX-512 path. GCC's
 // auto-vectoriser handles the generic loop below poorly: the uint8 class loads make it pick
@@ -51,9 +52,12 @@ inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
 // Adds the forces of slot row k of one block to f[.][i0 + l], l < m. Returns 1 if a bond of
 // the row is longer than its break length. Uniform: every bond of the row has class c_row
 // (or none), whose parameters are passed as scalars; otherwise they are looked up per bond.
-template <int D, class Exponents, bool Uniform>
-int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, std::size_t m,
-               const BondClassTable& t, int c_row, const double* const x[3], double* const f[3]) {
+// Scaled: per-bond rest-length scale sc[l] (BondSlots::rest_scale), F_b(r)/r = F_c(rho)/rho at
+// 1/rho = sc / r; otherwise sc is not read.
+template <int D, class Exponents, bool Uniform, bool Scaled>
+int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, std::size_t i0,
+               std::size_t m, const BondClassTable& t, int c_row, const double* const x[3],
+               double* const f[3]) {
   const double* x0 = x[0];
   const double* x1 = x[1];
   const double* x2 = x[2];
@@ -79,7 +83,9 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
     const double dz = D == 3 ? x2[i] - x2[j] : 0.0;
     double r2 = dx * dx + dy * dy + dz * dz;
     r2 = c == 0 ? 1.0 : r2; // an empty slot points at i itself (r = 0)
-    const double inv_r = 1.0 / std::sqrt(r2);
+    double inv_r = 1.0 / std::sqrt(r2);
+    if constexpr (Scaled)
+      inv_r *= sc[l];
     double fr;
     if constexpr (Uniform) {
       // Class 0 (no bond) has G = H = 0; as multiplications, not branches, so the loop
@@ -102,7 +108,7 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
 // The kernels are work-sharing loops for the calling team: every thread of a parallel region
 // calls them (or the one thread of serial code), and they end without a barrier (the
 // region's end, or the caller, provides it). over_break holds one entry per block already.
-template <int D, class Exponents>
+template <int D, class Exponents, bool Scaled>
 void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
                     std::vector<std::uint8_t>& over_break,
                     const InverseMassTable* kick_inverse_mass, double half_dt) {
@@ -111,6 +117,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   const std::uint32_t* nbr = slots.neighbour.data();
   const std::uint8_t* cls = slots.bond_class.data();
+  const double* scl = slots.rest_scale.data(); // read only when Scaled
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
   double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
   const bool kick = kick_inverse_mass != nullptr;
@@ -133,8 +140,11 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
       const int c_row = uniform_class(cls + r, m);
       if (c_row == 0)
         continue; // no bond in this row
-      over |= c_row > 0 ? row_forces<D, Exponents, true>(nbr + r, cls + r, i0, m, t, c_row, x, f)
-                        : row_forces<D, Exponents, false>(nbr + r, cls + r, i0, m, t, c_row, x, f);
+      const double* sr = Scaled ? scl + r : nullptr;
+      over |= c_row > 0
+                  ? row_forces<D, Exponents, true, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x, f)
+                  : row_forces<D, Exponents, false, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x,
+                                                            f);
     }
     over_break[blk] = std::uint8_t(over);
     if (kick)
@@ -176,7 +186,7 @@ inline __m512d lookup(const LaneTable& t, __m512i c) {
   return t.in_register ? _mm512_permutexvar_pd(c, t.reg) : _mm512_i64gather_pd(c, t.mem, 8);
 }
 
-template <int D, class Exponents>
+template <int D, class Exponents, bool Scaled>
 void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p,
                    std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
                    double half_dt) {
@@ -192,6 +202,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
     const std::size_t block_slots = kBlock * std::size_t(S);
     const std::uint32_t* const nbr = slots.neighbour.data();
     const std::uint8_t* const cls = slots.bond_class.data();
+    const double* const scl = slots.rest_scale.data(); // read only when Scaled
     const std::uint8_t* const mo = p.motion.data();
     std::uint8_t* const over_flags = over_break.data();
     const double* x[D];
@@ -217,6 +228,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       const std::size_t m = std::min(kBlock, n - i0);
       const std::uint32_t* const nbr_b = nbr + blk * block_slots;
       const std::uint8_t* const cls_b = cls + blk * block_slots;
+      const double* const scl_b = Scaled ? scl + blk * block_slots : nullptr;
       unsigned over = 0;
       for (std::size_t l0 = 0; l0 < m; l0 += 8) {
         const std::size_t i = i0 + l0;
@@ -287,7 +299,9 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           if constexpr (D == 3)
             r2 = r2 + dx[2] * dx[2];
           r2 = _mm512_mask_blend_pd(bonded, one, r2); // an empty slot points at i itself (r = 0)
-          const __m512d inv_r = one / _mm512_sqrt_pd(r2);
+          __m512d inv_r = one / _mm512_sqrt_pd(r2);
+          if constexpr (Scaled) // padded rows: the load needs no mask
+            inv_r = inv_r * _mm512_loadu_pd(scl_b + s);
           const __m512d fr = Exponents::force_over_r(inv_r, lookup(G, c), lookup(H, c), 0, 0);
           over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
           for (int d = 0; d < D; ++d)
@@ -331,16 +345,25 @@ template <int D>
 void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
          std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
          double half_dt) {
-  dispatch<D>(classes, [&](auto e) {
-    using E = decltype(e);
+  auto go = [&](auto scaled) {
+    constexpr bool S = decltype(scaled)::value;
+    dispatch<D>(classes, [&](auto e) {
+      using E = decltype(e);
 #ifdef PM_BOND_KERNEL_AVX512
-    // The gathers take signed 32-bit indices.
-    if constexpr (E::fixed)
-      if (p.size() < (std::size_t(1) << 31))
-        return kernel_avx512<D, E>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+      // The gathers take signed 32-bit indices.
+      if constexpr (E::fixed)
+        if (p.size() < (std::size_t(1) << 31))
+          return kernel_avx512<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
 #endif
-    kernel_generic<D, E>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
-  });
+      kernel_generic<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+    });
+  };
+  // Perturbed sites (per-bond rest lengths) get their own instantiation, so the regular
+  // lattice's kernel is the same code as before.
+  if (slots.rest_scale.empty())
+    go(std::false_type{});
+  else
+    go(std::true_type{});
 }
 
 // One parallel region around the team kernel.
@@ -417,8 +440,11 @@ double bond_energy(const BondSlots& slots, const BondClassTable& t, const Partic
           const double dx = p.x[d][i] - p.x[d][j];
           r2 += dx * dx;
         }
-        const double inv_r = 1.0 / std::sqrt(r2);
-        e += RuntimeExponents::potential(inv_r, t.G[c], t.H[c], t.p[c], t.q[c]) - t.u_rest[c];
+        // Per-bond rest length (slots.rest_scale): U_b(r) - U_b(r_b) = s^2 (U_c(r/s) - U_c(r_c)).
+        const double sc = slots.scale(s);
+        const double inv_r = sc / std::sqrt(r2);
+        e += sc * sc *
+             (RuntimeExponents::potential(inv_r, t.G[c], t.H[c], t.p[c], t.q[c]) - t.u_rest[c]);
       }
     partial[blk] = e;
   }

@@ -30,6 +30,13 @@ struct BondSlots {
   // The class's length is then the smallest of its bonds', so the kernel's per-block flag
   // stays a safe pre-filter and fracture applies the bond's own length.
   std::vector<double> break2;
+  // Per-bond rest-length scale s = r_rest(bond) / r_rest(class), same layout (padding 1), when
+  // the sites are perturbed ([heterogeneity] site_jitter); empty: s = 1 for every bond. The
+  // bond's law is its class's scaled, F_b(r) = s F_c(r / s): zero at s r_c, the same
+  // stiffness at rest, peak force s F_peak at s r_peak; U_b(r) = s^2 U_c(r / s). In the
+  // kernel this is one multiply, F_b(r)/r = F_c(rho)/rho with 1/rho = s / r.
+  std::vector<double> rest_scale;
+  double scale(std::size_t s) const { return rest_scale.empty() ? 1.0 : rest_scale[s]; }
 
   std::size_t slot(std::size_t i, int k) const {
     return (i / kSlotBlock) * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock + i % kSlotBlock;

@@ -37,7 +37,8 @@ void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& sta
   };
   BondSlots& s = state.slots;
   const std::size_t n = state.particles.size();
-  s.break2.assign(s.neighbour.size(), 1e300);
+  if (s.break2.empty())
+    s.break2.assign(s.neighbour.size(), 1e300);
   std::vector<double> weakest(model.classes.size(), 1e300);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < s.stride; ++k) {
@@ -49,8 +50,13 @@ void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& sta
       const BondClass& b = model.classes.classes[c];
       if (b.break_length >= 1e150)
         continue; // never breaks
-      const double eps = b.break_length / b.rest_length - 1.0;
-      const double r = b.rest_length * (1.0 + eps * factor());
+      // The class's stretch eps = r_break / r_rest - 1. With site jitter the class's break
+      // length is already its shortest bond's, so eps comes from the bond's own (s r_break)
+      // and rest length (s r_rest), and the scattered break length is s r_rest (1 + eps xi).
+      const double rest = s.scale(slot) * b.rest_length;
+      const double eps = s.rest_scale.empty() ? b.break_length / b.rest_length - 1.0
+                                              : std::sqrt(s.break2[slot]) / rest - 1.0;
+      const double r = rest * (1.0 + eps * factor());
       s.break2[slot] = r * r;
       const std::size_t partner = s.partner_slot(i, j);
       if (partner != std::size_t(-1))
@@ -60,6 +66,62 @@ void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& sta
   for (std::size_t c = 1; c < model.classes.size(); ++c)
     if (weakest[c] < 1e150)
       model.classes.classes[c].break_length = weakest[c];
+}
+
+void apply_site_jitter(const SiteJitter& jit, Model& model, State& state) {
+  if (jit.fraction == 0.0)
+    return;
+  if (!(jit.fraction > 0.0 && jit.fraction <= 0.25))
+    throw ModelError("site jitter must be in [0, 0.25] (of r0)", "heterogeneity");
+  Particles& p = state.particles;
+  const std::size_t n = p.size();
+  const int dim = p.dim;
+  const double radius = jit.fraction * model.r0;
+  std::mt19937_64 g(jit.seed ^ kJitterStream);
+  for (std::size_t i = 0; i < n; ++i) {
+    double u[3] = {0, 0, 0}, r2 = 2.0;
+    while (r2 > 1.0) {
+      r2 = 0.0;
+      for (int d = 0; d < dim; ++d) {
+        u[d] = 2.0 * uniform(g) - 1.0;
+        r2 += u[d] * u[d];
+      }
+    }
+    for (int d = 0; d < dim; ++d)
+      p.x[d][i] += radius * u[d];
+  }
+  // Rest length of every bond = its length now; both slots of a bond get the same bits
+  // (computed from i < j and copied), so the pair forces cancel exactly.
+  BondSlots& s = state.slots;
+  s.rest_scale.assign(s.neighbour.size(), 1.0);
+  s.break2.assign(s.neighbour.size(), 1e300);
+  std::vector<double> shortest(model.classes.size(), 1e300);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < s.stride; ++k) {
+      const std::size_t slot = s.slot(i, k);
+      const int c = s.bond_class[slot];
+      const std::uint32_t j = s.neighbour[slot];
+      if (c == 0 || j < i)
+        continue;
+      double r2 = 0.0;
+      for (int d = 0; d < dim; ++d) {
+        const double dx = p.x[d][i] - p.x[d][j];
+        r2 += dx * dx;
+      }
+      const BondClass& b = model.classes.classes[c];
+      const double scale = std::sqrt(r2) / b.rest_length;
+      const double br = b.break_length >= 1e150 ? 1e300 : scale * b.break_length;
+      const std::size_t partner = s.partner_slot(i, j);
+      for (std::size_t at : {slot, partner})
+        if (at != std::size_t(-1)) {
+          s.rest_scale[at] = scale;
+          s.break2[at] = br >= 1e150 ? 1e300 : br * br;
+        }
+      shortest[c] = std::min(shortest[c], br);
+    }
+  for (std::size_t c = 1; c < model.classes.size(); ++c)
+    if (shortest[c] < 1e150)
+      model.classes.classes[c].break_length = shortest[c];
 }
 
 } // namespace pm

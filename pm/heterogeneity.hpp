@@ -25,6 +25,25 @@ struct StrengthDisorder {
   std::uint64_t seed = 0;
 };
 
+// Seeded site perturbation: every particle moved by a displacement drawn uniformly in the
+// disc (2-D) or ball (3-D) of radius fraction r0, after the groups, phases and bonds are made
+// (so those are the regular lattice's). Each bond's rest length is then its initial length
+// (BondSlots::rest_scale), so the specimen is stress-free at t = 0, and its break length
+// scales with it (s r_break). Draws: std::mt19937_64 seeded with seed ^ kJitterStream (a
+// stream apart from the strength draws), particles in index order, two (three) uniforms in
+// [-1, 1) per try, rejected outside the unit disc (ball): the same seed gives the same sites
+// on every machine.
+struct SiteJitter {
+  double fraction = 0; // of r0, in [0, 0.25]; 0 = off
+  std::uint64_t seed = 0;
+};
+inline constexpr std::uint64_t kJitterStream = 0x9E3779B97F4A7C15ull;
+
+// Moves the particles and fills slots.rest_scale and (for breakable bonds) slots.break2;
+// lowers each class's break length to its shortest bond's. Call before
+// apply_strength_disorder (which then scatters each bond's own stretch).
+void apply_site_jitter(const SiteJitter& j, Model& model, State& state);
+
 // Fills state.slots.break2 per bond and lowers each class's break length to its weakest
 // bond's (the kernel's pre-filter). Bonds that never break stay unbreakable. Call after the
 // model is built and before the Simulation is made (BondClassTable::finalize runs there).

@@ -318,6 +318,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           std::max(model.contacts.law.stiffness, b.law.stiffness(b.rest_length));
     }
   }
+  apply_site_jitter(spec.site_jitter, model, state); // before the strength draws use its lengths
   apply_strength_disorder(spec.strength_disorder, model, state);
   model.classes.finalize();
   return out;

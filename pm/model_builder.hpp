@@ -108,6 +108,7 @@ struct ModelSpec {
   ContactSettings contacts;           // SI units; stiffness 0: the stiffest bond's k at rest
   StrengthDisorder strength_disorder; // per-bond break stretch scatter (off by default)
   double local_damping = 0;           // [damping] local, alpha in [0, 1); 0 = off
+  SiteJitter site_jitter;             // seeded site perturbation (off by default)
 };
 
 struct BuiltModel {

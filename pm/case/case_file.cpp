@@ -210,6 +210,16 @@ void read_lattice_rotation(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
   }
 }
 
+// [heterogeneity] site_jitter: fraction of r0, with the table's seed (absent: off, nothing
+// written back).
+void read_site_jitter(TomlReader& h, CaseFile& cf) {
+  if (auto f = h.optional_number("site_jitter", in_range(0.0, 0.25))) {
+    cf.model.site_jitter.fraction = *f;
+    cf.model.site_jitter.seed = cf.model.strength_disorder.seed;
+    cf.locations["heterogeneity.site_jitter"] = h.location_of("site_jitter");
+  }
+}
+
 // [damping] (optional): local non-viscous damping, alpha in [0, 1).
 void read_damping(TomlReader& top, CaseFile& cf) {
   auto t = top.optional_table("damping");
@@ -434,7 +444,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   // [heterogeneity]
   if (auto h = top.optional_table("heterogeneity")) {
     StrengthDisorder& d = cf.model.strength_disorder;
-    const std::string kind = h->string("strength", {"none", "weibull", "normal"});
+    const std::string kind = h->string_or("strength", "none", {"none", "weibull", "normal"});
     d.kind = kind == "weibull"  ? StrengthDisorder::Kind::Weibull
              : kind == "normal" ? StrengthDisorder::Kind::Normal
                                 : StrengthDisorder::Kind::None;
@@ -443,6 +453,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       d.weibull_modulus = h->number("weibull_modulus", in_range(0.1, 1000));
     if (d.kind == StrengthDisorder::Kind::Normal)
       d.normal_spread = h->number("normal_spread", in_range(0.0, 1.0));
+    read_site_jitter(*h, cf);
     cf.locations["heterogeneity"] = h->location_of("strength");
     h->finish();
   }

@@ -85,6 +85,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put(g.get(), "slot_bond_class", s.slots.bond_class, path);
     put(g.get(), "initial_bond_count", s.slots.initial_count, path);
     put(g.get(), "slot_break2", s.slots.break2, path); // empty without strength disorder
+    put(g.get(), "slot_rest_scale", s.slots.rest_scale, path); // empty without site jitter
   }
   {
     Handle g = h5::create_group(file.get(), "simulation", path);
@@ -204,6 +205,11 @@ CheckpointData read_checkpoint(const std::string& path) {
     s.slots.break2 = get<double>(g.get(), "slot_break2", path);
     if (!s.slots.break2.empty())
       expect(s.slots.break2.size(), s.slots.storage_size(n), "/state/slot_break2");
+    if (h5::link_exists(g.get(), "slot_rest_scale")) { // absent in files before site jitter
+      s.slots.rest_scale = get<double>(g.get(), "slot_rest_scale", path);
+      if (!s.slots.rest_scale.empty())
+        expect(s.slots.rest_scale.size(), s.slots.storage_size(n), "/state/slot_rest_scale");
+    }
     for (std::uint32_t j : s.slots.neighbour)
       if (j >= n)
         throw std::runtime_error(path + ": /state/slot_neighbour names particle " +

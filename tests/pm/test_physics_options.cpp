@@ -12,6 +12,7 @@
 
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
+#include "pm/bond_forces.hpp"
 #include "pm/output/checkpoint_file.hpp"
 #include "test_support.hpp"
 
@@ -211,6 +212,198 @@ void expect_restart_bitwise(const pm::ModelSpec& spec, void (*init)(pm::State&),
 TEST(LocalDamping, CheckpointRestartIsBitwise) {
   expect_restart_bitwise(damped_lattice(0.7), [](pm::State& s) { random_velocities(s, 5.0, 3); },
                          "damping");
+}
+
+
+// ---- [heterogeneity] site_jitter ---------------------------------------------------------
+
+pm::ModelSpec jittered(pm::ModelSpec spec, double fraction, std::uint64_t seed) {
+  spec.site_jitter = {fraction, seed};
+  return spec;
+}
+
+TEST(CaseSiteJitter, ReadWithTheTableSeedAndRangeChecked) {
+  const std::string run = "[output]";
+  const pm::CaseFile cf = pm::read_case_text(
+      small_case(run, "[heterogeneity]\nseed = 42\nsite_jitter = 0.05\n\n" + run), "x.toml");
+  EXPECT_EQ(cf.model.site_jitter.fraction, 0.05);
+  EXPECT_EQ(cf.model.site_jitter.seed, 42u);
+  EXPECT_EQ(cf.model.strength_disorder.kind, pm::StrengthDisorder::Kind::None);
+  expect_case_error(small_case(run, "[heterogeneity]\nseed = 1\nsite_jitter = 0.3\n\n" + run),
+                    "site_jitter");
+}
+
+TEST(SiteJitter, StressFreeAtTimeZero) {
+  for (const bool bcc : {false, true}) {
+    const pm::ModelSpec spec =
+        jittered(bcc ? bcc_spec(8 * r0) : hex_spec(30 * r0, 20 * r0), 0.1, 7);
+    pm::Simulation sim = make_sim(spec);
+    const auto& p = sim.state().particles;
+    double worst = 0;
+    for (int d = 0; d < p.dim; ++d)
+      for (double f : p.f[d])
+        worst = std::max(worst, std::abs(f));
+    // Round-off of F(r) - F(r_b) ~ 1e-16 of the bond force scale k r0 (~1e5 N).
+    EXPECT_LT(worst, 1e-9 * k * r0) << (bcc ? "bcc" : "hex");
+    EXPECT_LT(std::abs(sim.energy().bond), 1e-12 * k * r0 * r0 * double(p.size()));
+    // Control: the same sites with the class rest length are far from equilibrium.
+    pm::BondSlots regular = sim.state().slots;
+    regular.rest_scale.clear();
+    pm::Particles q = p;
+    std::vector<std::uint8_t> over;
+    pm::BondClassTable t = sim.model().classes;
+    pm::compute_bond_forces(regular, t, q, over);
+    double control = 0;
+    for (int d = 0; d < q.dim; ++d)
+      for (double f : q.f[d])
+        control = std::max(control, std::abs(f));
+    EXPECT_GT(control, 1e-3 * k * r0);
+  }
+}
+
+TEST(SiteJitter, DisplacementsAreUniformInTheDiscAndReproducible) {
+  const double fraction = 0.05;
+  for (const bool bcc : {false, true}) {
+    const pm::ModelSpec base = bcc ? bcc_spec(16 * r0) : hex_spec(80 * r0, 60 * r0);
+    const pm::BuiltModel regular = pm::build_model(base);
+    const pm::BuiltModel a = pm::build_model(jittered(base, fraction, 11));
+    const pm::BuiltModel b = pm::build_model(jittered(base, fraction, 11));
+    const pm::BuiltModel c = pm::build_model(jittered(base, fraction, 12));
+    const auto& p0 = regular.state.particles;
+    const auto& pa = a.state.particles;
+    const int dim = p0.dim;
+    const std::size_t n = p0.size();
+    ASSERT_GT(n, 4000u);
+    for (int d = 0; d < dim; ++d) {
+      EXPECT_TRUE(same_bits(pa.x[d], b.state.particles.x[d])); // same seed: same sites
+      EXPECT_FALSE(same_bits(pa.x[d], c.state.particles.x[d]));
+    }
+    const double R = fraction * r0;
+    double mean[3] = {0, 0, 0}, m2 = 0, rmax = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double u2 = 0;
+      for (int d = 0; d < dim; ++d) {
+        const double u = pa.x[d][i] - p0.x[d][i];
+        mean[d] += u / double(n);
+        u2 += u * u;
+      }
+      m2 += u2 / double(n);
+      rmax = std::max(rmax, std::sqrt(u2));
+    }
+    // Uniform in the disc (ball) of radius R: E|u|^2 = R^2 d/(d+2), each component has
+    // variance R^2/(d+2), max |u| <= R and close to it.
+    const double var1 = R * R / (dim + 2);
+    for (int d = 0; d < dim; ++d)
+      EXPECT_LT(std::abs(mean[d]), 4 * std::sqrt(var1 / double(n)));
+    EXPECT_NEAR(m2 / (R * R * dim / (dim + 2.0)), 1.0, 0.05);
+    EXPECT_LE(rmax, R * (1 + 1e-12));
+    EXPECT_GT(rmax, 0.98 * R);
+    // Every bond's rest length is its initial length; the break length scales with it.
+    const pm::BondSlots& s = a.state.slots;
+    const auto& cls = a.model.classes.classes;
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k2 = 0; k2 < s.stride; ++k2) {
+        const std::size_t at = s.slot(i, k2);
+        const int cl = s.bond_class[at];
+        if (cl == 0)
+          continue;
+        const double len = pm::norm(pa.position(i) - pa.position(s.neighbour[at]));
+        EXPECT_NEAR(s.rest_scale[at] * cls[cl].rest_length, len, 1e-15);
+      }
+  }
+}
+
+TEST(SiteJitter, BreakLengthScalesWithTheRestLength) {
+  const pm::ModelSpec spec = jittered(
+      hex_spec(20 * r0, 20 * r0, 7, 14, pm::BreakRule::PeakForce), 0.1, 3);
+  const pm::BuiltModel unjittered =
+      pm::build_model(hex_spec(20 * r0, 20 * r0, 7, 14, pm::BreakRule::PeakForce));
+  const double rb = unjittered.model.classes.classes[1].break_length;
+  const pm::BuiltModel b = pm::build_model(spec);
+  const pm::BondSlots& s = b.state.slots;
+  double shortest = 1e300;
+  for (std::size_t at = 0; at < s.bond_class.size(); ++at)
+    if (s.bond_class[at]) {
+      EXPECT_NEAR(std::sqrt(s.break2[at]), s.rest_scale[at] * rb, 1e-15);
+      shortest = std::min(shortest, std::sqrt(s.break2[at]));
+    }
+  // The class's length is the kernel's pre-filter: the shortest of its bonds'.
+  EXPECT_EQ(b.model.classes.classes[1].break_length, shortest);
+}
+
+TEST(SiteJitter, KernelMatchesTheScaledLawBondByBond) {
+  // F_b(r) = s F_c(r/s) from PowerLaw, summed per particle, against the kernel (fixed
+  // exponents: the explicit-SIMD path in a native build) after the lattice has moved.
+  pm::Simulation sim = make_sim(jittered(hex_spec(40 * r0, 30 * r0), 0.1, 5), 0.3, 0.0,
+                                [](pm::State& st) { random_velocities(st, 50.0, 9); });
+  for (int st = 0; st < 30; ++st)
+    sim.step();
+  const auto& p = sim.state().particles;
+  const auto& s = sim.state().slots;
+  const pm::BondClass& c = sim.model().classes.classes[1];
+  pm::Particles q = p;
+  std::vector<std::uint8_t> over;
+  pm::compute_bond_forces(s, sim.model().classes, q, over);
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    pm::Vec3 f{0, 0, 0};
+    for (int kk = 0; kk < s.stride; ++kk) {
+      const std::size_t at = s.slot(i, kk);
+      if (!s.bond_class[at])
+        continue;
+      const pm::Vec3 dx = p.position(i) - p.position(s.neighbour[at]);
+      const double r = pm::norm(dx), sc = s.rest_scale[at];
+      const double F = sc * c.law.force(r / sc); // > 0 repulsive
+      for (int d = 0; d < 2; ++d)
+        f[d] += F * dx[d] / r;
+    }
+    for (int d = 0; d < 2; ++d) {
+      worst = std::max(worst, std::abs(f[d] - q.f[d][i]));
+      scale = std::max(scale, std::abs(f[d]));
+    }
+  }
+  EXPECT_GT(scale, 1e-3 * k * r0); // the lattice is really strained
+  EXPECT_LT(worst, 1e-9 * scale);
+}
+
+TEST(SiteJitter, EnergyIsConservedAndFractureBooksTheBondsOwnEnergy) {
+  // The ledger with fracture closes to the O(dt) per break the regular lattice shows (a break
+  // removes the bond force within a step); a wrong per-bond energy at break (s^2 U_c(r/s)
+  // relative to the bond's own rest) would leave the rest energy of every broken bond.
+  auto residual = [](double fraction, std::uint64_t& breaks) {
+    pm::ModelSpec spec =
+        jittered(hex_spec(40 * r0, 30 * r0, 7, 14, pm::BreakRule::PeakForce), fraction, 2);
+    pm::Simulation sim = make_sim(spec, 0.2, 0.0,
+                                  [](pm::State& st) { random_velocities(st, 150.0, 4); });
+    for (int st = 0; st < 400; ++st)
+      sim.step();
+    breaks = sim.state().broken_bonds;
+    const pm::EnergyLedger e = sim.energy();
+    return e.residual() / e.initial;
+  };
+  std::uint64_t b0 = 0, b1 = 0;
+  const double r0_ = residual(0.0, b0), r1 = residual(0.05, b1);
+  std::printf("regular: %llu breaks, residual %.3g of initial; jittered: %llu, %.3g\n",
+              (unsigned long long)b0, r0_, (unsigned long long)b1, r1);
+  EXPECT_GT(b1, 10u);
+  EXPECT_LT(std::abs(r1), 3 * std::abs(r0_) + 1e-3);
+  // Without fracture it is the integrator's error only, as on the regular lattice.
+  auto unbroken = [](double fraction) {
+    pm::Simulation sim = make_sim(jittered(hex_spec(40 * r0, 30 * r0), fraction, 2), 0.2, 0.0,
+                                  [](pm::State& st) { random_velocities(st, 20.0, 4); });
+    for (int st = 0; st < 400; ++st)
+      sim.step();
+    return std::abs(sim.energy().residual()) / sim.energy().initial;
+  };
+  const double u0 = unbroken(0.0), u1 = unbroken(0.05);
+  std::printf("unbroken: regular residual %.3g, jittered %.3g of initial\n", u0, u1);
+  EXPECT_LT(u1, 1.2 * u0 + 1e-6); // Verlet at 0.2 of the bound: ~5e-3 either way
+}
+
+TEST(SiteJitter, CheckpointRestartIsBitwise) {
+  expect_restart_bitwise(
+      jittered(hex_spec(120 * r0, 50 * r0, 7, 14, pm::BreakRule::PeakForce), 0.05, 8),
+      [](pm::State& st) { random_velocities(st, 300.0, 4); }, "jitter");
 }
 
 } // namespace
