@@ -53,7 +53,12 @@ inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
 // the row is longer than its break length. Uniform: every bond of the row has class c_row
 // (or none), whose parameters are passed as scalars; otherwise they are looked up per bond.
 // Scaled: per-bond rest-length scale sc[l] (BondSlots::rest_scale), F_b(r)/r = F_c(rho)/rho at
-// 1/rho = sc / r; otherwise sc is not read.
+// 1/rho = sc / r; otherwise sc is not read. The break pre-filter then compares rho = r/s with
+// the class's break length (the bond's own is s r_break, fracture.cpp checks it exactly):
+// rho^2 > b^2 as b^2 (1/rho)^2 < 1, with a 1e-12 margin so that rounding never hides a bond
+// the exact check would break (it only flags a block a little early).
+inline constexpr double kScaledOver = 1.0 + 1e-12;
+
 template <int D, class Exponents, bool Uniform, bool Scaled>
 int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, std::size_t i0,
                std::size_t m, const BondClassTable& t, int c_row, const double* const x[3],
@@ -92,10 +97,16 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc
       // if-converts and vectorises (a branch around sqrt and division would not).
       const double on = c != 0;
       fr = Exponents::force_over_r(inv_r, on * Gu, on * Hu, pu, qu);
-      over |= (c != 0) & (r2 > b2u);
+      if constexpr (Scaled)
+        over |= (c != 0) & (b2u * (inv_r * inv_r) < kScaledOver);
+      else
+        over |= (c != 0) & (r2 > b2u);
     } else {
       fr = Exponents::force_over_r(inv_r, G[c], H[c], pe[c], qe[c]); // class 0: G = H = 0
-      over |= r2 > b2[c];
+      if constexpr (Scaled)
+        over |= b2[c] * (inv_r * inv_r) < kScaledOver;
+      else
+        over |= r2 > b2[c];
     }
     f0[l] += fr * dx;
     f1[l] += fr * dy;
@@ -303,7 +314,11 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           if constexpr (Scaled) // padded rows: the load needs no mask
             inv_r = inv_r * _mm512_loadu_pd(scl_b + s);
           const __m512d fr = Exponents::force_over_r(inv_r, lookup(G, c), lookup(H, c), 0, 0);
-          over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
+          if constexpr (Scaled) // rho = r/s against the class's length (row_forces)
+            over |= _mm512_mask_cmp_pd_mask(bonded, lookup(B2, c) * (inv_r * inv_r),
+                                            _mm512_set1_pd(kScaledOver), _CMP_LT_OQ);
+          else
+            over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
           for (int d = 0; d < D; ++d)
             acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
         }

@@ -50,18 +50,18 @@ void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& sta
       const BondClass& b = model.classes.classes[c];
       if (b.break_length >= 1e150)
         continue; // never breaks
-      // The class's stretch eps = r_break / r_rest - 1. With site jitter the class's break
-      // length is already its shortest bond's, so eps comes from the bond's own (s r_break)
-      // and rest length (s r_rest), and the scattered break length is s r_rest (1 + eps xi).
+      // The class's stretch eps = r_break / r_rest - 1 of the bond's own rest length
+      // (s r_rest with site jitter, whose classes keep their lengths).
+      const double eps = b.break_length / b.rest_length - 1.0;
       const double rest = s.scale(slot) * b.rest_length;
-      const double eps = s.rest_scale.empty() ? b.break_length / b.rest_length - 1.0
-                                              : std::sqrt(s.break2[slot]) / rest - 1.0;
       const double r = rest * (1.0 + eps * factor());
       s.break2[slot] = r * r;
       const std::size_t partner = s.partner_slot(i, j);
       if (partner != std::size_t(-1))
         s.break2[partner] = r * r;
-      weakest[c] = std::min(weakest[c], r);
+      // The kernel's pre-filter length: with site jitter in the class's own units, r / s
+      // (the kernel compares r / s with it; bond_forces.cpp).
+      weakest[c] = std::min(weakest[c], r / s.scale(slot));
     }
   for (std::size_t c = 1; c < model.classes.size(); ++c)
     if (weakest[c] < 1e150)
@@ -95,7 +95,6 @@ void apply_site_jitter(const SiteJitter& jit, Model& model, State& state) {
   BondSlots& s = state.slots;
   s.rest_scale.assign(s.neighbour.size(), 1.0);
   s.break2.assign(s.neighbour.size(), 1e300);
-  std::vector<double> shortest(model.classes.size(), 1e300);
   for (std::size_t i = 0; i < n; ++i)
     for (int k = 0; k < s.stride; ++k) {
       const std::size_t slot = s.slot(i, k);
@@ -117,11 +116,9 @@ void apply_site_jitter(const SiteJitter& jit, Model& model, State& state) {
           s.rest_scale[at] = scale;
           s.break2[at] = br >= 1e150 ? 1e300 : br * br;
         }
-      shortest[c] = std::min(shortest[c], br);
     }
-  for (std::size_t c = 1; c < model.classes.size(); ++c)
-    if (shortest[c] < 1e150)
-      model.classes.classes[c].break_length = shortest[c];
+  // The classes keep their break lengths: the kernel's pre-filter compares r / s with them,
+  // which is exact for every bond here (bond_forces.cpp).
 }
 
 } // namespace pm

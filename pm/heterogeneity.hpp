@@ -39,13 +39,14 @@ struct SiteJitter {
 };
 inline constexpr std::uint64_t kJitterStream = 0x9E3779B97F4A7C15ull;
 
-// Moves the particles and fills slots.rest_scale and (for breakable bonds) slots.break2;
-// lowers each class's break length to its shortest bond's. Call before
+// Moves the particles and fills slots.rest_scale and (for breakable bonds) slots.break2 =
+// (s r_break)^2; the classes keep their lengths (the kernel's pre-filter compares r / s with
+// them). Call before
 // apply_strength_disorder (which then scatters each bond's own stretch).
 void apply_site_jitter(const SiteJitter& j, Model& model, State& state);
 
 // Fills state.slots.break2 per bond and lowers each class's break length to its weakest
-// bond's (the kernel's pre-filter). Bonds that never break stay unbreakable. Call after the
+// bond's (the kernel's pre-filter; with site jitter the weakest r_break / s). Bonds that never break stay unbreakable. Call after the
 // model is built and before the Simulation is made (BondClassTable::finalize runs there).
 void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& state);
 

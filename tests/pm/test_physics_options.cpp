@@ -327,8 +327,30 @@ TEST(SiteJitter, BreakLengthScalesWithTheRestLength) {
       EXPECT_NEAR(std::sqrt(s.break2[at]), s.rest_scale[at] * rb, 1e-15);
       shortest = std::min(shortest, std::sqrt(s.break2[at]));
     }
-  // The class's length is the kernel's pre-filter: the shortest of its bonds'.
-  EXPECT_EQ(b.model.classes.classes[1].break_length, shortest);
+  // The class keeps its length: the kernel's pre-filter compares r / s with it.
+  EXPECT_EQ(b.model.classes.classes[1].break_length, rb);
+  EXPECT_LT(shortest, 0.95 * rb);
+  // With strength disorder as well: each bond's stretch is scattered about its own rest
+  // length, and the class's (pre-filter) length is the smallest r_break(bond) / s.
+  pm::ModelSpec both = spec;
+  both.strength_disorder.kind = pm::StrengthDisorder::Kind::Weibull;
+  both.strength_disorder.weibull_modulus = 6;
+  both.strength_disorder.seed = 5;
+  const pm::BuiltModel w = pm::build_model(both);
+  const pm::BondSlots& sw = w.state.slots;
+  double smallest = 1e300, mean_stretch = 0;
+  std::size_t count = 0;
+  for (std::size_t at = 0; at < sw.bond_class.size(); ++at)
+    if (sw.bond_class[at]) {
+      const double rest = sw.rest_scale[at] * w.model.classes.classes[1].rest_length;
+      smallest = std::min(smallest, std::sqrt(sw.break2[at]) / sw.rest_scale[at]);
+      mean_stretch += std::sqrt(sw.break2[at]) / rest - 1.0;
+      ++count;
+    }
+  EXPECT_EQ(w.model.classes.classes[1].break_length, smallest);
+  // Mean factor 1 (Weibull with lambda = 1/Gamma(1 + 1/m)): mean stretch = the class's.
+  const double eps = rb / unjittered.model.classes.classes[1].rest_length - 1.0;
+  EXPECT_NEAR(mean_stretch / double(count) / eps, 1.0, 0.05);
 }
 
 TEST(SiteJitter, KernelMatchesTheScaledLawBondByBond) {
@@ -378,6 +400,12 @@ TEST(SiteJitter, EnergyIsConservedAndFractureBooksTheBondsOwnEnergy) {
     for (int st = 0; st < 400; ++st)
       sim.step();
     breaks = sim.state().broken_bonds;
+    // Every break happened past the bond's own break length (peak stretch 2^(1/7)) and
+    // within the step it was crossed (stretch rate ~ v dt / r0 is small).
+    for (const pm::BreakEvent& ev : sim.take_break_events()) {
+      EXPECT_GT(ev.stretch, std::pow(2.0, 1.0 / 7.0));
+      EXPECT_LT(ev.stretch, std::pow(2.0, 1.0 / 7.0) + 0.02);
+    }
     const pm::EnergyLedger e = sim.energy();
     return e.residual() / e.initial;
   };
@@ -404,6 +432,24 @@ TEST(SiteJitter, CheckpointRestartIsBitwise) {
   expect_restart_bitwise(
       jittered(hex_spec(120 * r0, 50 * r0, 7, 14, pm::BreakRule::PeakForce), 0.05, 8),
       [](pm::State& st) { random_velocities(st, 300.0, 4); }, "jitter");
+}
+
+
+TEST(SiteJitter, BitwiseIdenticalForOneAndTwoThreads) {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    pm::Simulation sim =
+        make_sim(jittered(hex_spec(120 * r0, 50 * r0, 7, 14, pm::BreakRule::PeakForce), 0.05, 8),
+                 0.2, 0.0, [](pm::State& st) { random_velocities(st, 300.0, 11); });
+    for (int st = 0; st < 150; ++st)
+      sim.step();
+    return std::make_pair(sim.state().particles.x, sim.state().broken_bonds);
+  };
+  const auto a = run(1), b = run(2);
+  omp_set_num_threads(2);
+  EXPECT_GT(a.second, 0u);
+  EXPECT_EQ(a.second, b.second);
+  EXPECT_TRUE(same_bits(a.first[0], b.first[0]) && same_bits(a.first[1], b.first[1]));
 }
 
 } // namespace
