@@ -1,4 +1,5 @@
-// Seeded heterogeneity of a lattice: per-bond strength disorder. A regular lattice with one
+// Seeded heterogeneity of a lattice: per-bond strength disorder, and site perturbation
+// (apply_site_jitter, below). A regular lattice with one
 // strength for every bond fails along its own rows (a Brazilian disc loaded along the rows is
 // 1.8x stronger than across them); scattering the break stretch removes that bias.
 //
