@@ -9,11 +9,13 @@
 #include <fstream>
 #include <omp.h>
 #include <sstream>
+#include <sys/wait.h>
 
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/output/checkpoint_file.hpp"
+#include "pm/output/run_reader.hpp"
 #include "test_support.hpp"
 
 namespace {
@@ -450,6 +452,53 @@ TEST(SiteJitter, BitwiseIdenticalForOneAndTwoThreads) {
   EXPECT_GT(a.second, 0u);
   EXPECT_EQ(a.second, b.second);
   EXPECT_TRUE(same_bits(a.first[0], b.first[0]) && same_bits(a.first[1], b.first[1]));
+}
+
+
+// ---- All three through the command line: run, checkpoint, restart on another thread count --
+
+TEST(PhysicsOptionsCli, RestartWithRotationDampingAndJitterIsBitwise) {
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "physics_options_cli";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string text = small_case("thickness = 0.002\n", "thickness = 0.002\nrotation = 15.0\n");
+  text.replace(text.find("[output]"), 8,
+               "[damping]\nlocal = 0.7\n\n[heterogeneity]\nseed = 3\nsite_jitter = 0.05\n\n"
+               "[output]");
+  // Wider end groups: the turned lattice's sites near the ends are not on a vertical line.
+  text.replace(text.find("hi = [0.001, 0.021]"), 19, "hi = [0.004, 0.030]");
+  text.replace(text.find("lo = [0.059, -0.001]"), 20, "lo = [0.054, -0.001]");
+  const std::string c = (dir / "opts.toml").string();
+  std::ofstream(c) << text;
+  auto pmfrag = [&](const std::string& args) {
+    const std::string cmd = std::string(PMFRAG_EXE) + " " + args + " --no-progress > " +
+                            (dir / "log.txt").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const std::string d = dir.string();
+  ASSERT_EQ(pmfrag("run " + c + " --out " + d + "/a --threads 2"), 0);
+  ASSERT_EQ(pmfrag("run " + c + " --out " + d + "/b --threads 2 --checkpoint-every 1.1e-5"), 0);
+  const std::string ck = d + "/b/small_pull.checkpoint.h5";
+  const pm::CheckpointData data = pm::read_checkpoint(ck);
+  EXPECT_FALSE(data.simulation.damping_force.empty());
+  EXPECT_FALSE(data.simulation.state.slots.rest_scale.empty());
+  EXPECT_GT(data.simulation.state.damped_energy, 0.0);
+  ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + d + "/c --threads 1"), 0);
+  const pm::RunReader a(d + "/a/small_pull.h5");
+  const pm::RunReader r(d + "/c/small_pull_from_step" +
+                        std::to_string(data.simulation.state.step) + ".h5");
+  const pm::FrameRecord fa = a.frame(a.frames().size() - 1), fr = r.frame(r.frames().size() - 1);
+  EXPECT_EQ(fa.step, fr.step);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_EQ(fa.positions[k], fr.positions[k]);
+    EXPECT_EQ(fa.velocities[k], fr.velocities[k]);
+    EXPECT_EQ(fa.forces[k], fr.forces[k]);
+  }
+  const pm::SeriesRecord sa = a.series(), sr = r.series();
+  ASSERT_GT(sr.rows, 0u);
+  for (std::size_t col = 0; col < sa.columns.size(); ++col)
+    EXPECT_EQ(sa.at(sa.rows - 1, col), sr.at(sr.rows - 1, col)) << sa.columns[col];
 }
 
 } // namespace
