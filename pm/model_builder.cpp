@@ -63,7 +63,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   // 1. Lattice sites in the shape, phases by region, voids removed.
   LatticeSites sites;
   try {
-    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape, sp.rotation_deg);
   } catch (const std::invalid_argument& e) {
     throw ModelError(std::string("specimen: ") + e.what(), "specimen");
   }
@@ -307,6 +307,9 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           p.v[d][i] = c.velocity[d](0.0);
 
   model.contacts = spec.contacts;
+  if (!(spec.local_damping >= 0.0 && spec.local_damping < 1.0))
+    throw ModelError("local damping must be in [0, 1)", "damping");
+  model.local_damping = spec.local_damping;
   if (model.contacts.mode != ContactMode::Off && model.contacts.law.stiffness == 0.0) {
     // Default: the stiffest bond at rest, so that contacts do not shrink the time step.
     for (std::size_t c = 1; c < model.classes.size(); ++c) {
@@ -315,6 +318,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           std::max(model.contacts.law.stiffness, b.law.stiffness(b.rest_length));
     }
   }
+  apply_site_jitter(spec.site_jitter, model, state); // before the strength draws use its lengths
   apply_strength_disorder(spec.strength_disorder, model, state);
   model.classes.finalize();
   return out;

@@ -59,6 +59,7 @@ struct SpecimenSpec {
   LatticeKind lattice = LatticeKind::Hex2D;
   double r0 = 0;                           // [m]
   double thickness = 0;                    // [m], 2-D only
+  double rotation_deg = 0;                 // lattice turned about z (lattice.hpp) [degrees]
   RegionPtr shape;                         // the specimen outline (may be a union of parts)
   std::string base_phase;                  // phase of every particle not in an inclusion
   std::vector<PhaseRegionSpec> inclusions; // later entries win
@@ -106,6 +107,8 @@ struct ModelSpec {
   std::vector<InitialVelocitySpec> initial_velocities;
   ContactSettings contacts;           // SI units; stiffness 0: the stiffest bond's k at rest
   StrengthDisorder strength_disorder; // per-bond break stretch scatter (off by default)
+  double local_damping = 0;           // [damping] local, alpha in [0, 1); 0 = off
+  SiteJitter site_jitter;             // seeded site perturbation (off by default)
 };
 
 struct BuiltModel {

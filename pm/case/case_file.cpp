@@ -201,6 +201,37 @@ ForceLoadSpec read_force_load(TomlReader& t, int dim, const std::string& base_di
   return f;
 }
 
+// [lattice] rotation: degrees about z (absent: the unturned lattice; no default is written
+// back, so a case without the key resolves as before).
+void read_lattice_rotation(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
+  if (auto deg = lat.optional_number("rotation", in_range(-360.0, 360.0))) {
+    sp.rotation_deg = *deg;
+    cf.locations["lattice.rotation"] = lat.location_of("rotation");
+  }
+}
+
+// [heterogeneity] site_jitter: fraction of r0, with the table's seed (absent: off, nothing
+// written back).
+void read_site_jitter(TomlReader& h, CaseFile& cf) {
+  if (auto f = h.optional_number("site_jitter", in_range(0.0, 0.25))) {
+    cf.model.site_jitter.fraction = *f;
+    cf.model.site_jitter.seed = cf.model.strength_disorder.seed;
+    cf.locations["heterogeneity.site_jitter"] = h.location_of("site_jitter");
+  }
+}
+
+// [damping] (optional): local non-viscous damping, alpha in [0, 1).
+void read_damping(TomlReader& top, CaseFile& cf) {
+  auto t = top.optional_table("damping");
+  if (!t)
+    return;
+  cf.model.local_damping = t->number("local", [](double v) {
+    return v >= 0.0 && v < 1.0 ? std::string() : std::string("a number in [0, 1)");
+  });
+  cf.locations["damping"] = t->location_of("local");
+  t->finish();
+}
+
 } // namespace
 
 std::string CaseFile::location_of(const std::string& subject) const {
@@ -250,6 +281,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       sp.thickness = lat.number("thickness", positive());
     else if (lat.has("thickness"))
       lat.fail("thickness", "only a 2-D lattice has a plate thickness");
+    read_lattice_rotation(lat, sp, cf);
     lat.finish();
   }
   // [time_step]
@@ -412,7 +444,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   // [heterogeneity]
   if (auto h = top.optional_table("heterogeneity")) {
     StrengthDisorder& d = cf.model.strength_disorder;
-    const std::string kind = h->string("strength", {"none", "weibull", "normal"});
+    const std::string kind = h->string_or("strength", "none", {"none", "weibull", "normal"});
     d.kind = kind == "weibull"  ? StrengthDisorder::Kind::Weibull
              : kind == "normal" ? StrengthDisorder::Kind::Normal
                                 : StrengthDisorder::Kind::None;
@@ -421,9 +453,11 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       d.weibull_modulus = h->number("weibull_modulus", in_range(0.1, 1000));
     if (d.kind == StrengthDisorder::Kind::Normal)
       d.normal_spread = h->number("normal_spread", in_range(0.0, 1.0));
+    read_site_jitter(*h, cf);
     cf.locations["heterogeneity"] = h->location_of("strength");
     h->finish();
   }
+  read_damping(top, cf);
   // [[probe]]
   for (TomlReader& p : top.tables("probe")) {
     ProbeSpec ps;
