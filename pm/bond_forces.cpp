@@ -59,7 +59,7 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, std::size_t i0, 
   const double* x2 = x[2];
   double* f0 = f[0] + i0;
   double* f1 = f[1] + i0;
-  double* f2 = f[2] + i0;
+  double* f2 = D == 3 ? f[2] + i0 : nullptr; // 2-D: no z array (an offset on null is UB)
   const int cu = c_row < 0 ? 0 : c_row;
   const double Gu = t.G[cu], Hu = t.H[cu], b2u = t.break2[cu];
   const int pu = t.p[cu], qu = t.q[cu];

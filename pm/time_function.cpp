@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -82,7 +83,24 @@ double TimeFunction::operator()(double t) const {
   return 0.0;
 }
 
+// A time table is a few thousand rows at most; 64 MB is far above any real one and keeps a
+// mistyped path (/dev/zero, a FIFO, a directory, a huge file) from hanging or exhausting memory.
+namespace {
+constexpr std::uintmax_t kMaxTimeTableBytes = 64u << 20;
+} // namespace
+
 TimeFunction read_time_table_csv(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw std::runtime_error(path + ": cannot open time table (no such file)");
+  if (!std::filesystem::is_regular_file(status))
+    throw std::runtime_error(path + ": a time table must be a regular file (this is a " +
+                             (std::filesystem::is_directory(status) ? "directory" : "device, FIFO or socket") + ")");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec || bytes > kMaxTimeTableBytes)
+    throw std::runtime_error(path + ": time table larger than 64 MB (" + std::to_string(bytes) +
+                             " bytes)");
   std::ifstream in(path);
   if (!in)
     throw std::runtime_error(path + ": cannot open time table");

@@ -321,7 +321,12 @@ std::vector<T> read_numeric(hid_t parent, const std::string& name, std::size_t r
   if (info.dims.size() != rank)
     throw OutputError(file + ": dataset " + name + " has rank " + std::to_string(info.dims.size()) +
                       ", expected " + std::to_string(rank));
-  check_bytes(dset.get(), info, sizeof(T), file, name);
+  // A number of more than 8 bytes is no type we write; HDF5 would allocate its conversion
+  // buffer from the file's element size (a mutated 2 GB integer type: found by fuzzing).
+  if (info.type_size == 0 || info.type_size > 8)
+    throw OutputError(file + ": dataset " + name + " has " + std::to_string(info.type_size) +
+                      "-byte elements, expected a number of at most 8 bytes");
+  check_bytes(dset.get(), info, std::max(sizeof(T), info.type_size), file, name);
   dims = info.dims;
   std::vector<T> values(info.elements());
   if (!values.empty())
