@@ -95,8 +95,9 @@ TimeFunction read_time_table_csv(const std::string& path) {
   if (ec || !std::filesystem::exists(status))
     throw std::runtime_error(path + ": cannot open time table (no such file)");
   if (!std::filesystem::is_regular_file(status))
-    throw std::runtime_error(path + ": a time table must be a regular file (this is a " +
-                             (std::filesystem::is_directory(status) ? "directory" : "device, FIFO or socket") + ")");
+    throw std::runtime_error(
+        path + ": a time table must be a regular file (this is a " +
+        (std::filesystem::is_directory(status) ? "directory" : "device, FIFO or socket") + ")");
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (ec || bytes > kMaxTimeTableBytes)
     throw std::runtime_error(path + ": time table larger than 64 MB (" + std::to_string(bytes) +

@@ -17,7 +17,10 @@ root=$PWD
 build=$root/build/fuzz
 cmake --preset fuzz >/dev/null
 cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]}" pmfrag
-export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1
+# allocator_may_return_null: an impossible request (HDF5 sizing a buffer from a corrupted
+# header) returns NULL as malloc does in a normal build, and HDF5 reports the failure.
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1 UBSAN_OPTIONS=print_stacktrace=1
+export LSAN_OPTIONS=suppressions=$root/fuzz/lsan.supp:print_suppressions=0
 mkdir -p "$build/corpus" "$build/artifacts"
 # Seed files of the binary targets: a checkpoint and a run file of a tiny fracturing run.
 seeds=$build/seeds

@@ -11,6 +11,17 @@
 
 namespace pm::h5 {
 
+namespace {
+// HDF5 closes every file still open from an atexit handler. A file whose flush or close failed
+// (a full disk) stays in HDF5's ID table half torn down, and that exit-time close then
+// segfaults after pmfrag has reported the output error (exit 4 became SIGSEGV). Our files
+// are closed (or given up) by their owners, so the handler is switched off before any other
+// HDF5 call: this object is constructed when the program loads.
+struct NoHdf5AtExit {
+  NoHdf5AtExit() { H5dont_atexit(); }
+} const no_hdf5_atexit;
+} // namespace
+
 QuietErrors::QuietErrors() {
   H5Eget_auto2(H5E_DEFAULT, &previous_func_, &previous_data_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);

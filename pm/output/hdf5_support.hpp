@@ -42,6 +42,8 @@ public:
     return status;
   }
   void reset() noexcept { (void)close(); }
+  // Forgets the id without closing it (a file whose writes failed: closing would flush).
+  void abandon() noexcept { id_ = -1; }
 
 private:
   hid_t id_ = -1;

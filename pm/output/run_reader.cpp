@@ -137,14 +137,33 @@ void RunReader::list_frames() {
       malformed(path_, run_layout::frames,
                 "frame number " + std::to_string(indexed[k].first) + " appears twice");
   frames_.clear();
-  for (const auto& [index, name] : indexed) {
+  dropped_incomplete_frame_ = false;
+  for (std::size_t k = 0; k < indexed.size(); ++k) {
+    const std::string& name = indexed[k].second;
     const std::string object = std::string(run_layout::frames) + "/" + name;
-    h5::Handle frame = h5::open_group(group.get(), name, path_);
-    FrameInfo fi;
-    fi.name = name;
-    fi.time = h5::read_double_attribute(frame.get(), "time", path_, object);
-    fi.step = h5::read_uint64_attribute(frame.get(), "step", path_, object);
-    frames_.push_back(fi);
+    try {
+      h5::Handle frame = h5::open_group(group.get(), name, path_);
+      FrameInfo fi;
+      fi.name = name;
+      fi.time = h5::read_double_attribute(frame.get(), "time", path_, object);
+      fi.step = h5::read_uint64_attribute(frame.get(), "step", path_, object);
+      if (k + 1 == indexed.size()) {
+        // A kill inside a flush can leave the newest frame listed before all of its object
+        // headers reached the disk: its datasets must open before it counts.
+        std::vector<const char*> sets = {"positions", "velocities", "forces", "damage"};
+        if (format_version_ >= 2)
+          sets.push_back("intact_bonds");
+        for (const char* set : sets) {
+          h5::Handle d = h5::open_dataset(frame.get(), set, path_);
+          (void)h5::inspect(d.get(), path_, object + "/" + set);
+        }
+      }
+      frames_.push_back(fi);
+    } catch (const OutputError&) {
+      if (k + 1 != indexed.size())
+        throw; // an earlier frame was flushed complete: this file is damaged
+      dropped_incomplete_frame_ = true; // the tail of an interrupted flush: not a frame yet
+    }
   }
 }
 

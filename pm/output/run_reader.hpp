@@ -82,8 +82,10 @@ public:
 
   RunMetaStrings meta() const;
   LatticeRecord lattice() const;
-  // Frames in index order (what the last flush before a crash, or close, left).
+  // Frames in index order (what the last flush before a crash, or close, left). A newest
+  // frame whose datasets do not all open (a kill inside a flush) is left out.
   const std::vector<FrameInfo>& frames() const { return frames_; }
+  bool dropped_incomplete_frame() const { return dropped_incomplete_frame_; }
   FrameRecord frame(std::size_t k) const; // k indexes frames(); std::out_of_range past the end
   std::vector<BreakEvent> break_events() const;
   SeriesRecord series() const;
@@ -100,6 +102,7 @@ private:
   int dim_ = 2;
   int format_version_ = 0;
   std::vector<FrameInfo> frames_;
+  bool dropped_incomplete_frame_ = false;
 
   void list_frames();
 };

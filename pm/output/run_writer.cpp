@@ -9,8 +9,12 @@
 #include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <exception>
+#include <fcntl.h>
 #include <filesystem>
 #include <stdexcept>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "hdf5_support.hpp"
 #include "run_layout.hpp"
@@ -170,7 +174,79 @@ RunWriter::~RunWriter() {
 void RunWriter::require_open(const char* operation) const {
   if (!h5_)
     throw std::logic_error(path_ + ": " + operation + " on a closed RunWriter");
+  if (failed_)
+    throw OutputError(path_ + ": " + operation +
+                      ": an earlier write to the run file failed; it holds everything up to the "
+                      "last complete flush");
 }
+
+struct RunWriter::FailOnThrow {
+  bool& failed;
+  int uncaught = std::uncaught_exceptions();
+  ~FailOnThrow() {
+    if (std::uncaught_exceptions() > uncaught)
+      failed = true;
+  }
+};
+
+namespace {
+
+// Room HDF5 may allocate for metadata while a flush writes its cache (object headers, chunk
+// index nodes, heaps) beyond what the datasets' chunks need [B].
+constexpr hsize_t kFlushMargin = 16 * 1024;
+
+// Bytes of the chunks of an extendible dataset that exist in HDF5's chunk cache but have no
+// file space yet: the flush allocates them past the current end of the file.
+hsize_t unallocated_chunk_bytes(hid_t dataset) {
+  h5::Handle space(H5Dget_space(dataset), H5Sclose);
+  h5::Handle dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  h5::Handle type(H5Dget_type(dataset), H5Tclose);
+  hsize_t dims[2] = {0, 1}, chunk[2] = {1, 1};
+  const int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
+      H5Pget_chunk(dcpl.get(), rank, chunk) < 0 || chunk[0] == 0)
+    return 1u << 20; // cannot tell: assume a chunk cache full of new chunks
+  const hsize_t chunk_bytes = chunk[0] * (rank == 2 ? chunk[1] : 1) * H5Tget_size(type.get());
+  const hsize_t needed = (dims[0] + chunk[0] - 1) / chunk[0] * chunk_bytes;
+  const hsize_t allocated = H5Dget_storage_size(dataset);
+  return needed > allocated ? needed - allocated : 0;
+}
+
+// A flush rewrites the superblock (with the new end of file) and the group and B-tree nodes in
+// place, then writes new metadata and chunks past the old end. If the disk refuses those new
+// blocks (ENOSPC, or EFBIG at a file size limit), the file is left with metadata pointing past
+// its end and HDF5 refuses to open it ("truncated file"). So the blocks are claimed first, on
+// a descriptor of our own: if the disk cannot hold the flush, nothing of it is written and the
+// file on disk stays as of the previous flush. `trim_reserve` gives back what was not used.
+void reserve_flush_space(hid_t file, hsize_t extra, const std::string& path) {
+  hsize_t end = 0;
+  h5::check(H5Fget_filesize(file, &end), path, "cannot read the run file's size");
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw OutputError(path + ": cannot reopen the run file to reserve space (" +
+                      std::strerror(errno) + ")");
+  struct stat st {};
+  int rc = ::fstat(fd, &st) == 0 ? 0 : errno;
+  const hsize_t want = end + extra + kFlushMargin;
+  if (rc == 0 && hsize_t(st.st_size) < want)
+    rc = ::posix_fallocate(fd, st.st_size, off_t(want - hsize_t(st.st_size)));
+  ::close(fd);
+  if (rc != 0)
+    throw OutputError(path + ": cannot write the run file (" + std::strerror(rc) +
+                      "; the disk is full or the file size limit is reached): it holds "
+                      "everything up to the last complete flush");
+}
+
+// After a flush: cut the file back to HDF5's own end (the unused part of the reserve).
+void trim_reserve(hid_t file, const std::string& path) {
+  hsize_t end = 0;
+  if (H5Fget_filesize(file, &end) < 0 || end == 0)
+    return;
+  if (::truncate(path.c_str(), off_t(end)) != 0)
+    throw OutputError(path + ": cannot trim the run file (" + std::strerror(errno) + ")");
+}
+
+} // namespace
 
 void RunWriter::write_meta(const RunMetadata& meta) {
   const std::string& f = path_;
@@ -315,6 +391,7 @@ void RunWriter::create_extendible_sets() {
 
 void RunWriter::write_frame(const Simulation& sim) {
   require_open("write_frame");
+  FailOnThrow mark{failed_};
   h5::QuietErrors quiet;
   const State& state = sim.state();
   const Particles& p = state.particles;
@@ -383,6 +460,7 @@ void RunWriter::write_frame(const Simulation& sim) {
 
 void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
   require_open("append_break_events");
+  FailOnThrow mark{failed_};
   if (events.empty())
     return;
   h5::QuietErrors quiet;
@@ -423,6 +501,7 @@ void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {
 
 void RunWriter::append_series(const std::vector<double>& row) {
   require_open("append_series");
+  FailOnThrow mark{failed_};
   if (series_columns_ == 0 || row.size() != series_columns_)
     throw std::invalid_argument(path_ + ": append_series: row of " + std::to_string(row.size()) +
                                 " values, the run declared " + std::to_string(series_columns_) +
@@ -444,12 +523,24 @@ void RunWriter::append_series(const std::vector<double>& row) {
 
 void RunWriter::flush() {
   require_open("flush");
+  FailOnThrow mark{failed_};
   h5::QuietErrors quiet;
+  reserve_flush_space(h5_->file.get(), unallocated_bytes(), path_);
   h5::check(H5Fflush(h5_->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
+  trim_reserve(h5_->file.get(), path_);
   if (csv_ && std::fflush(csv_.get()) != 0)
     throw OutputError(csv_path_ + ": cannot flush the series CSV (" + std::strerror(errno) + ")");
   // Only after the HDF5 flush: the sidecar never lists a frame the file might lose.
   write_xdmf();
+}
+
+std::uint64_t RunWriter::unallocated_bytes() const {
+  hsize_t extra = 0;
+  for (auto& dataset : h5_->breaks)
+    extra += unallocated_chunk_bytes(dataset.get());
+  if (h5_->series_values.valid())
+    extra += unallocated_chunk_bytes(h5_->series_values.get());
+  return extra;
 }
 
 void RunWriter::write_xdmf() const {
@@ -463,7 +554,33 @@ void RunWriter::close() {
   h5::QuietErrors quiet;
   std::unique_ptr<Hdf5State> state = std::move(h5_); // closed even if flushing fails
   std::unique_ptr<std::FILE, CloseFile> csv = std::move(csv_);
+  if (failed_) {
+    // Written nothing more since the failure: leave the file as of its last complete flush.
+    for (auto& dataset : state->breaks)
+      dataset.abandon();
+    state->series_values.abandon();
+    state->frames.abandon();
+    state->file.abandon();
+    return; // the CSV closes with its handle; it is at most a few rows ahead
+  }
+  try {
+    hsize_t extra = 0;
+    for (auto& dataset : state->breaks)
+      extra += unallocated_chunk_bytes(dataset.get());
+    if (state->series_values.valid())
+      extra += unallocated_chunk_bytes(state->series_values.get());
+    reserve_flush_space(state->file.get(), extra, path_);
+  } catch (...) {
+    failed_ = true;
+    state->file.abandon();
+    for (auto& dataset : state->breaks)
+      dataset.abandon();
+    state->series_values.abandon();
+    state->frames.abandon();
+    throw;
+  }
   h5::check(H5Fflush(state->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
+  trim_reserve(state->file.get(), path_);
   const std::string h5_name = std::filesystem::path(path_).filename().string();
   write_file_atomically(xdmf_path_, xdmf_document(h5_name, particle_count_, dim_, xdmf_frames_));
   for (auto& dataset : state->breaks)

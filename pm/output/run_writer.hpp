@@ -68,12 +68,18 @@ private:
   std::uint64_t last_bonds_checksum_ = 0;   // of the last frame's intact-bond list
   std::unique_ptr<Hdf5State> h5_;
   std::unique_ptr<std::FILE, CloseFile> csv_;
+  // Set when a write or flush failed (a full disk): nothing more is written, and close()
+  // abandons the HDF5 file instead of closing it (a close would flush metadata that points
+  // at data the disk did not take), so the file stays as of the last complete flush.
+  bool failed_ = false;
+  struct FailOnThrow; // marks failed_ when an exception leaves a write
 
   void require_open(const char* operation) const;
   void write_meta(const RunMetadata& meta);
   void write_lattice(const Simulation& sim);
   void create_extendible_sets();
   void write_xdmf() const;
+  std::uint64_t unallocated_bytes() const; // chunks the next flush allocates [B]
 };
 
 } // namespace pm

@@ -550,6 +550,51 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
   }
 }
 
+// Flushing after every frame, so most of the child's time is spent inside H5Fflush, and
+// killed after a random delay: whatever moment the kill hits, the file opens, every frame it
+// lists reads whole (an incomplete newest frame is left out by the reader) and holds the
+// series rows and break events of the frames before it.
+TEST_F(RunFile, SigkillAtRandomMomentsIncludingInsideFlushesLeavesReadableFile) {
+  pm::Simulation sim = breaking_sim();
+  std::srand(20261212);
+  int dropped = 0;
+  for (int trial = 0; trial < 16; ++trial) {
+    const std::string path = file("flushkill" + std::to_string(trial) + ".h5");
+    int pipe_fds[2];
+    ASSERT_EQ(pipe(pipe_fds), 0);
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      close(pipe_fds[0]);
+      try {
+        pm::RunWriter writer(path, sim, sample_meta());
+        for (std::uint64_t k = 0; k < 1000000; ++k) {
+          write_child_frame(writer, sim, k);
+          writer.flush();
+          if (k == 0 && write(pipe_fds[1], "x", 1) != 1)
+            child_exit(4);
+        }
+      } catch (...) {
+        child_exit(2);
+      }
+      child_exit(3);
+    }
+    close(pipe_fds[1]);
+    char c = 0;
+    ASSERT_EQ(read(pipe_fds[0], &c, 1), 1); // the first frame is flushed
+    close(pipe_fds[0]);
+    usleep(useconds_t(1000 + std::rand() % 40000));
+    kill(pid, SIGKILL);
+    int status = 0;
+    ASSERT_EQ(waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFSIGNALED(status)) << "child exit code " << WEXITSTATUS(status);
+    expect_intact_child_frames(path, sim, 1);
+    dropped += pm::RunReader(path).dropped_incomplete_frame() ? 1 : 0;
+  }
+  std::printf("kills inside or between flushes: 16, newest frame dropped as incomplete: %d\n",
+              dropped);
+}
+
 TEST_F(RunFile, RefusesToOverwriteAnExistingRun) {
   pm::Simulation sim = breaking_sim();
   const std::string path = file("run.h5");
@@ -791,10 +836,16 @@ TEST_F(MalformedRunFile, CellDatasetsAreValidated) {
                replace(f, "/frames/000000/intact_bonds", H5T_NATIVE_UINT32, {1, 3}, three);
              }),
       "intact_bonds");
-  expect_rejected(
-      edited("no_intact.h5",
-             [&](hid_t f) { H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT); }),
-      "intact_bonds");
+  {
+    // A newest frame missing a dataset is what a kill inside a flush can leave: the reader
+    // leaves it out instead of refusing the file (an earlier frame would be refused).
+    const std::string path = edited(
+        "no_intact.h5", [&](hid_t f) { H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT); });
+    const std::size_t frames_before = pm::RunReader(good_).frames().size();
+    pm::RunReader reader(path);
+    EXPECT_TRUE(reader.dropped_incomplete_frame());
+    EXPECT_EQ(reader.frames().size() + 1, frames_before);
+  }
   auto set_version = [](hid_t f, int version) {
     const hid_t meta = H5Gopen2(f, "/meta", H5P_DEFAULT);
     const hid_t attr = H5Aopen(meta, "format_version", H5P_DEFAULT);
