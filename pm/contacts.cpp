@@ -22,8 +22,13 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
     hi[d] = *std::max_element(p.x[d].begin(), p.x[d].end());
   }
   std::array<long, 3> nc{1, 1, 1};
-  for (int d = 0; d < D; ++d)
-    nc[d] = std::max(1L, long((hi[d] - lo[d]) / cutoff));
+  // Cell counts and indices are computed in double and clamped before the cast: a state
+  // that blew up (inf, NaN or 1e300 positions, before the run's guard stops it, or read from
+  // a damaged checkpoint) must not overflow the conversion (UB; found by fuzz_checkpoint).
+  for (int d = 0; d < D; ++d) {
+    const double cells = (hi[d] - lo[d]) / cutoff;
+    nc[d] = cells >= 1 ? long(std::min(cells, 1e9)) : 1L; // NaN: 1
+  }
   const double total = double(nc[0]) * double(nc[1]) * double(nc[2]);
   if (total > 4.0 * double(n) + 64) { // keep the cell array O(n) for sparse clouds
     const double scale = std::pow(total / (4.0 * double(n) + 64), 1.0 / D);
@@ -32,8 +37,8 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
   }
   auto cell_of = [&](std::size_t i, int d) {
     const double w = (hi[d] - lo[d]) / double(nc[d]);
-    long c = w > 0 ? long((p.x[d][i] - lo[d]) / w) : 0;
-    return std::clamp(c, 0L, nc[d] - 1);
+    const double c = w > 0 ? (p.x[d][i] - lo[d]) / w : 0.0;
+    return c > 0 ? long(std::min(c, double(nc[d] - 1))) : 0L; // NaN: 0
   };
   const std::size_t ncells = std::size_t(nc[0] * nc[1] * nc[2]);
   std::vector<std::uint32_t> start(ncells + 1, 0), members(n);

@@ -47,7 +47,14 @@ const char* kXyz[3] = {"x", "y", "z"};
 
 void write_all(const std::string& tmp, const std::string& path, const CheckpointData& c) {
   h5::QuietErrors quiet;
-  Handle file(h5::check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), path,
+  // The 1.8 format: superblock v2 and object headers v2, every metadata block checksummed, so
+  // a damaged checkpoint is refused by HDF5's checks instead of parsed (fuzzing a default
+  // v0 file reached a use-after-free inside HDF5 1.10's header parsing; doc/robustness.md).
+  Handle fapl(h5::check_id(H5Pcreate(H5P_FILE_ACCESS), path, "cannot create a property list"),
+              H5Pclose);
+  h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18), path,
+            "cannot set the checkpoint's format bounds");
+  Handle file(h5::check_id(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), path,
                            "cannot create the checkpoint"),
               H5Fclose);
   {

@@ -12,6 +12,7 @@
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace {
 
@@ -45,6 +46,23 @@ TEST(FuzzRegressions, CheckpointWithACorruptObjectHeaderIsAnOutputError) {
   const std::string path = kData + "/fuzz/checkpoint_huge_object_header.h5";
   const std::string m = message_of<pm::OutputError>([&] { (void)pm::read_checkpoint(path); });
   EXPECT_NE(m.find(path), std::string::npos) << m;
+}
+
+// fuzz_checkpoint: a checkpoint (1.8 format, metadata intact) whose raw position data was
+// mutated to huge values; the restart path then stepped with dynamic contacts and the cell
+// list cast (x - lo) / w to long out of range (UB; UBSan float-cast-overflow). The restart
+// path must end in success or a pm::Error (the guard's instability), nothing else.
+TEST(FuzzRegressions, RestartFromACheckpointWithOverflowingPositionsStaysDefined) {
+  const std::string path = kData + "/fuzz/checkpoint_overflowing_positions.h5";
+  try {
+    pm::CheckpointData ck = pm::read_checkpoint(path);
+    pm::CaseFile cf = pm::read_case_text(ck.case_toml, ck.case_path);
+    pm::RunPlan plan = pm::make_run_plan(cf);
+    plan.simulation->restore(std::move(ck.simulation));
+    for (int k = 0; k < 3; ++k)
+      plan.simulation->step();
+  } catch (const pm::Error&) {
+  }
 }
 
 // The small pull case with its right-end velocity read from `csv`.
