@@ -5,7 +5,10 @@
 #         with the sanitizers);
 #   tsan: ThreadSanitizer with Clang and LLVM's libomp, with Archer (OMP_TOOL_LIBRARIES) so
 #         TSan understands OpenMP's synchronisation, over the OpenMP tests. GCC's libgomp is
-#         not instrumented and gives false positives, hence Clang here.
+#         not instrumented and gives false positives, hence Clang here;
+#   fuzz: the libFuzzer targets (Clang, ASan + UBSan) for a bounded time each
+#         (scripts/fuzz.sh; PMFRAG_FUZZ_SECONDS per target, default 40: about 2 minutes
+#         plus the build). A finding fails the script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=$(nproc)
@@ -18,4 +21,6 @@ cmake --preset tsan >/dev/null
 cmake --build --preset tsan -j "$jobs" --target test_pm_core test_golden test_fragments
 ctest --preset tsan -j "$jobs" --timeout 1800
 end=$(date +%s)
-echo "sanitizers: asan $((mid - start)) s, tsan $((end - mid)) s"
+bash scripts/fuzz.sh "${PMFRAG_FUZZ_SECONDS:-40}"
+fuzz_end=$(date +%s)
+echo "sanitizers: asan $((mid - start)) s, tsan $((end - mid)) s, fuzz $((fuzz_end - end)) s"

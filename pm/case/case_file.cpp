@@ -321,6 +321,8 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     TomlReader shape = s.table("shape");
     sp.shape = read_shape(shape, dim);
     for (TomlReader& inc : s.tables("inclusion")) {
+      cf.locations["specimen.inclusion." + std::to_string(sp.inclusions.size())] =
+          inc.location_of("shape");
       PhaseRegionSpec pr;
       pr.phase = inc.string("phase");
       check_phase(inc, "phase", pr.phase);
@@ -330,6 +332,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       sp.inclusions.push_back(pr);
     }
     for (TomlReader& v : s.tables("void")) {
+      cf.locations["specimen.void." + std::to_string(sp.voids.size())] = v.location_of("shape");
       TomlReader sh = v.table("shape");
       sp.voids.push_back(read_shape(sh, dim));
       v.finish();

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pm/errors.hpp"
+#include "pm/lattice.hpp"
 
 namespace pm {
 namespace {
@@ -136,6 +137,44 @@ std::size_t estimate_state_bytes(const State& state) {
   return b;
 }
 
+namespace {
+
+// An inclusion or void that selects no particle is almost always a mistyped coordinate:
+// harmless to the run, so a warning with the key's file:line. Inclusions are checked against
+// the particles as built; voids against the lattice sites of the specimen's shape (generated
+// again only when the case has voids).
+void warn_empty_specimen_parts(const CaseFile& cf, const Particles& p,
+                               std::vector<std::string>& warnings) {
+  const SpecimenSpec& sp = cf.model.specimen;
+  const double tol = 1e-6 * sp.r0;
+  auto any_inside = [&](const Region& region, auto&& positions, std::size_t count) {
+    for (std::size_t i = 0; i < count; ++i)
+      if (region.contains(positions(i), tol))
+        return true;
+    return false;
+  };
+  auto particle = [&](std::size_t i) {
+    return Vec3{p.x[0][i], p.x[1][i], p.dim == 3 ? p.x[2][i] : 0.0};
+  };
+  for (std::size_t k = 0; k < sp.inclusions.size(); ++k)
+    if (!any_inside(*sp.inclusions[k].region, particle, p.size()))
+      warnings.push_back(cf.location_of("specimen.inclusion." + std::to_string(k)) +
+                         ": [[specimen.inclusion]] of phase '" + sp.inclusions[k].phase +
+                         "' selects no particle (outside the specimen, inside a void or "
+                         "thinner than r0)");
+  if (sp.voids.empty())
+    return;
+  const LatticeSites sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+  for (std::size_t k = 0; k < sp.voids.size(); ++k)
+    if (!any_inside(
+            *sp.voids[k], [&](std::size_t i) { return sites.position[i]; }, sites.size()))
+      warnings.push_back(cf.location_of("specimen.void." + std::to_string(k)) +
+                         ": [[specimen.void]] removes no particle (outside the specimen or "
+                         "thinner than r0)");
+}
+
+} // namespace
+
 RunPlan make_run_plan(const CaseFile& cf) {
   Problems problems{cf, {}};
   BuildOptions options;
@@ -210,6 +249,7 @@ RunPlan make_run_plan(const CaseFile& cf) {
   // The state, the simulation's work arrays (break flags, constraint forces, contact lists
   // are small against it) and one frame's write buffer.
   plan.memory_bytes = estimate_state_bytes(built.state) + plan.bytes_per_frame;
+  warn_empty_specimen_parts(cf, built.state.particles, plan.warnings);
   if (cf.model.specimen.lattice == LatticeKind::Bcc3DNearest)
     plan.warnings.push_back(cf.location_of("lattice") +
                             ": bcc3d_nearest has C11 = C12 (no stiffness against tetragonal "

@@ -237,6 +237,29 @@ TEST(ErrorPathsCli, CheckWarnsAboutAnEdgeJustOffARowAndListsCounts) {
     EXPECT_TRUE(has(c.log, s)) << "check should print '" << s << "':\n" << c.log;
 }
 
+TEST(ErrorPathsCli, InclusionOrVoidThatSelectsNothingIsAWarningWithItsLine) {
+  // The ore disc moved outside the specimen, and a void added far outside it: both harmless
+  // to the run, both almost certainly a typo, so `check` passes and names each key's line.
+  const std::string path = mutated(
+      "empty_parts", "shape = { type = \"disc\", center = [0.02, 0.015], radius = 0.006 }",
+      "shape = { type = \"disc\", center = [0.2, 0.015], radius = 0.006 }\n\n"
+      "[[specimen.void]]\nshape = { type = \"disc\", center = [-0.5, 0.0], radius = 0.01 }");
+  const Result r = pmfrag("check " + path, "empty_parts");
+  EXPECT_EQ(r.code, 0) << r.log;
+  EXPECT_TRUE(has(r.log, "empty_parts.toml:47:")) << r.log;
+  EXPECT_TRUE(has(r.log, "[[specimen.inclusion]] of phase 'ore' selects no particle")) << r.log;
+  EXPECT_TRUE(has(r.log, "empty_parts.toml:50:")) << r.log;
+  EXPECT_TRUE(has(r.log, "[[specimen.void]] removes no particle")) << r.log;
+  // The base case's inclusion and a void that cuts the specimen: no such warning.
+  const std::string ok = mutated("cutting_void", "[[group]]",
+                                 "[[specimen.void]]\nshape = { type = \"disc\", center = "
+                                 "[0.01, 0.015], radius = 0.003 }\n\n[[group]]");
+  const Result c = pmfrag("check " + ok, "cutting_void");
+  EXPECT_EQ(c.code, 0) << c.log;
+  EXPECT_FALSE(has(c.log, "selects no particle")) << c.log;
+  EXPECT_FALSE(has(c.log, "removes no particle")) << c.log;
+}
+
 TEST(ErrorPathsCli, SigtermFinishesTheStepWritesTheLastStateAndExits7) {
   // A run long enough to be interrupted: the base case for 2 ms of simulated time.
   const std::string path = mutated("sigterm", "end_time = 2.0e-6", "end_time = 2.0e-3");
