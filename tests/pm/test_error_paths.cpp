@@ -268,7 +268,12 @@ TEST(ErrorPathsCli, SigtermFinishesTheStepWritesTheLastStateAndExits7) {
   const std::string code_file = kOut + "/sigterm.code";
   const std::string cmd = "(" + std::string(PMFRAG_EXE) + " run " + path + " --out " + out +
                           " --no-progress > " + kOut +
-                          "/sigterm.log 2>&1 & pid=$!; sleep 1.5; "
+                          // The stop handlers are installed before the run file is
+                          // created; loading the binary (deal.II, MPI) can take seconds on
+                          // a loaded machine, so wait for the file, not a fixed time.
+                          "/sigterm.log 2>&1 & pid=$!; i=0; while [ ! -e " + out +
+                          "/error_base.h5 ] && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); "
+                          "done; sleep 0.5; "
                           "kill -TERM $pid; wait $pid; echo $? > " +
                           code_file + ")";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
