@@ -35,9 +35,9 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus"
   extra=()
   case $t in
-    fuzz_case) cp -n fuzz/corpus/case/*.toml "$corpus/"; extra=(-dict=fuzz/case.dict) ;;
-    fuzz_checkpoint) cp -n "$seeds/tiny_impact.checkpoint.h5" "$corpus/" ;;
-    fuzz_run_file) cp -n "$seeds/tiny_impact.h5" "$corpus/" ;;
+    fuzz_case) cp -n fuzz/corpus/case/*.toml "$corpus/" || true; extra=(-dict=fuzz/case.dict) ;;
+    fuzz_checkpoint) cp -n "$seeds/tiny_impact.checkpoint.h5" "$corpus/" || true ;;
+    fuzz_run_file) cp -n "$seeds/tiny_impact.h5" "$corpus/" || true ;;
   esac
   # rss/malloc limits: any input that makes a target allocate more is a finding (unbounded
   # allocation); timeout: any input that takes longer is a finding (a hang).
