@@ -30,10 +30,13 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
   Vec3 lo{0, 0, 0};
   for (int d = 0; d < D; ++d)
     lo[d] = *std::min_element(p.x[d].begin(), p.x[d].end());
-  // Cell coordinate of particle i along d, offset by 1 so that c - 1 >= 0.
+  // Cell coordinate of particle i along d, offset by 1 so that c - 1 >= 0. Computed in
+  // double and clamped before the cast: a state that blew up (inf, NaN or 1e300 positions,
+  // before the run's guard stops it, or read from a damaged checkpoint) must not overflow the
+  // conversion (UB; found by fuzz_checkpoint). NaN lands in cell 1.
   auto cell_of = [&](std::size_t i, int d) -> std::int64_t {
     const double c = std::floor((p.x[d][i] - lo[d]) / cutoff);
-    return 1 + std::int64_t(std::clamp(c, 0.0, double(kCellMax)));
+    return 1 + (c > 0 ? std::int64_t(std::min(c, double(kCellMax))) : std::int64_t(0));
   };
   auto key_of = [](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
     return std::uint64_t(cx) | std::uint64_t(cy) << kCellBits |

@@ -11,6 +11,17 @@
 
 namespace pm::h5 {
 
+namespace {
+// HDF5 closes every file still open from an atexit handler. A file whose flush or close failed
+// (a full disk) stays in HDF5's ID table half torn down, and that exit-time close then
+// segfaults after pmfrag has reported the output error (exit 4 became SIGSEGV). Our files
+// are closed (or given up) by their owners, so the handler is switched off before any other
+// HDF5 call: this object is constructed when the program loads.
+struct NoHdf5AtExit {
+  NoHdf5AtExit() { H5dont_atexit(); }
+} const no_hdf5_atexit;
+} // namespace
+
 QuietErrors::QuietErrors() {
   H5Eget_auto2(H5E_DEFAULT, &previous_func_, &previous_data_);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -321,7 +332,12 @@ std::vector<T> read_numeric(hid_t parent, const std::string& name, std::size_t r
   if (info.dims.size() != rank)
     throw OutputError(file + ": dataset " + name + " has rank " + std::to_string(info.dims.size()) +
                       ", expected " + std::to_string(rank));
-  check_bytes(dset.get(), info, sizeof(T), file, name);
+  // A number of more than 8 bytes is no type we write; HDF5 would allocate its conversion
+  // buffer from the file's element size (a mutated 2 GB integer type: found by fuzzing).
+  if (info.type_size == 0 || info.type_size > 8)
+    throw OutputError(file + ": dataset " + name + " has " + std::to_string(info.type_size) +
+                      "-byte elements, expected a number of at most 8 bytes");
+  check_bytes(dset.get(), info, std::max(sizeof(T), info.type_size), file, name);
   dims = info.dims;
   std::vector<T> values(info.elements());
   if (!values.empty())
