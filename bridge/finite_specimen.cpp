@@ -59,7 +59,8 @@ FiniteSpecimenModulus finite_specimen_modulus(const LatticeMaterial& m, int nx, 
     x0[long(2 * i + 1)] = p.x[1][i];
   }
   const Eigen::SparseMatrix<double> K =
-      assemble_bond_system(slots, built.model.classes, 2, n, x0, Eigen::VectorXd::Zero(x0.size())).K;
+      assemble_bond_system(slots, built.model.classes, 2, n, x0, Eigen::VectorXd::Zero(x0.size()))
+          .K;
   const long ndof = long(2 * n);
 
   // Prescribed dofs and values.

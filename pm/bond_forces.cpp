@@ -152,10 +152,10 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
       if (c_row == 0)
         continue; // no bond in this row
       const double* sr = Scaled ? scl + r : nullptr;
-      over |= c_row > 0
-                  ? row_forces<D, Exponents, true, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x, f)
-                  : row_forces<D, Exponents, false, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x,
-                                                            f);
+      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled>(nbr + r, cls + r, sr, i0, m, t,
+                                                                 c_row, x, f)
+                        : row_forces<D, Exponents, false, Scaled>(nbr + r, cls + r, sr, i0, m, t,
+                                                                  c_row, x, f);
     }
     over_break[blk] = std::uint8_t(over);
     if (kick)

@@ -47,8 +47,9 @@ inline constexpr std::uint64_t kJitterStream = 0x9E3779B97F4A7C15ull;
 void apply_site_jitter(const SiteJitter& j, Model& model, State& state);
 
 // Fills state.slots.break2 per bond and lowers each class's break length to its weakest
-// bond's (the kernel's pre-filter; with site jitter the weakest r_break / s). Bonds that never break stay unbreakable. Call after the
-// model is built and before the Simulation is made (BondClassTable::finalize runs there).
+// bond's (the kernel's pre-filter; with site jitter the weakest r_break / s). Bonds that never
+// break stay unbreakable. Call after the model is built and before the Simulation is made
+// (BondClassTable::finalize runs there).
 void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& state);
 
 } // namespace pm

@@ -164,7 +164,8 @@ LatticeSites generate_rotated(LatticeKind kind, double r0, const Region& region,
   for (double X : {b.lo[0], b.hi[0]})
     for (double Y : {b.lo[1], b.hi[1]}) {
       const double u = cs * (X - cx) + sn * (Y - cy), v = -sn * (X - cx) + cs * (Y - cy);
-      ulo = std::min(ulo, u), uhi = std::max(uhi, u), vlo = std::min(vlo, v), vhi = std::max(vhi, v);
+      ulo = std::min(ulo, u), uhi = std::max(uhi, u), vlo = std::min(vlo, v),
+      vhi = std::max(vhi, v);
     }
   Bounds frame = b; // the lattice-frame box, for the size check
   frame.lo[0] = cx + ulo, frame.hi[0] = cx + uhi, frame.lo[1] = cy + vlo, frame.hi[1] = cy + vhi;

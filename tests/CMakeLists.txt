@@ -108,7 +108,10 @@ if(CLANG_FORMAT)
     ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
     ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
     ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
-    ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp)
+    ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp
+    ${PROJECT_SOURCE_DIR}/validation/*.cpp ${PROJECT_SOURCE_DIR}/validation/*.hpp
+    ${PROJECT_SOURCE_DIR}/fem_reference/*.cpp ${PROJECT_SOURCE_DIR}/fem_reference/*.hpp
+    ${PROJECT_SOURCE_DIR}/fuzz/*.cpp)
   add_test(NAME format.clang_format
            COMMAND ${CLANG_FORMAT} --dry-run --Werror ${PMFRAG_FORMATTED_SOURCES})
 endif()

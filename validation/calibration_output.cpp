@@ -40,8 +40,8 @@ void write_calibration_h5(const std::string& path, const std::string& kind,
       h5::write_string_attribute(grp.get(), k, v, path);
     for (const H5Data& d : g.data) {
       std::vector<hsize_t> dims(d.dims.begin(), d.dims.end());
-      h5::write_dataset(grp.get(), d.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims,
-                        d.values.data(), path);
+      h5::write_dataset(grp.get(), d.name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dims, d.values.data(),
+                        path);
     }
   }
   h5::check(file.close(), path, "close the file");

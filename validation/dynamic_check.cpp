@@ -13,8 +13,8 @@
 
 namespace validation {
 
-DynamicCheck dynamic_elastic_check(const bridge::LatticeMaterial& m, double size_r0,
-                                   double strain, double ramp_periods, double hold_periods) {
+DynamicCheck dynamic_elastic_check(const bridge::LatticeMaterial& m, double size_r0, double strain,
+                                   double ramp_periods, double hold_periods) {
   if (m.lattice != pm::LatticeKind::Hex2D)
     throw std::invalid_argument("dynamic check: hex2d only");
   const auto t0 = std::chrono::steady_clock::now();
@@ -47,16 +47,14 @@ DynamicCheck dynamic_elastic_check(const bridge::LatticeMaterial& m, double size
      << "[[phase]]\nname = \"" << m.bond.phase_a << "\"\ndensity = " << m.density << "\n";
   bridge::write_bond_toml(m, cs);
   cs << "[specimen]\nphase = \"" << m.bond.phase_a << "\"\n"
-     << "[specimen.shape]\ntype = \"rectangle\"\nlo = [0.0, 0.0]\nhi = [" << W << ", " << H
-     << "]\n"
+     << "[specimen.shape]\ntype = \"rectangle\"\nlo = [0.0, 0.0]\nhi = [" << W << ", " << H << "]\n"
      << "[[group]]\nname = \"bottom\"\nregion = { type = \"rectangle\", lo = [" << -r0 << ", "
      << -0.5 * h << "], hi = [" << W + r0 << ", " << 0.5 * h << "] }\n"
      << "[[group]]\nname = \"top\"\nregion = { type = \"rectangle\", lo = [" << -r0 << ", "
      << st.hi[1] - 0.5 * h << "], hi = [" << W + r0 << ", " << st.hi[1] + 0.5 * h << "] }\n"
      << "[[boundary]]\ngroup = \"bottom\"\ntype = \"fixed\"\ncomponents = [\"y\"]\n"
      << "[[boundary]]\ngroup = \"top\"\ntype = \"velocity\"\nvy = { t = [0.0, "
-     << 0.5 * out.ramp_time << ", " << out.ramp_time << "], value = [0.0, " << vmax
-     << ", 0.0] }\n";
+     << 0.5 * out.ramp_time << ", " << out.ramp_time << "], value = [0.0, " << vmax << ", 0.0] }\n";
   out.case_text = cs.str();
   pm::CaseFile cf = pm::read_case_text(out.case_text, "dynamic_check.toml");
   bridge::resolve_bond_targets(cf);

@@ -50,8 +50,7 @@ ElasticTestResult run_elastic_test(const ElasticSpecimen& spec, const StaticOpti
   }
   if (std::min(out.layers[0], out.layers[1]) < 2)
     throw std::invalid_argument("elastic test: specimen too small");
-  out.built = pm::build_model(
-      bridge::single_phase_model_spec(m, pm::make_box(dim, {0, 0, 0}, hi)));
+  out.built = pm::build_model(bridge::single_phase_model_spec(m, pm::make_box(dim, {0, 0, 0}, hi)));
   out.built.model.classes.finalize();
   const pm::Particles& p = out.built.state.particles;
   const std::size_t n = p.size();

@@ -13,8 +13,8 @@
 //            over the lateral directions;
 //   E_energy = 2 U / (eps^2 L A): the bond energy of the solution, a cross-check.
 // Grips: one row (hex, axis y), the first / last particle of each row (hex, axis x), the two
-// end layers (bcc: both sublattices). The grips are added to the built model as groups "grip_lo" and
-// "grip_hi".
+// end layers (bcc: both sublattices). The grips are added to the built model as groups "grip_lo"
+// and "grip_hi".
 #pragma once
 
 #include <array>
@@ -40,17 +40,17 @@ struct ElasticTestResult {
   ElasticSpecimen spec;
   int dim = 2;
   std::size_t particles = 0;
-  std::array<int, 3> layers{};   // sites per row / rows (hex), layers per axis (bcc)
+  std::array<int, 3> layers{};      // sites per row / rows (hex), layers per axis (bcc)
   std::array<double, 3> lo{}, hi{}; // particle extents [m]
   std::array<double, 3> nominal{};  // nominal extents [m]
-  double grip_length = 0;  // L: mean axial position of the far grip minus the near one [m]
-  double area = 0;         // A [m^2]
+  double grip_length = 0;           // L: mean axial position of the far grip minus the near one [m]
+  double area = 0;                  // A [m^2]
   double F_lo = 0, F_hi = 0, F = 0; // axial grip reactions (> 0 in tension) [N]
   double E_eff = 0, nu_eff = 0, E_energy = 0;
   std::array<double, 3> nu_lateral{}; // per lateral direction (0 for the axis)
-  double E_bridge = 0, nu_bridge = 0;   // Cauchy-Born (plane stress for hex2d)
-  std::vector<double> X;             // reference positions, dof dim * i + c [m]
-  std::vector<std::uint8_t> grip;    // per particle: 0 none, 1 grip_lo, 2 grip_hi
+  double E_bridge = 0, nu_bridge = 0; // Cauchy-Born (plane stress for hex2d)
+  std::vector<double> X;              // reference positions, dof dim * i + c [m]
+  std::vector<std::uint8_t> grip;     // per particle: 0 none, 1 grip_lo, 2 grip_hi
   StaticResult solve;
   pm::BuiltModel built;
 };

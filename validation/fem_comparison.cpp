@@ -38,9 +38,9 @@ FemComparison compare_with_fem(const ElasticTestResult& test, double boundary_la
     }
     prob.mesh.lo[d] = lo[d];
     prob.mesh.hi[d] = hi[d];
-    prob.mesh.cells[d] = unsigned(std::clamp(
-        int(std::lround((hi[d] - lo[d]) / m.r0 * options.cells_per_r0)), 2,
-        options.max_cells_per_axis));
+    prob.mesh.cells[d] =
+        unsigned(std::clamp(int(std::lround((hi[d] - lo[d]) / m.r0 * options.cells_per_r0)), 2,
+                            options.max_cells_per_axis));
   }
   const bridge::ForwardReport fr = bridge::forward_report(m);
   std::ostringstream desc;

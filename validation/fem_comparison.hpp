@@ -32,10 +32,10 @@ struct DisplacementError {
 };
 
 struct FemComparison {
-  std::string material; // "isotropic plane stress E = ... nu = ..." or "cubic ..."
-  double E_in = 0, nu_in = 0;      // continuum constants used (bcc: E100, nu100 of the cubic C)
-  double F_fem = 0, E_fit = 0;     // [N], [Pa]
-  double boundary_layer = 0;       // [m]
+  std::string material;        // "isotropic plane stress E = ... nu = ..." or "cubic ..."
+  double E_in = 0, nu_in = 0;  // continuum constants used (bcc: E100, nu100 of the cubic C)
+  double F_fem = 0, E_fit = 0; // [N], [Pa]
+  double boundary_layer = 0;   // [m]
   DisplacementError all, interior;
   std::vector<std::array<double, 3>> u_fem; // at each particle [m]
   std::vector<std::array<double, 3>> u_pm;  // the PM displacement with the free rigid motion

@@ -43,8 +43,12 @@ Branches hex_branches(const HexSprings& s, double qx, double qy) {
   return b;
 }
 
-double hex_long_wave_cL(const HexSprings& s) { return s.r0 * std::sqrt(9 * s.k / (8 * s.mass)); }
-double hex_long_wave_cT(const HexSprings& s) { return s.r0 * std::sqrt(3 * s.k / (8 * s.mass)); }
+double hex_long_wave_cL(const HexSprings& s) {
+  return s.r0 * std::sqrt(9 * s.k / (8 * s.mass));
+}
+double hex_long_wave_cT(const HexSprings& s) {
+  return s.r0 * std::sqrt(3 * s.k / (8 * s.mass));
+}
 
 SpeedRatio hex_speed_ratio(const HexSprings& s, double angle, double wavelength) {
   const double q = 2 * std::numbers::pi / wavelength;

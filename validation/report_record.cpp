@@ -22,7 +22,8 @@ std::string proc_line(const char* path, const std::string& prefix) {
   std::ifstream in(path);
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind(prefix, 0) != 0) continue;
+    if (line.rfind(prefix, 0) != 0)
+      continue;
     const auto colon = prefix.empty() ? std::string::npos : line.find(':');
     std::string value = colon == std::string::npos ? line : line.substr(colon + 1);
     const auto first = value.find_first_not_of(" \t");
@@ -42,7 +43,8 @@ std::string utc_now() {
 
 // JSON has no inf/nan: write them as strings so the file stays valid.
 ordered_json number(double x) {
-  if (std::isfinite(x)) return x;
+  if (std::isfinite(x))
+    return x;
   return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
 }
 
@@ -81,23 +83,38 @@ void write_summary(const std::string& dir, const ReportRecord& r) {
   j["input"] = {{"file", r.input_file}, {"text", r.input_text}};
   ordered_json checks = ordered_json::array();
   for (const Check& c : r.checks)
-    checks.push_back({{"quantity", c.quantity}, {"value", number(c.value)},
-                      {"reference", number(c.reference)}, {"unit", c.unit},
-                      {"error", number(c.error)}, {"tolerance", number(c.tolerance)},
-                      {"pass", c.pass}, {"note", c.note}});
+    checks.push_back({{"quantity", c.quantity},
+                      {"value", number(c.value)},
+                      {"reference", number(c.reference)},
+                      {"unit", c.unit},
+                      {"error", number(c.error)},
+                      {"tolerance", number(c.tolerance)},
+                      {"pass", c.pass},
+                      {"note", c.note}});
   j["checks"] = checks;
   j["limits"] = r.limits;
   j["notes"] = r.notes;
   ordered_json series = ordered_json::array();
   for (const Series& s : r.series)
-    series.push_back({{"name", s.name}, {"title", s.title}, {"file", s.file}, {"x", s.x},
-                      {"y", s.y}, {"xlabel", s.xlabel}, {"ylabel", s.ylabel},
-                      {"log_x", s.log_x}, {"log_y", s.log_y}, {"group", s.group}});
+    series.push_back({{"name", s.name},
+                      {"title", s.title},
+                      {"file", s.file},
+                      {"x", s.x},
+                      {"y", s.y},
+                      {"xlabel", s.xlabel},
+                      {"ylabel", s.ylabel},
+                      {"log_x", s.log_x},
+                      {"log_y", s.log_y},
+                      {"group", s.group}});
   j["series"] = series;
   ordered_json fields = ordered_json::array();
   for (const Field& f : r.fields)
-    fields.push_back({{"name", f.name}, {"title", f.title}, {"file", f.file},
-                      {"columns", f.columns}, {"unit", f.unit}, {"group", f.group}});
+    fields.push_back({{"name", f.name},
+                      {"title", f.title},
+                      {"file", f.file},
+                      {"columns", f.columns},
+                      {"unit", f.unit},
+                      {"group", f.group}});
   j["fields"] = fields;
   ordered_json runs = ordered_json::array();
   for (const RunPicture& p : r.runs) {
@@ -116,12 +133,14 @@ void write_summary(const std::string& dir, const ReportRecord& r) {
     std::ofstream out(tmp_path);
     out << j.dump(2) << '\n';
     out.close();
-    if (!out) throw pm::OutputError("cannot write " + tmp_path.string());
+    if (!out)
+      throw pm::OutputError("cannot write " + tmp_path.string());
   }
   std::error_code ec;
   fs::rename(tmp_path, final_path, ec);
-  if (ec) throw pm::OutputError("cannot rename " + tmp_path.string() + " to " +
-                                final_path.string() + ": " + ec.message());
+  if (ec)
+    throw pm::OutputError("cannot rename " + tmp_path.string() + " to " + final_path.string() +
+                          ": " + ec.message());
 }
 
 } // namespace validation

@@ -11,26 +11,26 @@ namespace validation {
 
 // One compared quantity: value against a reference with a tolerance.
 struct Check {
-  std::string quantity;  // "E_eff 80x80 r0 (y) vs bridge"
-  double value = 0;      // what was measured
-  double reference = 0;  // what it is compared with
-  std::string unit;      // "Pa", "m/s", "-"
-  double error = 0;      // relative error |value - reference| / |reference| unless stated
-  double tolerance = 0;  // the pass limit on `error`
+  std::string quantity; // "E_eff 80x80 r0 (y) vs bridge"
+  double value = 0;     // what was measured
+  double reference = 0; // what it is compared with
+  std::string unit;     // "Pa", "m/s", "-"
+  double error = 0;     // relative error |value - reference| / |reference| unless stated
+  double tolerance = 0; // the pass limit on `error`
   bool pass = false;
-  std::string note;      // how the error is defined when not relative, boundary layer, ...
+  std::string note; // how the error is defined when not relative, boundary layer, ...
 };
 
 // A line plot from a CSV file in the directory: x column against one or more y columns.
 struct Series {
-  std::string name;     // figure id
+  std::string name; // figure id
   std::string title;
-  std::string file;     // CSV file name relative to the directory
-  std::string x;        // column name
+  std::string file; // CSV file name relative to the directory
+  std::string x;    // column name
   std::vector<std::string> y;
   std::string xlabel, ylabel;
   bool log_x = false, log_y = false;
-  std::string group;    // section of the report: "elastic", "sweeps", "strength", "waves"
+  std::string group; // section of the report: "elastic", "sweeps", "strength", "waves"
 };
 
 // A field over points from a CSV: columns x, y (and z), one or more scalar columns; the
@@ -53,18 +53,18 @@ struct RunPicture {
 };
 
 struct ReportRecord {
-  std::string kind;  // "calibration", "wave_validation", "run"
+  std::string kind; // "calibration", "wave_validation", "run"
   std::string title;
-  std::string input_file;            // the spec or case file, as given
-  std::string input_text;            // its text
+  std::string input_file; // the spec or case file, as given
+  std::string input_text; // its text
   std::vector<Check> checks;
-  std::vector<std::string> limits;   // plain statements of what the lattice cannot do
+  std::vector<std::string> limits; // plain statements of what the lattice cannot do
   std::vector<std::string> notes;
   std::vector<Series> series;
   std::vector<Field> fields;
   std::vector<RunPicture> runs;
-  std::string result_toml;           // e.g. the calibrated [[bond]] fragment
-  std::vector<std::string> files;    // every other file written (HDF5, CSV), relative names
+  std::string result_toml;        // e.g. the calibrated [[bond]] fragment
+  std::vector<std::string> files; // every other file written (HDF5, CSV), relative names
 };
 
 // Relative error |value - reference| / |reference| (absolute when reference is 0).

@@ -91,8 +91,7 @@ std::vector<long> rigid_mode_pins(const pm::Particles& p, int dim,
 
 } // namespace
 
-double StaticResult::group_reaction(const pm::Model& model, const std::string& group,
-                                    int c) const {
+double StaticResult::group_reaction(const pm::Model& model, const std::string& group, int c) const {
   double F = 0;
   for (std::uint32_t i : find_group(model, group).particles)
     F += reaction[std::size_t(dim) * i + std::size_t(c)];

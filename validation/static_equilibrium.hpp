@@ -30,18 +30,18 @@
 namespace validation {
 
 struct PrescribedDisplacement {
-  std::string group;     // a group of the model
-  std::uint8_t mask = 0; // bit c: component c prescribed
+  std::string group;                                       // a group of the model
+  std::uint8_t mask = 0;                                   // bit c: component c prescribed
   std::function<pm::Vec3(const pm::Vec3& X)> displacement; // [m]
 };
 
 struct StaticOptions {
-  double rtol = 1e-10;                 // on |R| / |reactions|
-  double atol = 0;                     // [N]; 0: none
+  double rtol = 1e-10; // on |R| / |reactions|
+  double atol = 0;     // [N]; 0: none
   int max_iterations = 25;
-  std::size_t direct_max_dofs = 400000;   // 2-D: free components solved by sparse Cholesky
-  std::size_t direct_max_dofs_3d = 6000;  // 3-D (fill-in grows much faster); above: CG
-  double cg_tolerance = 1e-12;          // relative, for the CG path
+  std::size_t direct_max_dofs = 400000;  // 2-D: free components solved by sparse Cholesky
+  std::size_t direct_max_dofs_3d = 6000; // 3-D (fill-in grows much faster); above: CG
+  double cg_tolerance = 1e-12;           // relative, for the CG path
   bool pin_rigid_modes = true;
 };
 
@@ -49,17 +49,17 @@ struct StaticResult {
   int dim = 2;
   std::vector<double> u;        // displacement, dof dim * i + c [m]
   std::vector<double> reaction; // force the supports exert, on prescribed and pinned dofs [N]
-  std::vector<std::uint8_t> prescribed; // per dof: 0 free, 1 prescribed, 2 pinned (rigid mode)
-  int iterations = 0;                   // Newton steps taken
-  std::vector<double> residual_history; // |R|_2 before each step and after the last [N]
+  std::vector<std::uint8_t> prescribed;   // per dof: 0 free, 1 prescribed, 2 pinned (rigid mode)
+  int iterations = 0;                     // Newton steps taken
+  std::vector<double> residual_history;   // |R|_2 before each step and after the last [N]
   double residual = 0, reaction_norm = 0; // final |R|_2, |f_p|_2 [N]
-  double round_off_floor = 0;           // [N], see above
-  double pinned_reaction = 0;           // |reaction| on the pinned dofs [N] (0 if rigid modes are free)
+  double round_off_floor = 0;             // [N], see above
+  double pinned_reaction = 0; // |reaction| on the pinned dofs [N] (0 if rigid modes are free)
   bool converged = false;
   int pinned = 0;
-  std::string solver;  // "SimplicialLDLT" or "CG + IncompleteCholesky"
+  std::string solver;         // "SimplicialLDLT" or "CG + IncompleteCholesky"
   long linear_iterations = 0; // CG iterations summed (0 for the direct path)
-  double energy = 0;   // bond energy at the solution [J]
+  double energy = 0;          // bond energy at the solution [J]
   double wall_s = 0;
   // Sum of the reactions of a group along component c [N].
   double group_reaction(const pm::Model& model, const std::string& group, int c) const;

@@ -26,7 +26,9 @@ std::string num(double v, int digits = 4) {
   s << v;
   return s.str();
 }
-std::string mpa(double v) { return num(v / 1e6) + " MPa"; }
+std::string mpa(double v) {
+  return num(v / 1e6) + " MPa";
+}
 
 std::string label(StrengthTest t, LoadOrientation o) {
   return to_string(t) + " " + to_string(o);
@@ -96,7 +98,8 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
 
   auto evaluate = [&](double s) {
     const auto a = std::chrono::steady_clock::now();
-    const StrengthResult r = run_strength_test(with_stretch(m0, s), chosen, spec.loading, "", threads);
+    const StrengthResult r =
+        run_strength_test(with_stretch(m0, s), chosen, spec.loading, "", threads);
     cal.iterations.push_back(
         {s, r.strength, r.max_reaction_mismatch,
          std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count()});
@@ -116,7 +119,8 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
     const std::size_t n = cal.iterations.size();
     if (n >= 2 && cal.iterations[n - 1].strength != cal.iterations[n - 2].strength) {
       const StrengthIteration &a = cal.iterations[n - 2], &b = cal.iterations[n - 1];
-      next = b.critical_stretch + (cal.target - b.strength) * (b.critical_stretch - a.critical_stretch) /
+      next = b.critical_stretch + (cal.target - b.strength) *
+                                      (b.critical_stretch - a.critical_stretch) /
                                       (b.strength - a.strength);
     } else {
       next = s * cal.target / sigma;
@@ -207,30 +211,28 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
     std::ostringstream it;
     for (const StrengthIteration& i : cal.iterations)
       it << " s = " << num(i.critical_stretch, 6) << " -> " << mpa(i.strength) << ";";
-    record.checks.push_back(relative_check(
-        label(spec.test, spec.orientation) + " strength, calibrated bond", main.strength,
-        cal.target, "Pa", spec.tolerance,
-        std::to_string(cal.iterations.size()) + " runs of the loop:" + it.str() +
-            " start from the bridge's s = " + num(cal.start_stretch, 6)));
+    record.checks.push_back(
+        relative_check(label(spec.test, spec.orientation) + " strength, calibrated bond",
+                       main.strength, cal.target, "Pa", spec.tolerance,
+                       std::to_string(cal.iterations.size()) + " runs of the loop:" + it.str() +
+                           " start from the bridge's s = " + num(cal.start_stretch, 6)));
   }
   for (const StrengthResult& r : cal.results) {
     const std::string l = label(r.test, r.orientation);
     // Quasi-static: the absolute mismatch of the two end reactions up to the peak.
-    record.checks.push_back(relative_check(
-        l + ": max |F_top / F_bottom - 1| up to the peak", r.max_reaction_mismatch, 0.0, "-",
-        spec.loading.quasi_static_tolerance,
-        "quasi-static criterion from " + num(spec.loading.quasi_static_from) +
-            " x peak force to the peak (absolute); F_top / F_bottom at the peak = " +
-            num(r.reaction_ratio_at_peak, 5) + "; peak after " + num(r.transits_to_peak, 3) +
-            " wave transit times"));
-    record.notes.push_back(l + ": strength " + mpa(r.strength) + " (elastic estimate " +
-                           mpa(r.estimate) + "), peak force " +
-                           num(r.peak_force) + " N at " + num(r.peak_displacement, 4) +
-                           " m, first bond broke at " + mpa(r.first_break_stress) + " at (" +
-                           num(r.first_break_x, 3) + ", " + num(r.first_break_y, 3) +
-                           ") r0 from the centre; " +
-                           std::to_string(r.particles) + " particles, " +
-                           std::to_string(r.steps) + " steps, " + num(r.wall_seconds, 3) + " s");
+    record.checks.push_back(
+        relative_check(l + ": max |F_top / F_bottom - 1| up to the peak", r.max_reaction_mismatch,
+                       0.0, "-", spec.loading.quasi_static_tolerance,
+                       "quasi-static criterion from " + num(spec.loading.quasi_static_from) +
+                           " x peak force to the peak (absolute); F_top / F_bottom at the peak = " +
+                           num(r.reaction_ratio_at_peak, 5) + "; peak after " +
+                           num(r.transits_to_peak, 3) + " wave transit times"));
+    record.notes.push_back(
+        l + ": strength " + mpa(r.strength) + " (elastic estimate " + mpa(r.estimate) +
+        "), peak force " + num(r.peak_force) + " N at " + num(r.peak_displacement, 4) +
+        " m, first bond broke at " + mpa(r.first_break_stress) + " at (" + num(r.first_break_x, 3) +
+        ", " + num(r.first_break_y, 3) + ") r0 from the centre; " + std::to_string(r.particles) +
+        " particles, " + std::to_string(r.steps) + " steps, " + num(r.wall_seconds, 3) + " s");
     if (!r.csv_file.empty()) {
       Series se;
       se.name = "strength_" + to_string(r.test) + "_" + to_string(r.orientation);
@@ -277,39 +279,38 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
         "of a rock with one parameter.");
   }
   {
-    std::string text =
-        "Fracture energy: the calibrated bond separates at " + num(cal.fracture_energy_row, 4) +
-        " J/m^2 (crack along a row) and " + num(cal.fracture_energy_across, 4) +
-        " J/m^2 (across the rows); G_c = " + num(cal.fracture_energy, 4) +
-        " J/m^2, K_IC = sqrt(E G_c) = " + num(cal.K_IC / 1e6, 4) +
-        " MPa m^0.5 (plane stress, E = " + num(E / 1e9, 4) +
-        " GPa). At fixed E and sigma_t, G_c = " + num(cal.energy_per_r0, 4) +
-        " J/m^3 x r0 (proportional to r0; the bridge gives G_c(2 r0)/G_c(r0) = " +
-        num(fracture_energy_scaling(cal.material, 2.0), 6) + ")";
+    std::string text = "Fracture energy: the calibrated bond separates at " +
+                       num(cal.fracture_energy_row, 4) + " J/m^2 (crack along a row) and " +
+                       num(cal.fracture_energy_across, 4) +
+                       " J/m^2 (across the rows); G_c = " + num(cal.fracture_energy, 4) +
+                       " J/m^2, K_IC = sqrt(E G_c) = " + num(cal.K_IC / 1e6, 4) +
+                       " MPa m^0.5 (plane stress, E = " + num(E / 1e9, 4) +
+                       " GPa). At fixed E and sigma_t, G_c = " + num(cal.energy_per_r0, 4) +
+                       " J/m^3 x r0 (proportional to r0; the bridge gives G_c(2 r0)/G_c(r0) = " +
+                       num(fracture_energy_scaling(cal.material, 2.0), 6) + ")";
     if (Gc_target)
       text += "; the target G_c = " + num(*Gc_target, 4) + " J/m^2" +
-           (spec.K_IC ? " (K_IC = " + num(*spec.K_IC / 1e6, 4) + " MPa m^0.5)" : std::string()) +
-           " needs r0 = " + num(cal.r0_for_target, 4) + " m (now " + num(cal.material.r0, 4) +
-           " m), i.e. a " + num(spec.size_r0, 3) + " r0 specimen of " +
-           num(spec.size_r0 * cal.r0_for_target, 4) +
-           " m: strength and toughness fix r0, so the lattice spacing is a material length, not "
-           "a free resolution.";
+              (spec.K_IC ? " (K_IC = " + num(*spec.K_IC / 1e6, 4) + " MPa m^0.5)" : std::string()) +
+              " needs r0 = " + num(cal.r0_for_target, 4) + " m (now " + num(cal.material.r0, 4) +
+              " m), i.e. a " + num(spec.size_r0, 3) + " r0 specimen of " +
+              num(spec.size_r0 * cal.r0_for_target, 4) +
+              " m: strength and toughness fix r0, so the lattice spacing is a material length, not "
+              "a free resolution.";
     else
       text += "; no target G_c or K_IC was given.";
     record.limits.push_back(text);
   }
   {
     std::ostringstream b;
-    b << "# break parameter calibrated on the " << label(spec.test, spec.orientation)
-      << " test to " << cal.target << " Pa (validation/strength_calibration.cpp)\n";
+    b << "# break parameter calibrated on the " << label(spec.test, spec.orientation) << " test to "
+      << cal.target << " Pa (validation/strength_calibration.cpp)\n";
     bridge::write_bond_toml(cal.material, b);
     record.result_toml += (record.result_toml.empty() ? "" : "\n") + b.str();
   }
-  record.notes.push_back("strength calibration: " + num(std::chrono::duration<double>(
-                                                            std::chrono::steady_clock::now() - t0)
-                                                            .count(),
-                                                        3) +
-                         " s wall in all");
+  record.notes.push_back(
+      "strength calibration: " +
+      num(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3) +
+      " s wall in all");
   return cal;
 }
 

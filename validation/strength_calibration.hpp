@@ -15,26 +15,26 @@
 namespace validation {
 
 struct StrengthIteration {
-  double critical_stretch = 0; // [-]
-  double strength = 0;         // of the calibrated test [Pa]
+  double critical_stretch = 0;      // [-]
+  double strength = 0;              // of the calibrated test [Pa]
   double max_reaction_mismatch = 0; // the quasi-static measure of that run [-]
   double wall_seconds = 0;
 };
 
 struct StrengthCalibration {
-  double target = 0;                        // [Pa]
-  double start_stretch = 0;                 // bridge::critical_stretch_for_strength [-]
+  double target = 0;        // [Pa]
+  double start_stretch = 0; // bridge::critical_stretch_for_strength [-]
   std::vector<StrengthIteration> iterations;
   bool converged = false;
-  bridge::LatticeMaterial material;         // the calibrated bond (rule: stretch)
-  std::vector<StrengthResult> results;      // the calibrated test first, then the others
-  double fracture_energy_row = 0;           // Gamma, crack along a row [J/m^2]
-  double fracture_energy_across = 0;        // Gamma, crack across the rows [J/m^2]
-  double fracture_energy = 0;               // the smaller of the two [J/m^2]
-  double K_IC = 0;                          // sqrt(E Gamma) [Pa m^0.5]
-  double energy_per_r0 = 0;                 // d Gamma / d r0 at fixed E, sigma_t [J/m^3]
-  double r0_for_target = 0;                 // r0 matching the target G_c (0: none given) [m]
-  double orientation_spread_brazilian = 0;  // max / min strength over orientations [-]
+  bridge::LatticeMaterial material;        // the calibrated bond (rule: stretch)
+  std::vector<StrengthResult> results;     // the calibrated test first, then the others
+  double fracture_energy_row = 0;          // Gamma, crack along a row [J/m^2]
+  double fracture_energy_across = 0;       // Gamma, crack across the rows [J/m^2]
+  double fracture_energy = 0;              // the smaller of the two [J/m^2]
+  double K_IC = 0;                         // sqrt(E Gamma) [Pa m^0.5]
+  double energy_per_r0 = 0;                // d Gamma / d r0 at fixed E, sigma_t [J/m^3]
+  double r0_for_target = 0;                // r0 matching the target G_c (0: none given) [m]
+  double orientation_spread_brazilian = 0; // max / min strength over orientations [-]
   double orientation_spread_tension = 0;
 };
 

@@ -23,7 +23,8 @@ StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file
   s.size_r0 = r.number_or("size_r0", s.size_r0, pm::in_range(8, 2000));
   s.bar_length = r.number_or("bar_length", s.bar_length, pm::in_range(1, 50));
   s.flat_angle = r.number_or("flat_angle", s.flat_angle, pm::in_range(0, 30));
-  s.contact_stiffness = r.number_or("contact_stiffness", s.contact_stiffness, pm::in_range(0.05, 10));
+  s.contact_stiffness =
+      r.number_or("contact_stiffness", s.contact_stiffness, pm::in_range(0.05, 10));
   s.tolerance = r.number_or("tolerance", s.tolerance, pm::in_range(1e-4, 0.5));
   s.max_iterations = int(r.optional_integer("max_iterations", 1, 100).value_or(s.max_iterations));
   s.loading.transit_times = r.number_or("loading", s.loading.transit_times, pm::in_range(5, 1e4));

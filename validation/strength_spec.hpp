@@ -21,7 +21,7 @@ struct StrengthSpec {
   double contact_stiffness = 1; // Brazilian disc: platen contact k_c / bond k [-]
   double tolerance = 0.02;      // |strength / target - 1| to stop [-]
   int max_iterations = 12;
-  LoadingOptions loading;       // transit_times from `loading`
+  LoadingOptions loading; // transit_times from `loading`
   // Fracture toughness to compare the calibrated bond with (at most one): G_c [J/m^2] or
   // K_IC [Pa m^0.5] (G_c = K_IC^2 / E, plane stress).
   std::optional<double> G_c, K_IC;

@@ -131,8 +131,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       const double cx = ic * m.r0;
       const double H = 2.0 * jc * g.h;
       bottom_rect = rect(0, 0, cx - x_half - 0.25 * m.r0, H);
-      top_rect = rect(cx + x_half + 0.25 * m.r0, 0, cx + x_half + 0.25 * m.r0 + (np - 0.25) * m.r0,
-                      H);
+      top_rect =
+          rect(cx + x_half + 0.25 * m.r0, 0, cx + x_half + 0.25 * m.r0 + (np - 0.25) * m.r0, H);
     }
     const double cx = g.x(ic, jc), cy = g.y(jc);
     geo.diameter = 2 * R;
@@ -144,19 +144,21 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     const std::string disc = "{ type = \"intersection\", of = [{ type = \"disc\", center = [" +
                              num(cx) + ", " + num(cy) + "], radius = " + num(R) + " }, " + slab +
                              "] }";
-    specimen_shape = "{ type = \"union\", of = [" + disc + ", " + bottom_rect + ", " + top_rect + "] }";
+    specimen_shape =
+        "{ type = \"union\", of = [" + disc + ", " + bottom_rect + ", " + top_rect + "] }";
     t << "[[phase]]\nname = \"platen\"\ndensity = " << m.density << "\n\n";
     // Rigid platens (every particle prescribed): their own bonds never break and carry no
     // load; they touch the disc only through the contact law.
-    t << "[[bond]]\nname = \"platen\"\nphases = [\"platen\", \"platen\"]\np = "
-      << m.bond.nearest.p << "\nq = " << m.bond.nearest.q
+    t << "[[bond]]\nname = \"platen\"\nphases = [\"platen\", \"platen\"]\np = " << m.bond.nearest.p
+      << "\nq = " << m.bond.nearest.q
       << "\nk = " << bridge::resolve_shells(m)[0].law.stiffness(m.r0) << "\nbreak = \"never\"\n\n";
     t << "[[contact_pair]]\nphases = [\"platen\", \"" << rock << "\"]\n\n";
     // Contact from the lattice spacing on: a platen site one r0 from a disc site starts to
     // push as soon as the gap closes (k_c = the bond's k, the default); broken disc bonds
     // also resist closing.
-    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0 << "\nstiffness = "
-      << o.contact_stiffness * bridge::resolve_shells(m)[0].law.stiffness(m.r0) << "\n\n";
+    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0
+      << "\nstiffness = " << o.contact_stiffness * bridge::resolve_shells(m)[0].law.stiffness(m.r0)
+      << "\n\n";
     t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << bottom_rect << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << top_rect << "\n\n";
@@ -165,7 +167,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     // Compression: the top (right) platen moves down (left), the bottom one is held; both
     // rigid (every component prescribed).
     const std::string zero = "0.0";
-    vtop = across ? "vx = " + zero + "\nvy = " + ramp(-v, o) : "vx = " + ramp(-v, o) + "\nvy = " + zero;
+    vtop = across ? "vx = " + zero + "\nvy = " + ramp(-v, o)
+                  : "vx = " + ramp(-v, o) + "\nvy = " + zero;
     vbottom = "vx = 0.0\nvy = 0.0";
   } else {
     const double W = o.size_r0 * m.r0;

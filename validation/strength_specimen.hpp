@@ -15,29 +15,29 @@ enum class StrengthTest { Brazilian, Tension };
 // Across: load along y, across the lattice rows; Along: load along x, along the rows.
 enum class LoadOrientation { Across, Along };
 
-std::string to_string(StrengthTest t);     // "brazilian", "tension"
-std::string to_string(LoadOrientation o);  // "across", "along"
+std::string to_string(StrengthTest t);    // "brazilian", "tension"
+std::string to_string(LoadOrientation o); // "across", "along"
 
 // Geometry in units of r0, and how the load is applied in time.
 struct SpecimenOptions {
   StrengthTest test = StrengthTest::Brazilian;
   LoadOrientation orientation = LoadOrientation::Across;
-  double size_r0 = 36;      // disc diameter / bar width [r0]
-  double bar_length = 3;    // bar length between the grips / bar width [-]
-  int platen_rows = 2;      // rows (across) or columns (along) of each rigid platen
+  double size_r0 = 36;   // disc diameter / bar width [r0]
+  double bar_length = 3; // bar length between the grips / bar width [-]
+  int platen_rows = 2;   // rows (across) or columns (along) of each rigid platen
   // Brazilian disc: flats of half-angle alpha [rad] where the platens bear (a flattened
   // Brazilian disc), so that several lattice rows touch the platen, not one site.
   double flat_angle = 10.0 * 3.14159265358979323846 / 180.0;
   // Platen contact stiffness k_c over the bond's k at rest.
   double contact_stiffness = 1.0;
-  int grip_rows = 3;        // lattice rows (columns) of each tension grip
+  int grip_rows = 3; // lattice rows (columns) of each tension grip
   // Loading: the top (high) end approaches (disc) or leaves (bar) the held bottom (low) end at
   // a speed that ramps linearly from 0 to `speed` over `ramp_time`, then stays constant. The
   // one-sided drive keeps the test honest: a symmetric drive would make the two reactions
   // equal by symmetry whatever the rate.
-  double speed = 0;        // relative end speed [m/s]
-  double ramp_time = 0;    // [s]
-  double end_time = 0;     // [s]
+  double speed = 0;     // relative end speed [m/s]
+  double ramp_time = 0; // [s]
+  double end_time = 0;  // [s]
   std::string name = "strength";
   std::vector<double> frame_times; // [s]; empty: the case's default frames
 };

@@ -74,8 +74,8 @@ struct Pass {
 
 // One manual pass: step until the mean force falls below (1 - drop) of its maximum after a
 // bond has broken, or the time limit. `plan` is consumed.
-Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o,
-              const SpecimenGeometry& g, const LoadingOptions& L, pm::RunPlan& plan) {
+Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o, const SpecimenGeometry& g,
+              const LoadingOptions& L, pm::RunPlan& plan) {
   pm::Simulation& sim = *plan.simulation;
   const pm::ResolvedProbe& top = probe_named(plan, "top");
   const pm::ResolvedProbe& bottom = probe_named(plan, "bottom");
@@ -171,8 +171,7 @@ double elastic_strength_estimate(const bridge::LatticeMaterial& m, StrengthTest 
 }
 
 StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptions o,
-                                 const LoadingOptions& L, const std::string& out_dir,
-                                 int threads) {
+                                 const LoadingOptions& L, const std::string& out_dir, int threads) {
   if (threads > 0)
     pm::set_thread_count(threads);
   const auto t0 = std::chrono::steady_clock::now();
@@ -273,8 +272,8 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
     ro.callback = [&](const pm::Simulation& sim) {
       if (sim.state().step == peak_step) {
         const pm::Particles& p = sim.state().particles;
-        r.run_file_peak_force = 0.5 * sign *
-                                (pm::probe_force(top, p)[g.axis] - pm::probe_force(bottom, p)[g.axis]);
+        r.run_file_peak_force =
+            0.5 * sign * (pm::probe_force(top, p)[g.axis] - pm::probe_force(bottom, p)[g.axis]);
       }
       return true;
     };

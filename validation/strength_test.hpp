@@ -19,9 +19,9 @@ struct LoadingOptions {
   // The estimated failure is reached after this many longitudinal wave transit times
   // t_w = (length along the load) / c_L.
   double transit_times = 60;
-  double ramp_transits = 4;  // the end speed ramps from 0 over this many transit times
-  double drop = 0.3;         // failure: the force falls below (1 - drop) x its maximum
-  double time_limit = 4;     // give up at this multiple of the estimated failure time
+  double ramp_transits = 4; // the end speed ramps from 0 over this many transit times
+  double drop = 0.3;        // failure: the force falls below (1 - drop) x its maximum
+  double time_limit = 4;    // give up at this multiple of the estimated failure time
   // Quasi-static criterion: |F_top / F_bottom - 1| <= tolerance on every step from the first
   // time the mean force reaches `quasi_static_from` x the peak, up to the peak.
   double quasi_static_from = 0.25;
@@ -50,20 +50,20 @@ struct StrengthResult {
   double reaction_ratio_at_peak = 0; // F_top / F_bottom at the peak
   double max_reaction_mismatch = 0;  // max |F_top/F_bottom - 1| over the compared window
   bool quasi_static = false;
-  double transit_time = 0;     // t_w [s]
-  double transits_to_peak = 0; // peak_time / t_w
-  double first_break_stress = 0; // stress on the step the first bond broke [Pa]
+  double transit_time = 0;                     // t_w [s]
+  double transits_to_peak = 0;                 // peak_time / t_w
+  double first_break_stress = 0;               // stress on the step the first bond broke [Pa]
   double first_break_x = 0, first_break_y = 0; // its bond's midpoint from the specimen centre [r0]
-  double estimate = 0;         // elastic estimate of the strength [Pa]
-  double speed = 0;            // relative end speed after the ramp [m/s]
-  double stress_per_force = 0; // stress = stress_per_force * F [1/m^2]
-  double stop_time = 0;        // [s]
+  double estimate = 0;                         // elastic estimate of the strength [Pa]
+  double speed = 0;                            // relative end speed after the ramp [m/s]
+  double stress_per_force = 0;                 // stress = stress_per_force * F [1/m^2]
+  double stop_time = 0;                        // [s]
   std::uint64_t steps = 0;
-  int runs = 0;                // runs needed (1 + slower reruns)
-  double wall_seconds = 0;     // of all runs
+  int runs = 0;            // runs needed (1 + slower reruns)
+  double wall_seconds = 0; // of all runs
   std::size_t particles = 0;
   std::vector<CurvePoint> curve;
-  std::string case_toml;       // the case of the final run
+  std::string case_toml;          // the case of the final run
   std::string csv_file, run_file; // names relative to out_dir (when written)
   // The run file's pass retraces the measured one: its mean end force on the peak step
   // (equal to peak_force for a deterministic run; NaN when no file was written) [N].

@@ -85,8 +85,8 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
   const WaveResult r = run_wave_validation(cf, opt, err);
   const double r0 = cf.model.specimen.r0;
   out << std::setprecision(5) << "pmfrag validate waves: case '" << cf.name << "' (" << cf.path
-      << ")\n  c_L = " << r.c_L << " m/s, c_T = " << r.c_T << " m/s (bridge), t_ref P "
-      << r.t_ref_L << " s, S " << r.t_ref_T << " s\n";
+      << ")\n  c_L = " << r.c_L << " m/s, c_T = " << r.c_T << " m/s (bridge), t_ref P " << r.t_ref_L
+      << " s, S " << r.t_ref_T << " s\n";
   out << "  PM " << r.particles << " particles, " << r.pm_steps << " steps, " << r.pm_wall_s
       << " s;  FEM " << r.fem_dofs << " DoFs, " << r.fem_steps << " steps, " << r.fem_wall_s
       << " s\n";
@@ -97,8 +97,8 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
         << h.depth / r0 << "  " << std::setw(11) << h.window_end << "  " << std::setw(11)
         << h.pm_P.arrival.time << "  " << std::setw(11) << h.fem_P.arrival.time << "  "
         << std::setw(11) << h.pm_S.arrival.time << "  " << std::setw(11) << h.fem_S.arrival.time
-        << "  " << std::setw(7) << h.l2_L << "  " << std::setw(7)
-        << (h.l2_T_valid ? h.l2_T : 0.0) << "\n";
+        << "  " << std::setw(7) << h.l2_L << "  " << std::setw(7) << (h.l2_T_valid ? h.l2_T : 0.0)
+        << "\n";
   int passed = 0;
   for (const Check& c : r.record.checks) {
     passed += c.pass;

@@ -34,7 +34,8 @@ std::string fmt(double v, int digits = 4) {
 }
 
 // A model error pointing at the case item responsible ("file:line:col: message").
-pm::ModelError case_fault(const pm::CaseFile& cf, const std::string& subject, const std::string& msg) {
+pm::ModelError case_fault(const pm::CaseFile& cf, const std::string& subject,
+                          const std::string& msg) {
   return pm::ModelError(cf.location_of(subject) + ": validate waves: " + msg, subject);
 }
 
@@ -44,14 +45,15 @@ bridge::LatticeMaterial phase_material(const pm::CaseFile& cf) {
   if (spec.lattice != pm::LatticeKind::Hex2D)
     throw case_fault(cf, "lattice", "the lattice must be hex2d");
   if (!spec.inclusions.empty() || !spec.voids.empty())
-    throw case_fault(cf, "specimen", "the specimen must be one phase without voids (the "
-                                     "analytic speeds are one material's)");
+    throw case_fault(cf, "specimen",
+                     "the specimen must be one phase without voids (the "
+                     "analytic speeds are one material's)");
   const auto ph = std::find_if(cf.model.phases.begin(), cf.model.phases.end(),
                                [&](const pm::PhaseSpec& p) { return p.name == spec.base_phase; });
-  const auto bt = std::find_if(cf.model.bond_types.begin(), cf.model.bond_types.end(),
-                               [&](const pm::BondTypeSpec& b) {
-                                 return b.phase_a == spec.base_phase && b.phase_b == spec.base_phase;
-                               });
+  const auto bt = std::find_if(
+      cf.model.bond_types.begin(), cf.model.bond_types.end(), [&](const pm::BondTypeSpec& b) {
+        return b.phase_a == spec.base_phase && b.phase_b == spec.base_phase;
+      });
   if (ph == cf.model.phases.end() || bt == cf.model.bond_types.end())
     throw case_fault(cf, "specimen", "phase '" + spec.base_phase + "' has no bond type of its own");
   bridge::LatticeMaterial lm;
@@ -63,7 +65,9 @@ bridge::LatticeMaterial phase_material(const pm::CaseFile& cf) {
   return lm;
 }
 
-bool is_zero(const pm::TimeFunction& f) { return f.is_constant() && f(0) == 0; }
+bool is_zero(const pm::TimeFunction& f) {
+  return f.is_constant() && f(0) == 0;
+}
 
 // The face the pulse group lies on: thin along one axis and on that side of the specimen.
 LoadedFace find_face(const pm::CaseFile& cf, const pm::Particles& p, const pm::Group& g,
@@ -86,8 +90,9 @@ LoadedFace find_face(const pm::CaseFile& cf, const pm::Particles& p, const pm::G
       f.axis = a, f.side = +1, ++found;
   }
   if (found != 1)
-    throw case_fault(cf, subject, "the pulse group '" + g.name +
-                                       "' must be one particle layer on one face of the specimen");
+    throw case_fault(cf, subject,
+                     "the pulse group '" + g.name +
+                         "' must be one particle layer on one face of the specimen");
   return f;
 }
 
@@ -173,16 +178,18 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
     if (!is_zero(c.velocity[0]) || !is_zero(c.velocity[1])) {
       if (pulse)
         throw case_fault(cf, "boundary." + c.name,
-                       "exactly one [[boundary]] may prescribe a non-zero velocity (the pulse); "
-                       "found '" + pulse->name + "' and '" + c.name + "'");
+                         "exactly one [[boundary]] may prescribe a non-zero velocity (the pulse); "
+                         "found '" +
+                             pulse->name + "' and '" + c.name + "'");
       pulse = &c;
     }
   if (!pulse)
     throw case_fault(cf, "", "no [[boundary]] prescribes a velocity pulse");
   const std::string pulse_subject = "boundary." + pulse->name;
   if ((pulse->mask & 3) != 3)
-    throw case_fault(cf, pulse_subject, "the pulse boundary must prescribe both in-plane components "
-                                        "(the face moves as given, in PM and FEM alike)");
+    throw case_fault(cf, pulse_subject,
+                     "the pulse boundary must prescribe both in-plane components "
+                     "(the face moves as given, in PM and FEM alike)");
   res.face = find_face(cf, P, model.groups[pulse->group], pulse_subject);
   const int ax = res.face.axis, tx = 1 - ax;
   const double inward = -res.face.side; // +1 for the lo face
@@ -193,13 +200,14 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
   const Loading LL = sample_loading(load_L, cf.end_time), LT = sample_loading(load_T, cf.end_time);
   res.has_P = LL.nonzero, res.has_S = LT.nonzero;
   for (const Loading* l : {&LL, &LT})
-    if (l->nonzero && std::abs(l->v.back()) > 1e-6 * std::abs(*std::max_element(
-                                                          l->v.begin(), l->v.end(),
-                                                          [](double a, double b) {
-                                                            return std::abs(a) < std::abs(b);
-                                                          })))
-      throw case_fault(cf, pulse_subject, "the pulse velocity must return to zero before [run] "
-                                          "end_time (a pulse, not a step)");
+    if (l->nonzero &&
+        std::abs(l->v.back()) >
+            1e-6 * std::abs(*std::max_element(l->v.begin(), l->v.end(), [](double a, double b) {
+              return std::abs(a) < std::abs(b);
+            })))
+      throw case_fault(cf, pulse_subject,
+                       "the pulse velocity must return to zero before [run] "
+                       "end_time (a pulse, not a step)");
   if (!res.has_P && !res.has_S)
     throw case_fault(cf, pulse_subject, "the pulse velocity is zero at every time");
   if (LL.nonzero)
@@ -370,12 +378,18 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
                               " s (first reflection, from the geometry and c_L)";
     if (res.has_P) {
       Check c{"L2(PM - FEM)/|FEM| v_normal" + at, h.l2_L, 0, "-", h.l2_L, opt.l2_tolerance,
-              h.l2_L <= opt.l2_tolerance, wnote};
+              h.l2_L <= opt.l2_tolerance,         wnote};
       rec.checks.push_back(c);
     }
     if (h.l2_T_valid) {
-      Check c{"L2(PM - FEM)/|FEM| v_tangential" + at, h.l2_T, 0, "-", h.l2_T, opt.l2_tolerance,
-              h.l2_T <= opt.l2_tolerance, wnote};
+      Check c{"L2(PM - FEM)/|FEM| v_tangential" + at,
+              h.l2_T,
+              0,
+              "-",
+              h.l2_T,
+              opt.l2_tolerance,
+              h.l2_T <= opt.l2_tolerance,
+              wnote};
       rec.checks.push_back(c);
     }
   }
@@ -387,17 +401,19 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
                       fmt(res.c_L, 6) + " m/s, c_T = " + fmt(res.c_T, 6) + " m/s. " + det +
                       ": t_ref(P) = " + fmt(res.t_ref_L) + " s, t_ref(S) = " + fmt(res.t_ref_T) +
                       " s.");
-  rec.notes.push_back("PM: " + std::to_string(res.particles) + " particles, dt = " +
-                      fmt(res.pm_dt) + " s, " + std::to_string(res.pm_steps) + " steps, " +
-                      fmt(res.pm_wall_s, 3) + " s wall. FEM: Q" + std::to_string(opt.fem_degree) +
-                      ", " + std::to_string(res.fem_cells) + " cells, " +
-                      std::to_string(res.fem_dofs) + " DoFs, dt = " + fmt(res.fem_dt) + " s, " +
-                      std::to_string(res.fem_steps) + " steps, " + fmt(res.fem_wall_s, 3) +
+  rec.notes.push_back("PM: " + std::to_string(res.particles) +
+                      " particles, dt = " + fmt(res.pm_dt) + " s, " + std::to_string(res.pm_steps) +
+                      " steps, " + fmt(res.pm_wall_s, 3) + " s wall. FEM: Q" +
+                      std::to_string(opt.fem_degree) + ", " + std::to_string(res.fem_cells) +
+                      " cells, " + std::to_string(res.fem_dofs) + " DoFs, dt = " + fmt(res.fem_dt) +
+                      " s, " + std::to_string(res.fem_steps) + " steps, " + fmt(res.fem_wall_s, 3) +
                       " s wall (mesh and set-up included).");
   std::ostringstream disp;
-  disp << "Lattice dispersion along the pulse (" << (ax == 0 ? "x, along the rows" : "y, across the rows")
-       << "): hex2d dynamical matrix with nearest springs k = " << fmt(ds.springs.k) << " N/m, m = "
-       << fmt(ds.springs.mass) << " kg. Phase speeds are within 1 % of the continuum for "
+  disp << "Lattice dispersion along the pulse ("
+       << (ax == 0 ? "x, along the rows" : "y, across the rows")
+       << "): hex2d dynamical matrix with nearest springs k = " << fmt(ds.springs.k)
+       << " N/m, m = " << fmt(ds.springs.mass)
+       << " kg. Phase speeds are within 1 % of the continuum for "
        << "wavelengths above " << fmt(ds.lambda_1pct_L / r0, 3) << " r0 (P) and "
        << fmt(ds.lambda_1pct_T / r0, 3) << " r0 (S); shorter waves are slower (zone edge at "
        << (ax == 0 ? "2 r0" : "sqrt(3) r0") << "). The other lattice axis ("
@@ -433,9 +449,17 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
     std::filesystem::create_directories(opt.out_dir, ec);
     if (ec)
       throw pm::OutputError("validate waves: cannot create '" + opt.out_dir + "': " + ec.message());
-    auto path = [&](const std::string& f) { return (std::filesystem::path(opt.out_dir) / f).string(); };
+    auto path = [&](const std::string& f) {
+      return (std::filesystem::path(opt.out_dir) / f).string();
+    };
     for (const ProbeHistory& h : res.probes) {
-      struct Part { const char* tag; bool on; const std::vector<double>& pm; const std::vector<double>& fem; const char* label; };
+      struct Part {
+        const char* tag;
+        bool on;
+        const std::vector<double>& pm;
+        const std::vector<double>& fem;
+        const char* label;
+      };
       for (const Part& part : {Part{"L", res.has_P, h.pm_L, h.fem_L, "normal"},
                                Part{"T", res.has_S, h.pm_T, h.fem_T, "tangential"}}) {
         if (!part.on)
@@ -478,21 +502,32 @@ WaveResult run_wave_validation(const pm::CaseFile& cf, const WaveOptions& opt, s
                "t_S_analytic", "t_S_pm", "t_S_fem", "err_c_P_pm", "err_c_P_fem", "err_c_S_pm",
                "err_c_S_fem"},
               cols);
-    rec.series.push_back(Series{"arrivals", "Arrival times against depth (analytic: t_ref + d/c)",
-                                "arrivals.csv", "depth_r0",
-                                {"t_P_analytic", "t_P_pm", "t_P_fem", "t_S_analytic", "t_S_pm",
-                                 "t_S_fem"},
-                                "depth from the loaded face [r0]", "arrival [s]", false, false,
-                                "waves"});
+    rec.series.push_back(
+        Series{"arrivals",
+               "Arrival times against depth (analytic: t_ref + d/c)",
+               "arrivals.csv",
+               "depth_r0",
+               {"t_P_analytic", "t_P_pm", "t_P_fem", "t_S_analytic", "t_S_pm", "t_S_fem"},
+               "depth from the loaded face [r0]",
+               "arrival [s]",
+               false,
+               false,
+               "waves"});
     std::vector<double> wl, rl, rt;
     for (const SpeedRatio& s : ds.table)
       wl.push_back(s.wavelength / r0), rl.push_back(s.longitudinal), rt.push_back(s.transverse);
     write_csv(path("dispersion.csv"), {"wavelength_r0", "c_L_lattice/c_L", "c_T_lattice/c_T"},
               {wl, rl, rt});
-    rec.series.push_back(Series{"dispersion", "Lattice phase speed over the continuum speed",
-                                "dispersion.csv", "wavelength_r0",
-                                {"c_L_lattice/c_L", "c_T_lattice/c_T"}, "wavelength [r0]",
-                                "c(lambda)/c", true, false, "waves"});
+    rec.series.push_back(Series{"dispersion",
+                                "Lattice phase speed over the continuum speed",
+                                "dispersion.csv",
+                                "wavelength_r0",
+                                {"c_L_lattice/c_L", "c_T_lattice/c_T"},
+                                "wavelength [r0]",
+                                "c(lambda)/c",
+                                true,
+                                false,
+                                "waves"});
     write_summary(opt.out_dir, rec);
   }
   return res;

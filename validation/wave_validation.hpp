@@ -24,12 +24,12 @@
 namespace validation {
 
 struct WaveOptions {
-  std::string out_dir;        // empty: write nothing
-  int threads = 0;            // engine threads and deal.II's limit; 0: the defaults
-  double fem_mesh_size = 0;   // FEM element size [m]; 0: r0 (the pulse's S wavelength in
-                              // the shipped case is then ~14 cells; 2 r0 is too coarse)
-  unsigned fem_degree = 1;    // Q1 or Q2
-  double fraction = 0.5;      // detector: first crossing of fraction x peak
+  std::string out_dir;           // empty: write nothing
+  int threads = 0;               // engine threads and deal.II's limit; 0: the defaults
+  double fem_mesh_size = 0;      // FEM element size [m]; 0: r0 (the pulse's S wavelength in
+                                 // the shipped case is then ~14 cells; 2 r0 is too coarse)
+  unsigned fem_degree = 1;       // Q1 or Q2
+  double fraction = 0.5;         // detector: first crossing of fraction x peak
   double speed_tolerance = 0.02; // arrival speed vs analytic (issue 8, section 4)
   double l2_tolerance = 0.03;    // relative L2 of PM - FEM before the first reflection
                                  // (measured 0.5 .. 1.4 % on the shipped cases)
@@ -50,13 +50,13 @@ struct ProbeHistory {
   double window_end = 0;      // first reflection reaches the probe [s]
   std::vector<double> pm_L, pm_T, fem_L, fem_T; // velocities [m/s] on the PM sample times
   WaveArrival pm_P, pm_S, fem_P, fem_S;
-  double l2_L = 0, l2_T = 0;   // relative L2, t <= window_end
-  bool l2_T_valid = false;     // the S pulse has arrived within the window (FEM)
+  double l2_L = 0, l2_T = 0; // relative L2, t <= window_end
+  bool l2_T_valid = false;   // the S pulse has arrived within the window (FEM)
 };
 
 struct DispersionSummary {
   HexSprings springs;
-  double angle = 0;                    // pulse direction from the rows (x) [rad]
+  double angle = 0;                            // pulse direction from the rows (x) [rad]
   double lambda_1pct_L = 0, lambda_1pct_T = 0; // [m] shortest wavelength within 1 %
   PulseSpectrum spectrum_L, spectrum_T;        // of the two loading components
   double lambda99_L = 0, lambda99_T = 0;       // c / f99 [m]: 99 % of the energy is longer
@@ -69,14 +69,14 @@ struct WaveResult {
   double t_ref_L = 0, t_ref_T = 0; // detector on the loading history [s]
   bool has_P = false, has_S = false;
   LoadedFace face;
-  std::vector<double> time;        // PM sample times [s]
+  std::vector<double> time; // PM sample times [s]
   std::vector<ProbeHistory> probes;
   double pm_fit_L = 0, pm_fit_T = 0, fem_fit_L = 0, fem_fit_T = 0; // fitted speeds [m/s]
   DispersionSummary dispersion;
   std::size_t particles = 0, bonds = 0, fem_dofs = 0, fem_cells = 0;
   std::uint64_t pm_steps = 0;
   unsigned long fem_steps = 0;
-  double pm_dt = 0, fem_dt = 0;  // [s]
+  double pm_dt = 0, fem_dt = 0; // [s]
   double pm_wall_s = 0, fem_wall_s = 0;
   ReportRecord record;
 };

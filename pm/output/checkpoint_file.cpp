@@ -91,7 +91,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put(g.get(), "slot_neighbour", s.slots.neighbour, path);
     put(g.get(), "slot_bond_class", s.slots.bond_class, path);
     put(g.get(), "initial_bond_count", s.slots.initial_count, path);
-    put(g.get(), "slot_break2", s.slots.break2, path); // empty without strength disorder
+    put(g.get(), "slot_break2", s.slots.break2, path);         // empty without strength disorder
     put(g.get(), "slot_rest_scale", s.slots.rest_scale, path); // empty without site jitter
   }
   {

@@ -85,7 +85,6 @@ TEST(Lattice, BccHasEightPlusSixNeighbours) {
   }
 }
 
-
 // ---- Rotated lattices ([lattice] rotation) -------------------------------------------------
 
 // A site is "interior" if it keeps every bond its lattice gives it.
@@ -148,8 +147,8 @@ TEST(LatticeRotation, SiteCountMatchesAreaAtAnyAngle) {
 
 // Strain energy per interior site under the affine strain x -> (I + eps) x, each bond counted
 // half: 1/2 sum over its bonds of U(r) - U(r0).
-double energy_per_site(const pm::LatticeSites& s, const pm::PowerLaw& law,
-                       const double eps[2][2], std::size_t& count) {
+double energy_per_site(const pm::LatticeSites& s, const pm::PowerLaw& law, const double eps[2][2],
+                       std::size_t& count) {
   double e = 0;
   count = 0;
   auto strained = [&](const pm::Vec3& x) {
@@ -161,8 +160,8 @@ double energy_per_site(const pm::LatticeSites& s, const pm::PowerLaw& law,
       continue;
     ++count;
     for (int k = 0; k < 6; ++k) {
-      const double r = pm::norm(strained(s.position[s.neighbour[i * 6 + k]]) -
-                                strained(s.position[i]));
+      const double r =
+          pm::norm(strained(s.position[s.neighbour[i * 6 + k]]) - strained(s.position[i]));
       e += 0.5 * (law.potential(r) - law.potential(r0));
     }
   }

@@ -11,9 +11,9 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "pm/bond_forces.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
-#include "pm/bond_forces.hpp"
 #include "pm/output/checkpoint_file.hpp"
 #include "pm/output/run_reader.hpp"
 #include "test_support.hpp"
@@ -154,8 +154,8 @@ pm::ModelSpec damped_lattice(double alpha) {
 }
 
 TEST(LocalDamping, LatticeLedgerClosesWithBoundaryWork) {
-  pm::Simulation sim = make_sim(damped_lattice(0.7), 0.3, 0.0,
-                                [](pm::State& s) { random_velocities(s, 5.0, 3); });
+  pm::Simulation sim =
+      make_sim(damped_lattice(0.7), 0.3, 0.0, [](pm::State& s) { random_velocities(s, 5.0, 3); });
   for (int s = 0; s < 300; ++s)
     sim.step();
   const pm::EnergyLedger e = sim.energy();
@@ -171,8 +171,8 @@ TEST(LocalDamping, LatticeLedgerClosesWithBoundaryWork) {
 TEST(LocalDamping, BitwiseIdenticalForOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
-    pm::Simulation sim = make_sim(damped_lattice(0.7), 0.3, 0.0,
-                                  [](pm::State& s) { random_velocities(s, 5.0, 3); });
+    pm::Simulation sim =
+        make_sim(damped_lattice(0.7), 0.3, 0.0, [](pm::State& s) { random_velocities(s, 5.0, 3); });
     for (int s = 0; s < 100; ++s)
       sim.step();
     return std::make_pair(sim.state().particles.x, sim.energy().damped);
@@ -212,10 +212,9 @@ void expect_restart_bitwise(const pm::ModelSpec& spec, void (*init)(pm::State&),
 }
 
 TEST(LocalDamping, CheckpointRestartIsBitwise) {
-  expect_restart_bitwise(damped_lattice(0.7), [](pm::State& s) { random_velocities(s, 5.0, 3); },
-                         "damping");
+  expect_restart_bitwise(
+      damped_lattice(0.7), [](pm::State& s) { random_velocities(s, 5.0, 3); }, "damping");
 }
-
 
 // ---- [heterogeneity] site_jitter ---------------------------------------------------------
 
@@ -316,8 +315,8 @@ TEST(SiteJitter, DisplacementsAreUniformInTheDiscAndReproducible) {
 }
 
 TEST(SiteJitter, BreakLengthScalesWithTheRestLength) {
-  const pm::ModelSpec spec = jittered(
-      hex_spec(20 * r0, 20 * r0, 7, 14, pm::BreakRule::PeakForce), 0.1, 3);
+  const pm::ModelSpec spec =
+      jittered(hex_spec(20 * r0, 20 * r0, 7, 14, pm::BreakRule::PeakForce), 0.1, 3);
   const pm::BuiltModel unjittered =
       pm::build_model(hex_spec(20 * r0, 20 * r0, 7, 14, pm::BreakRule::PeakForce));
   const double rb = unjittered.model.classes.classes[1].break_length;
@@ -397,8 +396,8 @@ TEST(SiteJitter, EnergyIsConservedAndFractureBooksTheBondsOwnEnergy) {
   auto residual = [](double fraction, std::uint64_t& breaks) {
     pm::ModelSpec spec =
         jittered(hex_spec(40 * r0, 30 * r0, 7, 14, pm::BreakRule::PeakForce), fraction, 2);
-    pm::Simulation sim = make_sim(spec, 0.2, 0.0,
-                                  [](pm::State& st) { random_velocities(st, 150.0, 4); });
+    pm::Simulation sim =
+        make_sim(spec, 0.2, 0.0, [](pm::State& st) { random_velocities(st, 150.0, 4); });
     for (int st = 0; st < 400; ++st)
       sim.step();
     breaks = sim.state().broken_bonds;
@@ -436,7 +435,6 @@ TEST(SiteJitter, CheckpointRestartIsBitwise) {
       [](pm::State& st) { random_velocities(st, 300.0, 4); }, "jitter");
 }
 
-
 TEST(SiteJitter, BitwiseIdenticalForOneAndTwoThreads) {
   auto run = [](int threads) {
     omp_set_num_threads(threads);
@@ -453,7 +451,6 @@ TEST(SiteJitter, BitwiseIdenticalForOneAndTwoThreads) {
   EXPECT_EQ(a.second, b.second);
   EXPECT_TRUE(same_bits(a.first[0], b.first[0]) && same_bits(a.first[1], b.first[1]));
 }
-
 
 // ---- All three through the command line: run, checkpoint, restart on another thread count --
 
@@ -486,8 +483,8 @@ TEST(PhysicsOptionsCli, RestartWithRotationDampingAndJitterIsBitwise) {
   EXPECT_GT(data.simulation.state.damped_energy, 0.0);
   ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + d + "/c --threads 1"), 0);
   const pm::RunReader a(d + "/a/small_pull.h5");
-  const pm::RunReader r(d + "/c/small_pull_from_step" +
-                        std::to_string(data.simulation.state.step) + ".h5");
+  const pm::RunReader r(d + "/c/small_pull_from_step" + std::to_string(data.simulation.state.step) +
+                        ".h5");
   const pm::FrameRecord fa = a.frame(a.frames().size() - 1), fr = r.frame(r.frames().size() - 1);
   EXPECT_EQ(fa.step, fr.step);
   for (int k = 0; k < 2; ++k) {

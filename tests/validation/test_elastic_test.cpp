@@ -61,8 +61,8 @@ TEST(ElasticTest, BccBoxApproachesTheBridge) {
     const double err = std::abs(t.E_eff / t.E_bridge - 1);
     std::printf("bcc z %3.0f r0 (%zu particles): E_eff/E_CB = %.6f nu = %.5f (CB %.5f), %d "
                 "Newton, %s, %.2f s\n",
-                size, t.particles, t.E_eff / t.E_bridge, t.nu_eff, t.nu_bridge,
-                t.solve.iterations, t.solve.solver.c_str(), t.solve.wall_s);
+                size, t.particles, t.E_eff / t.E_bridge, t.nu_eff, t.nu_bridge, t.solve.iterations,
+                t.solve.solver.c_str(), t.solve.wall_s);
     EXPECT_LT(err, prev_err);
     prev_err = err;
   }

@@ -46,8 +46,8 @@ TEST(StaticEquilibrium, ChainUnderFiniteStretchMatchesTheLaw) {
       EXPECT_NEAR(s.u[std::size_t(2 * i)], eps * (i * r0 - c), 1e-12 * r0) << eps << " " << i;
     EXPECT_NEAR(s.reaction[2 * (nx - 1)], T, 1e-9 * std::abs(T)) << eps;
     EXPECT_NEAR(s.reaction[0], -T, 1e-9 * std::abs(T)) << eps;
-    std::printf("chain eps %+.0e: T = %.6e N, Newton steps %d, |R| %.2e N\n", eps, T,
-                s.iterations, s.residual);
+    std::printf("chain eps %+.0e: T = %.6e N, Newton steps %d, |R| %.2e N\n", eps, T, s.iterations,
+                s.residual);
     if (std::abs(eps) > 0.01) {
       EXPECT_GE(s.iterations, 3); // a nonlinear law needs more than the linear step
     }
@@ -68,8 +68,10 @@ TEST(StaticEquilibrium, TangentMatchesFiniteDifferences) {
   for (long d = 0; d < du.size(); ++d)
     du[d] = U(rng);
   const double h = 1e-4;
-  const auto fp = bridge::assemble_bond_system(b.state.slots, b.model.classes, 2, n, x, h * du, false);
-  const auto fm = bridge::assemble_bond_system(b.state.slots, b.model.classes, 2, n, x, -h * du, false);
+  const auto fp =
+      bridge::assemble_bond_system(b.state.slots, b.model.classes, 2, n, x, h * du, false);
+  const auto fm =
+      bridge::assemble_bond_system(b.state.slots, b.model.classes, 2, n, x, -h * du, false);
   const Eigen::VectorXd fd = -(fp.force - fm.force) / (2 * h);
   const Eigen::VectorXd Kdu = sys.K * du;
   const double err = (fd - Kdu).norm() / Kdu.norm();

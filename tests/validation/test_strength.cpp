@@ -47,9 +47,9 @@ void print(const StrengthResult& r) {
             << r.strength / 1e6 << " MPa (estimate " << r.estimate / 1e6 << "), ratio at peak "
             << r.reaction_ratio_at_peak << ", max mismatch " << r.max_reaction_mismatch << ", "
             << r.transits_to_peak << " transits, first break " << r.first_break_stress / 1e6
-            << " MPa at (" << r.first_break_x << ", " << r.first_break_y << ") r0, "
-            << r.particles << " particles, " << r.steps << " steps, " << r.runs << " runs, "
-            << r.wall_seconds << " s\n";
+            << " MPa at (" << r.first_break_x << ", " << r.first_break_y << ") r0, " << r.particles
+            << " particles, " << r.steps << " steps, " << r.runs << " runs, " << r.wall_seconds
+            << " s\n";
 }
 
 } // namespace

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "bridge/case_targets.hpp"
@@ -62,7 +62,8 @@ TEST(LatticeDispersion, ClosedFormsAlongAndAcrossTheRows) {
     // Along the rows (x): w_L^2 = 2 k/m [(1 - cos q r0) + (1 - cos(q r0/2))/2],
     // w_T^2 = 3 k/m (1 - cos(q r0/2)).
     const Branches b = hex_branches(s, q, 0);
-    const double wl = std::sqrt(2 * km * ((1 - std::cos(q * kR0)) + (1 - std::cos(q * kR0 / 2)) / 2));
+    const double wl =
+        std::sqrt(2 * km * ((1 - std::cos(q * kR0)) + (1 - std::cos(q * kR0 / 2)) / 2));
     const double wt = std::sqrt(3 * km * (1 - std::cos(q * kR0 / 2)));
     EXPECT_NEAR(b.longitudinal / wl, 1, 1e-12) << lambda_r0;
     EXPECT_NEAR(b.transverse / wt, 1, 1e-12) << lambda_r0;
@@ -159,8 +160,9 @@ std::string monochromatic_case(double omega, double amplitude, double t_end, boo
   }
   std::ostringstream s;
   s.precision(12);
-  s << "[run]\nname = \"mono\"\nend_time = " << t_end << "\n[lattice]\nkind = \"hex2d\"\nr0 = "
-    << kR0 << "\nthickness = " << kT << "\n[[phase]]\nname = \"s\"\ndensity = " << kRho
+  s << "[run]\nname = \"mono\"\nend_time = " << t_end
+    << "\n[lattice]\nkind = \"hex2d\"\nr0 = " << kR0 << "\nthickness = " << kT
+    << "\n[[phase]]\nname = \"s\"\ndensity = " << kRho
     << "\n[[bond]]\nphases = [\"s\", \"s\"]\np = 7\nq = 14\nk = " << kK
     << "\nbreak = \"never\"\n[specimen]\nphase = \"s\"\nshape = { type = \"rectangle\", lo = [0.0, "
        "0.0], hi = ["
@@ -175,8 +177,8 @@ std::string monochromatic_case(double omega, double amplitude, double t_end, boo
 }
 
 // Phase [rad] of s = R sin(omega t + phi) + c by least squares over [t1, t2].
-double phase_of(const std::vector<double>& t, const std::vector<double>& s, double omega,
-                double t1, double t2) {
+double phase_of(const std::vector<double>& t, const std::vector<double>& s, double omega, double t1,
+                double t2) {
   Eigen::MatrixXd A(0, 3);
   Eigen::VectorXd y(0);
   std::vector<double> rows;
@@ -202,7 +204,8 @@ TEST(LatticeDispersion, MeasuredPhaseSpeedOfAMonochromaticWaveInTheEngine) {
   const double d1 = 8 * h, d2 = 12 * h, period = 2 * kPi / omega;
   const double t1 = d2 / (cL * std::cos(q * h / 2)) + 4 * period;
   const double t2 = std::hypot(d1, 80 * kR0) / cL;
-  const pm::CaseFile cf = pm::read_case_text(monochromatic_case(omega, 0.1, t2, false), "mono.toml");
+  const pm::CaseFile cf =
+      pm::read_case_text(monochromatic_case(omega, 0.1, t2, false), "mono.toml");
   pm::RunPlan plan = pm::make_run_plan(cf);
   const std::uint32_t i1 = plan.probes[0].particles[0], i2 = plan.probes[1].particles[0];
   const auto& P = plan.simulation->state().particles;
@@ -238,9 +241,11 @@ TEST(WaveValidation, RefusesACaseWithoutAPulse) {
     }
     return "no error";
   };
-  const pm::CaseFile zero = pm::read_case_text(monochromatic_case(omega, 0.0, 4e-6, false), "z.toml");
+  const pm::CaseFile zero =
+      pm::read_case_text(monochromatic_case(omega, 0.0, 4e-6, false), "z.toml");
   EXPECT_NE(message(zero).find("zero at every time"), std::string::npos) << message(zero);
-  const pm::CaseFile step = pm::read_case_text(monochromatic_case(omega, 0.1, 4e-6, true), "s.toml");
+  const pm::CaseFile step =
+      pm::read_case_text(monochromatic_case(omega, 0.1, 4e-6, true), "s.toml");
   const std::string m = message(step);
   EXPECT_NE(m.find("return to zero"), std::string::npos) << m;
   EXPECT_EQ(m.rfind("s.toml:", 0), 0u) << m; // points at the boundary's line
