@@ -11,8 +11,9 @@ namespace pm::run_layout {
 
 inline constexpr const char* format_name = "pmfrag-run";
 // Version 2 added /lattice/vertex_cells and /frames/NNNNNN/intact_bonds (the cells of the
-// XDMF sidecar). The reader also accepts version 1 files, which lack both.
-inline constexpr int format_version = 2;
+// XDMF sidecar); version 3 added /frames/NNNNNN/fragment. The reader also accepts versions 1
+// and 2, which lack them.
+inline constexpr int format_version = 3;
 inline constexpr int oldest_readable_format_version = 1;
 
 inline constexpr const char* meta = "/meta";
@@ -27,6 +28,9 @@ inline constexpr const char* series_columns = "/series/columns";
 // Dataset names inside /lattice and inside each frame group.
 inline constexpr const char* vertex_cells = "vertex_cells"; // /lattice: (n) u32 0..n-1
 inline constexpr const char* intact_bonds = "intact_bonds"; // per frame: (k, 2) u32 (i, j)
+// Per frame: (n) u32, the rank by mass (0: the largest) of each particle's fragment, as
+// `pmfrag fragments` finds them (two-edge rule, pm/fragments.hpp).
+inline constexpr const char* fragment = "fragment";
 
 // Frame k lives in /frames/NNNNNN (six digits, zero padded; wider past 999999).
 inline std::string frame_name(std::size_t k) {

@@ -153,6 +153,8 @@ void RunReader::list_frames() {
         std::vector<const char*> sets = {"positions", "velocities", "forces", "damage"};
         if (format_version_ >= 2)
           sets.push_back("intact_bonds");
+        if (format_version_ >= 3)
+          sets.push_back(run_layout::fragment);
         for (const char* set : sets) {
           h5::Handle d = h5::open_dataset(frame.get(), set, path_);
           (void)h5::inspect(d.get(), path_, object + "/" + set);
@@ -295,6 +297,14 @@ FrameRecord RunReader::frame(std::size_t k) const {
         malformed(path_, where, "row " + std::to_string(b) + " is not (i < j < n)");
       r.intact_bonds[b] = {i, j};
     }
+  }
+  if (format_version_ >= 3) {
+    r.fragment = read_1d<std::uint32_t>(
+        g, run_layout::fragment, static_cast<long long>(particle_count_), path_ + ":" + object);
+    for (std::uint32_t f : r.fragment)
+      if (f >= particle_count_)
+        malformed(path_, object + "/" + run_layout::fragment,
+                  "fragment rank " + std::to_string(f) + " is not below the particle count");
   }
   return r;
 }

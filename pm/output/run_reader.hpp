@@ -56,6 +56,8 @@ struct FrameRecord {
   // Bonds intact at this frame as (i, j), i < j, in /lattice/bonds order (format version 2;
   // empty for a version 1 file, which does not store them).
   std::vector<std::array<std::uint32_t, 2>> intact_bonds;
+  // Fragment rank of each particle (format version 3; empty for older files).
+  std::vector<std::uint32_t> fragment;
 };
 
 struct SeriesRecord {

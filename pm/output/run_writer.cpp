@@ -2,6 +2,7 @@
 #include "run_writer.hpp"
 
 #include "pm/errors.hpp"
+#include "pm/fragments.hpp"
 
 #include "pm/build_info.hpp"
 
@@ -454,8 +455,34 @@ void RunWriter::write_frame(const Simulation& sim) {
                       {hsize_t(intact), 2}, bond_scratch_.data(), path_, dcpl);
   }
   last_bonds_checksum_ = checksum;
+  write_fragment_ids(g, sim);
   h5::check(group.close(), path_, "cannot close frame group " + name);
   xdmf_frames_.push_back(XdmfFrame{state.time, intact});
+}
+
+// The fragment of every particle at this frame (the intact bonds just gathered in
+// bond_scratch_), ranked by mass as `pmfrag fragments` ranks them, so ParaView can colour the
+// pieces. O(n + bonds): union-find and the bridge search of pm/fragments.
+void RunWriter::write_fragment_ids(std::int64_t frame_group, const Simulation& sim) {
+  const hid_t g = hid_t(frame_group);
+  const Particles& p = sim.state().particles;
+  const std::size_t n = particle_count_;
+  FragmentInput in;
+  in.dim = dim_;
+  in.site_measure = 1; // sizes are not written here; ids need only the graph and masses
+  for (int d = 0; d < dim_; ++d) {
+    in.x[std::size_t(d)] = p.x[std::size_t(d)].data();
+    in.v[std::size_t(d)] = p.v[std::size_t(d)].data();
+  }
+  in.mass.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    in.mass[i] = sim.model().motion[p.motion[i]].mass;
+  in.bonds.resize(bond_scratch_.size() / 2);
+  for (std::size_t b = 0; b < in.bonds.size(); ++b)
+    in.bonds[b] = {bond_scratch_[2 * b], bond_scratch_[2 * b + 1]};
+  const FragmentAnalysis a = analyse_fragments(in);
+  h5::write_dataset(g, run_layout::fragment, H5T_STD_U32LE, H5T_NATIVE_UINT32, {hsize_t(n)},
+                    a.fragment_of.data(), path_, h5_->frame_dcpl.get());
 }
 
 void RunWriter::append_break_events(const std::vector<BreakEvent>& events) {

@@ -77,6 +77,7 @@ private:
   void require_open(const char* operation) const;
   void write_meta(const RunMetadata& meta);
   void write_lattice(const Simulation& sim);
+  void write_fragment_ids(std::int64_t frame_group, const Simulation& sim);
   void create_extendible_sets();
   void write_xdmf() const;
   std::uint64_t unallocated_bytes() const; // chunks the next flush allocates [B]

@@ -82,6 +82,7 @@ std::string xdmf_document(const std::string& h5_file_name, std::size_t particle_
       attribute("force", "Vector", vector_dims, "Float", 8, frame + "/forces");
       attribute("damage", "Scalar", n, "Float", 8, frame + "/damage");
       attribute("phase", "Scalar", n, "UChar", 1, lattice + "/phase");
+      attribute("fragment", "Scalar", n, "UInt", 4, frame + "/" + run_layout::fragment);
     };
     x += "   <Grid Name=\"frame_" + run_layout::frame_name(k) +
          "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";

@@ -50,6 +50,8 @@ py::dict frame_to_dict(const pm::RunReader& r, std::size_t k) {
   d["velocities"] = soa_to_array(f.velocities, r.dim(), n);
   d["forces"] = soa_to_array(f.forces, r.dim(), n);
   d["damage"] = vector_to_array(f.damage);
+  if (!f.fragment.empty()) // format 3 on: the fragment rank of each particle
+    d["fragment"] = vector_to_array(f.fragment);
   return d;
 }
 

@@ -186,6 +186,16 @@ TEST(Fragments, AStripPulledApartEndsInSeveralFragments) {
   // Plain connectivity never finds more pieces than the two-edge rule.
   const auto plain = pm::fragments_of_run(run, std::nullopt, {pm::FragmentRule::Connected, 2});
   EXPECT_LE(plain.analysis.fragments.size(), end.analysis.fragments.size());
+  // Every frame stores each particle's fragment rank (ParaView colours by it): the same
+  // pieces the analysis of the run file finds, frame by frame.
+  for (std::size_t k = 0; k < run.frames().size(); ++k) {
+    const pm::FrameRecord f = run.frame(k);
+    const auto a = pm::fragments_of_run(run, run.frames()[k].time, {});
+    ASSERT_EQ(f.fragment.size(), plan.counts.particles);
+    for (std::size_t i = 0; i < f.fragment.size(); ++i)
+      ASSERT_EQ(f.fragment[i], a.analysis.fragment_of[i]) << "frame " << k << " particle " << i;
+  }
+  EXPECT_EQ(run.frame(0).fragment, std::vector<std::uint32_t>(plan.counts.particles, 0u));
 }
 
 } // namespace

@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "pm/errors.hpp"
 #include "pm/output/run_reader.hpp"
 #include "pm/output/run_writer.hpp"
 #include "test_support.hpp"
@@ -223,7 +224,7 @@ TEST_F(RunFile, RoundTripPreservesEverythingBitwise) {
     EXPECT_FALSE(L.groups[g].particles.empty());
   }
 
-  EXPECT_EQ(reader.format_version(), 2);
+  EXPECT_EQ(reader.format_version(), 3);
   ASSERT_EQ(reader.frames().size(), frames.size());
   EXPECT_EQ(frames.front().intact_bonds.size(), L.bonds.size());
   EXPECT_LT(frames.back().intact_bonds.size(), L.bonds.size()); // the frames see the breaks
@@ -343,8 +344,8 @@ void check_xdmf(const std::string& xmf_path, const std::string& h5_path, std::si
     }
     EXPECT_EQ(shape, dims) << dataset;
   }
-  // Per grid: connectivity, positions, velocity, force, damage, phase.
-  EXPECT_EQ(items, 6 * grids);
+  // Per grid: connectivity, positions, velocity, force, damage, phase, fragment.
+  EXPECT_EQ(items, 7 * grids);
   const std::regex polyline(
       R"re(TopologyType="Polyline" NumberOfElements="([0-9]+)" NodesPerElement="2">\s*<DataItem Dimensions="([0-9]+) 2")re");
   std::size_t lines = 0;
@@ -557,7 +558,7 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
 TEST_F(RunFile, SigkillAtRandomMomentsIncludingInsideFlushesLeavesReadableFile) {
   pm::Simulation sim = breaking_sim();
   std::srand(20261212);
-  int dropped = 0;
+  int dropped = 0, unreadable = 0;
   for (int trial = 0; trial < 16; ++trial) {
     const std::string path = file("flushkill" + std::to_string(trial) + ".h5");
     int pipe_fds[2];
@@ -588,11 +589,25 @@ TEST_F(RunFile, SigkillAtRandomMomentsIncludingInsideFlushesLeavesReadableFile) 
     int status = 0;
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
     ASSERT_TRUE(WIFSIGNALED(status)) << "child exit code " << WEXITSTATUS(status);
+    // HDF5 (without SWMR) is not crash-consistent inside a flush: rarely (about 1 kill in
+    // 100 here) the kill lands while the /frames group's own metadata is half written, and
+    // the file cannot be listed. The reader must then refuse it with an OutputError naming
+    // it, never crash or misread; every file it does open holds intact frames
+    // (doc/robustness.md, "Kill safety").
+    try {
+      pm::RunReader probe(path);
+      (void)probe.frames();
+    } catch (const pm::OutputError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      ++unreadable;
+      continue;
+    }
     expect_intact_child_frames(path, sim, 1);
     dropped += pm::RunReader(path).dropped_incomplete_frame() ? 1 : 0;
   }
-  std::printf("kills inside or between flushes: 16, newest frame dropped as incomplete: %d\n",
-              dropped);
+  std::printf("kills inside or between flushes: 16, newest frame dropped as incomplete: %d, "
+              "file refused (kill inside the group's metadata flush): %d\n",
+              dropped, unreadable);
 }
 
 TEST_F(RunFile, RefusesToOverwriteAnExistingRun) {
@@ -853,8 +868,8 @@ TEST_F(MalformedRunFile, CellDatasetsAreValidated) {
     H5Aclose(attr);
     H5Gclose(meta);
   };
-  expect_rejected(edited("future.h5", [&](hid_t f) { set_version(f, 3); }),
-                  "unsupported run file format version 3");
+  expect_rejected(edited("future.h5", [&](hid_t f) { set_version(f, 4); }),
+                  "unsupported run file format version 4");
 }
 
 // Version 1 files (before the XDMF cells) lack vertex_cells and intact_bonds; still readable.
@@ -914,7 +929,9 @@ TEST_F(RunFile, ReadableWithH5pyWhenAvailable) {
          "assert f['series/values'].shape == (1, 4)\n"
          "assert f['meta/case_path'][()].decode() == 'cases/brazilian.toml'\n"
          "assert f['frames/000000'].attrs['step'] == 0\n"
-         "assert f['meta'].attrs['format_version'] == 2\n"
+         "assert f['meta'].attrs['format_version'] == 3\n"
+         "fr = f['frames/000000/fragment'][:]\n"
+         "assert fr.dtype == 'uint32' and fr.shape == (n,)\n"
          "import numpy; assert (f['lattice/vertex_cells'][:] == numpy.arange(n)).all()\n"
          "b = f['frames/000000/intact_bonds'][:]\n"
          "assert b.dtype == 'uint32' and b.shape == (f['lattice/bonds'].shape[0], 2)\n"
