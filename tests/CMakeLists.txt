@@ -85,6 +85,14 @@ if(PMFRAG_SYSTEM_PYTHON)
                      ${CMAKE_BINARY_DIR}/test_scratch/report_contract)
     set_tests_properties(report.contract PROPERTIES TIMEOUT 300
                          ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+    # The real workflows' reports (calibrate on the shipped ore spec, validate waves on the
+    # reduced case) in headless Chromium, with every check of their summaries passing.
+    add_test(NAME report.workflows
+             COMMAND ${PMFRAG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report/test_report_workflows.py
+                     $<TARGET_FILE:pmfrag> ${PROJECT_SOURCE_DIR}
+                     ${CMAKE_BINARY_DIR}/test_scratch/report_workflows)
+    set_tests_properties(report.workflows PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                         ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
   endif()
 endif()
 

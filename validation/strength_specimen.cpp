@@ -205,7 +205,9 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   t << "[[boundary]]\ngroup = \"bottom\"\ntype = \"velocity\"\n" << vbottom << "\n\n";
   t << "[[probe]]\nname = \"top\"\ntype = \"group\"\ngroup = \"top\"\n\n";
   t << "[[probe]]\nname = \"bottom\"\ntype = \"group\"\ngroup = \"bottom\"\n\n";
-  t << "[output]\nbreak_events = false\n";
+  // Break events go to the run file the test writes for its pictures (the measuring run
+  // writes no file).
+  t << "[output]\nbreak_events = true\n";
   if (!o.frame_times.empty()) {
     t << "frame_times = [";
     for (std::size_t k = 0; k < o.frame_times.size(); ++k)

@@ -1,0 +1,101 @@
+#!/usr/bin/python3
+"""ctest "report.workflows": the reports of the real workflows, opened in headless Chromium.
+
+Runs `pmfrag calibrate` on the shipped ore spec (cases/calibration/ore.toml: elastic tests,
+FEM, sweeps, strength tests) and `pmfrag validate waves` on the reduced wave case, writes
+`pmfrag report` of each directory, and checks: every check in summary.json passes (the
+accuracy targets of doc/calibration.md and doc/validation.md), every series and field of
+the summary and every run picture became a figure, every figure loads in Chromium with its
+PNG's width, no link is broken, the Markdown twin shows the same PNGs, and the screenshot is
+not blank.
+
+    test_report_workflows.py PMFRAG_EXE SOURCE_DIR WORK_DIR
+
+Exit 77 (ctest SKIP_RETURN_CODE) only when chromium is not installed.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import check_page  # noqa: E402
+
+FAILS = []
+
+
+def expect(cond, what):
+    print(("ok   " if cond else "FAIL ") + what, flush=True)
+    if not cond:
+        FAILS.append(what)
+
+
+def run(cmd):
+    t0 = time.monotonic()
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    return r, time.monotonic() - t0
+
+
+def check_workflow(exe, label, command, out, scratch):
+    r, dt = run([exe] + command + ["--out", out, "--threads", "1"])
+    expect(r.returncode == 0, f"{label}: pmfrag {command[0]} exits 0 ({dt:.1f} s)")
+    if r.returncode != 0:
+        print(r.stdout[-3000:], r.stderr[-3000:])
+        return
+    with open(os.path.join(out, "summary.json")) as f:
+        summary = json.load(f)
+    failed = [c["quantity"] for c in summary["checks"] if not c["pass"]]
+    expect(not failed and summary["checks"],
+           f"{label}: all {len(summary['checks'])} checks pass" + (f" (failed: {failed})" if failed else ""))
+    r, dt = run([exe, "report", out])
+    expect(r.returncode == 0, f"{label}: pmfrag report exits 0 ({dt:.1f} s)")
+    html = os.path.join(out, "report", "report.html")
+    md = os.path.join(out, "report", "report.md")
+    expect(os.path.isfile(html) and os.path.isfile(md), f"{label}: report.html and report.md")
+    if not os.path.isfile(html):
+        return
+    parser, problems = check_page.static_links(html)
+    expect(not problems, f"{label}: every link resolves ({len(parser.refs)} links) {problems[:3]}")
+    figures = len(summary["series"]) + len(summary["fields"]) + len(summary["runs"])
+    expect(len(parser.imgs) >= figures,
+           f"{label}: {len(parser.imgs)} images for {len(summary['series'])} series, "
+           f"{len(summary['fields'])} fields and {len(summary['runs'])} run pictures")
+    srcs, missing = check_page.markdown_images(md)
+    expect(srcs and not missing, f"{label}: the Markdown shows {len(srcs)} existing PNGs")
+    expect({s for s in srcs} == {i["src"] for i in parser.imgs},
+           f"{label}: the Markdown and the HTML show the same figures")
+    problems, timings = check_page.chromium_check(html, scratch,
+                                                  os.path.join(out, "screenshot.png"))
+    expect(not problems, f"{label}: chromium loads every figure and the screenshot is not blank "
+           f"{timings} {problems[:3]}")
+
+
+def main():
+    if len(sys.argv) != 4:
+        print(__doc__)
+        return 2
+    exe, src, work = sys.argv[1:4]
+    if check_page.chromium() is None:
+        print("SKIP: chromium not found (apt-get install chromium; scripts/setup.sh installs it)")
+        return 77
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    scratch = os.path.join(work, "scratch")
+    check_workflow(exe, "calibration",
+                   ["calibrate", os.path.join(src, "cases", "calibration", "ore.toml")],
+                   os.path.join(work, "calibration"), scratch)
+    check_workflow(exe, "waves",
+                   ["validate", "waves",
+                    os.path.join(src, "tests", "data", "validation", "wave_pulse_small.toml")],
+                   os.path.join(work, "waves"), scratch)
+    if FAILS:
+        print(f"FAILED: {len(FAILS)} checks")
+        return 1
+    print("report.workflows: all checks passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
