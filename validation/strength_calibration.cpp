@@ -59,6 +59,8 @@ SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientati
   so.bar_length = spec.bar_length;
   so.flat_angle = spec.flat_angle * 3.14159265358979323846 / 180.0;
   so.contact_stiffness = spec.contact_stiffness;
+  so.weibull_modulus = spec.weibull_modulus;
+  so.seed = spec.seed;
   so.name = to_string(t) + "_" + to_string(o);
   return so;
 }

@@ -1,5 +1,8 @@
 #include "strength_spec.hpp"
 
+#include <cstdint>
+#include <limits>
+
 #include "pm/case/toml_reader.hpp"
 
 namespace validation {
@@ -34,6 +37,9 @@ StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file
   s.K_IC = r.optional_number("K_IC", pm::positive());
   if (s.G_c && s.K_IC)
     r.fail("K_IC", "give G_c or K_IC, not both");
+  s.weibull_modulus = r.optional_number("weibull_modulus", pm::in_range(0.1, 1000));
+  if (auto seed = r.optional_integer("seed", 0, std::numeric_limits<std::int64_t>::max()))
+    s.seed = std::uint64_t(*seed);
   r.finish();
   return s;
 }

@@ -2,6 +2,7 @@
 // the break parameter is calibrated on, its target, the specimen size and the loading.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,10 @@ struct StrengthSpec {
   // Fracture toughness to compare the calibrated bond with (at most one): G_c [J/m^2] or
   // K_IC [Pa m^0.5] (G_c = K_IC^2 / E, plane stress).
   std::optional<double> G_c, K_IC;
+  // Strength disorder of the specimens' bonds ([heterogeneity] of the generated cases,
+  // doc/case_file.md): a Weibull modulus for the break-stretch factor (mean 1), and its seed.
+  std::optional<double> weibull_modulus;
+  std::uint64_t seed = 1;
 };
 
 // Reads a [strength] table with pm's checked-key reader: every key's file:line on error,
@@ -32,7 +37,8 @@ struct StrengthSpec {
 //   test = "brazilian" | "tension"      orientation = "across" | "along"
 //   target = <Pa> | "sigma_t"           size_r0, bar_length, flat_angle, contact_stiffness,
 //   tolerance, max_iterations,
-//   loading = <transit times to failure>, quasi_static_tolerance, G_c | K_IC
+//   loading = <transit times to failure>, quasi_static_tolerance, G_c | K_IC,
+//   weibull_modulus, seed (strength disorder of the specimens' bonds)
 StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file,
                                      const std::string& where = "strength");
 

@@ -95,6 +95,9 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   t << "[[phase]]\nname = \"" << rock << "\"\ndensity = " << m.density << "\n\n";
   bridge::write_bond_toml(m, t);
   t << "\n";
+  if (o.weibull_modulus)
+    t << "[heterogeneity]\nseed = " << o.seed
+      << "\nstrength = \"weibull\"\nweibull_modulus = " << *o.weibull_modulus << "\n\n";
 
   std::string specimen_shape, top_region, bottom_region, vtop, vbottom;
   const double v = o.speed; // the top end moves, the bottom end is held

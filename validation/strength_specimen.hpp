@@ -5,6 +5,8 @@
 // reader, run plan and output as `pmfrag run` (doc/calibration_strength.md).
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 
 #include "bridge/lattice_material.hpp"
@@ -40,6 +42,9 @@ struct SpecimenOptions {
   double end_time = 0;  // [s]
   std::string name = "strength";
   std::vector<double> frame_times; // [s]; empty: the case's default frames
+  // Strength disorder: a [heterogeneity] table with this Weibull modulus and seed (unset: none).
+  std::optional<double> weibull_modulus;
+  std::uint64_t seed = 1;
 };
 
 // Geometry facts the driver needs beside the case: the load axis (0 = x, 1 = y), the

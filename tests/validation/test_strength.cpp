@@ -82,6 +82,42 @@ TEST(StrengthSpecimen, DiscCaseHasTheDiscsAreaAndUnloadedPlatens) {
   }
 }
 
+// `weibull_modulus` in [strength] gives the specimens seeded strength disorder: every rock
+// bond its own break length, scattered with the Weibull CV, the same for the same seed.
+TEST(StrengthSpecimen, WeibullDisorderGivesEachBondItsOwnBreakLength) {
+  const bridge::LatticeMaterial m = rock();
+  SpecimenOptions so = options(StrengthTest::Brazilian, LoadOrientation::Across, 24);
+  so.speed = 1e-3;
+  so.ramp_time = 1e-6;
+  so.end_time = 1e-5;
+  so.weibull_modulus = 4.0;
+  so.seed = 7;
+  auto break2 = [&] {
+    pm::RunPlan plan =
+        pm::make_run_plan(pm::read_case_text(strength_case_toml(m, so), "disc.toml"));
+    const pm::BondSlots& slots = plan.simulation->state().slots;
+    std::vector<double> b;
+    for (std::size_t k = 0; k < slots.bond_class.size(); ++k)
+      if (slots.bond_class[k] != 0 && !slots.break2.empty() &&
+          slots.break2[k] < 1.21 * m.r0 * m.r0) // rock bonds (the rigid platens never break)
+        b.push_back(std::sqrt(slots.break2[k]));
+    return b;
+  };
+  const std::vector<double> b = break2();
+  ASSERT_GT(b.size(), 1000u);
+  double mean = 0, var = 0;
+  for (double x : b)
+    mean += x / double(b.size());
+  for (double x : b)
+    var += (x - mean) * (x - mean) / double(b.size());
+  // Break length r0 (1 + f s_c) with f Weibull of mean 1 and CV 0.28 (m = 4): its spread is
+  // CV s_c r0 / (1 + s_c), a few 1e-5 relative to r0 here - not zero, and not larger.
+  const double cv_length = std::sqrt(var) / mean;
+  const double s_c = m.bond.critical_stretch;
+  EXPECT_NEAR(cv_length, 0.2805 * s_c / (1 + s_c), 0.15 * 0.2805 * s_c / (1 + s_c));
+  EXPECT_EQ(break2(), b); // the seed fixes the disorder
+}
+
 // The disc loaded across the rows splits at the centre stress of the maximum-strain estimate
 // (s_c over the worst bond stretch under sigma_xx = sigma, sigma_yy = -3 sigma, nu = 1/3:
 // sigma = E s_c / 2 = 5.02 MPa here) within 15 % (measured: +6 %, the bond law's softening
