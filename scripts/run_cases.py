@@ -9,6 +9,9 @@ the energy-ledger residual, the fragment summary at the last frame and, for the
 interpenetration demonstration, the closest approach of unbonded particles. The drop-weight
 sweep adds DIR/t10_ecs.csv and the fit t10 = A (1 - exp(-b Ecs)). --reduced runs the short
 versions the test suite uses. Needs PYTHONPATH to reach the module (build/release/python).
+DIR/summary.json (schema pmfrag-report-1, doc/report.md) lets `pmfrag report DIR` picture
+every case at its last frame, with the ledger checks, the passing curves and the t10-Ecs
+curve.
 """
 import argparse
 import csv
@@ -87,6 +90,16 @@ def run_one(entry, out, reduced, threads, extra=None):
         scale = max(np.max(np.abs(series["work"])), np.max(series["kinetic"] + series["bond"]))
         row["ledger_residual"] = float(abs(series["residual"][-1]) / scale) if scale > 0 else 0.0
         fr = run.fragments(phases=entry.get("fragments_phases", []))
+        passing = os.path.join(out, name + "_passing.csv")
+        with open(passing, "w", newline="") as f:  # cumulative mass passing against size
+            w = csv.writer(f)
+            w.writerow(["size_mm", "passing_percent"])
+            sizes = np.sort(fr["sizes"])
+            masses = np.array(fr["masses"])[np.argsort(fr["sizes"])]
+            cum = np.cumsum(masses) / max(masses.sum(), 1e-300)
+            for d, p in zip(sizes, cum):
+                w.writerow([1e3 * d, 100 * p])
+        row["passing_file"] = os.path.basename(passing)
         row.update({"fragments": fr["count"], "debris": fr["debris_count"],
                     "largest_fraction": fr["largest_mass_fraction"], "t10": fr["t10"],
                     "Ecs_J_per_kg": fr["specific_energy"]})
@@ -171,10 +184,63 @@ def main():
         for r in rows:
             f.write("| " + " | ".join(f"{r[k]:.4g}" if isinstance(r.get(k), float)
                                       else str(r.get(k, "")) for k in keys) + " |\n")
+    fit = None
     if not args.no_sweep and not args.only:
         print("drop-weight sweep ...", flush=True)
-        sweep(manifest, args.out, args.reduced, args.threads)
+        _, fit = sweep(manifest, args.out, args.reduced, args.threads)
+    write_summary(args.out, rows, fit, args.reduced)
     return 0
+
+
+def write_summary(out, rows, fit, reduced):
+    """DIR/summary.json for `pmfrag report DIR` (schema pmfrag-report-1, doc/report.md)."""
+    import datetime
+    import json
+    import platform
+    checks, series, runs, files = [], [], [], []
+    for r in rows:
+        checks.append({"quantity": f"{r['case']}: |ledger residual| / energy scale",
+                       "value": r["ledger_residual"], "reference": 0.0, "unit": "-",
+                       "error": r["ledger_residual"], "tolerance": 0.02,
+                       "pass": r["ledger_residual"] <= 0.02,
+                       "note": "energy balance at the end of the run (doc/model.md)"})
+        runs.append({"label": r["case"], "file": r["file"], "time": None, "group": "cases"})
+        series.append({"name": r["case"] + "_passing", "title": r["case"] + ": mass passing",
+                       "file": r["passing_file"], "x": "size_mm", "y": ["passing_percent"],
+                       "xlabel": "fragment size [mm]", "ylabel": "cumulative mass passing [%]",
+                       "log_x": True, "log_y": False, "group": "fragments"})
+        files += [r["file"], r["passing_file"]]
+    notes = [f"{r['case']}: {r['particles']} particles, {r['steps']} steps, {r['wall_s']} s, "
+             f"{r['broken_bonds']} broken bonds, {r['fragments']} fragments "
+             f"(largest {100 * r['largest_fraction']:.1f} %), t10 {r['t10']:.3g} %"
+             for r in rows]
+    if os.path.exists(os.path.join(out, "t10_ecs.csv")):
+        series.append({"name": "t10_ecs", "title": "drop-weight sweep: t10 against Ecs",
+                       "file": "t10_ecs.csv", "x": "Ecs_kWh_per_t", "y": ["t10_percent"],
+                       "xlabel": "Ecs [kWh/t]", "ylabel": "t10 [%]", "log_x": False,
+                       "log_y": False, "group": "sweep"})
+        files.append("t10_ecs.csv")
+        if fit:
+            notes.append(f"t10 = A (1 - exp(-b Ecs)): A = {fit[0]:.4g} %, b = {fit[1]:.4g} t/kWh")
+    with open(os.path.join(CASES, "manifest.toml")) as f:
+        manifest_text = f.read()
+    with open("/proc/loadavg") as f:
+        loadavg = f.read().strip()
+    j = {"schema": "pmfrag-report-1", "kind": "run",
+         "title": "The paper's cases" + (" (reduced)" if reduced else ""),
+         "written": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ"),
+         "pmfrag_version": pmfrag.__version__, "build_info": pmfrag.build_info(),
+         "machine": {"cpu": platform.processor() or platform.machine(),
+                     "cores": os.cpu_count(), "loadavg": loadavg},
+         "input": {"file": "cases/manifest.toml", "text": manifest_text},
+         "checks": checks, "limits": [], "notes": notes, "series": series, "fields": [],
+         "runs": runs, "result_toml": "",
+         "files": files + [f for f in ("cases_summary.csv", "cases_summary.md")
+                           if os.path.exists(os.path.join(out, f))]}
+    tmp = os.path.join(out, "summary.json.tmp")
+    with open(tmp, "w") as f:
+        json.dump(j, f, indent=2)
+    os.replace(tmp, os.path.join(out, "summary.json"))
 
 
 if __name__ == "__main__":

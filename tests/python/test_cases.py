@@ -89,6 +89,26 @@ class ReducedCases(unittest.TestCase):
                 self.assertGreaterEqual(self.rows[name]["fragments"], 2)
                 self.assertLess(self.rows[name]["largest_fraction"], 0.999)
 
+    def test_the_summary_renders_as_a_report(self):
+        # summary.json of the runner (schema pmfrag-report-1) read by `pmfrag report`: every
+        # case pictured, every ledger check passing, every passing curve a figure.
+        import json
+        import subprocess
+        self.runner.write_summary(self.tmp.name, list(self.rows.values()), None, True)
+        with open(os.path.join(self.tmp.name, "summary.json")) as f:
+            j = json.load(f)
+        self.assertEqual(len(j["runs"]), len(self.rows))
+        self.assertTrue(all(c["pass"] for c in j["checks"]))
+        exe = os.environ.get("PMFRAG_EXE")
+        if not exe:
+            self.skipTest("PMFRAG_EXE not set")
+        r = subprocess.run([exe, "report", self.tmp.name], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr[-2000:])
+        html = os.path.join(self.tmp.name, "report", "report.html")
+        with open(html) as f:
+            page = f.read()
+        self.assertGreaterEqual(page.count("<img"), len(self.rows) * 2)  # pictures + curves
+
     def test_contacts_keep_unbonded_particles_apart(self):
         off = self.rows["interpenetration_off"]["min_unbonded_r0"]
         paper = self.rows["interpenetration_paper"]["min_unbonded_r0"]
