@@ -153,6 +153,39 @@ void check_grid_size(LatticeKind kind, double r0, const Bounds& b) {
 
 namespace {
 
+// The neighbours of a site in lattice indices, in slot order: the same for the regular and
+// the turned lattice (which is enumerated in its own frame, then turned).
+// hex2d: +x, -x, then the four diagonal neighbours (row parity decides the column).
+constexpr auto hex_neighbours = [](int i, int j, int, int, auto&& emit) {
+  const int o = (j & 1) ? 1 : 0; // odd rows are shifted by +r0/2
+  emit(i + 1, j, 0, 0, 0);
+  emit(i - 1, j, 0, 0, 0);
+  emit(i - 1 + o, j + 1, 0, 0, 0);
+  emit(i + o, j + 1, 0, 0, 0);
+  emit(i - 1 + o, j - 1, 0, 0, 0);
+  emit(i + o, j - 1, 0, 0, 0);
+};
+
+// bcc3d: corner site s = 0 at (i, j, k), body site s = 1 at (i, j, k) + (1/2, 1/2, 1/2); the 8
+// nearest (shell 0) and, with `second`, the 6 next-nearest (shell 1).
+auto bcc_neighbours(bool second) {
+  return [second](int i, int j, int k, int s, auto&& emit) {
+    const int lo = s == 0 ? -1 : 0; // corner: body sites of the 8 cells around it
+    for (int dk = 0; dk < 2; ++dk)
+      for (int dj = 0; dj < 2; ++dj)
+        for (int di = 0; di < 2; ++di)
+          emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
+    if (second) {
+      emit(i + 1, j, k, s, 1);
+      emit(i - 1, j, k, s, 1);
+      emit(i, j + 1, k, s, 1);
+      emit(i, j - 1, k, s, 1);
+      emit(i, j, k + 1, s, 1);
+      emit(i, j, k - 1, s, 1);
+    }
+  };
+}
+
 // The lattice turned by theta about z through the region's lower bound corner c. In the
 // lattice frame (u, v) the region's bounding box becomes the box of its four corners turned
 // by -theta; integer ranges [lo, lo + n) cover it with one spare cell each side.
@@ -183,16 +216,7 @@ LatticeSites generate_rotated(LatticeKind kind, double r0, const Region& region,
     auto pos = [&, i0, j0](int i, int j, int, int) {
       return turn((i + i0 + 0.5 * (j & 1)) * r0, (j + j0) * h, 0.0);
     };
-    auto nbrs = [](int i, int j, int, int, auto&& emit) { // as in the unturned lattice
-      const int o = (j & 1) ? 1 : 0;
-      emit(i + 1, j, 0, 0, 0);
-      emit(i - 1, j, 0, 0, 0);
-      emit(i - 1 + o, j + 1, 0, 0, 0);
-      emit(i + o, j + 1, 0, 0, 0);
-      emit(i - 1 + o, j - 1, 0, 0, 0);
-      emit(i + o, j - 1, 0, 0, 0);
-    };
-    return build(2, 6, ni, nj, 1, 1, r0, region, pos, nbrs);
+    return build(2, 6, ni, nj, 1, 1, r0, region, pos, hex_neighbours); // as unturned
   }
   const double a = 2.0 * r0 / std::sqrt(3.0);
   const int i0 = int(std::floor(ulo / a)) - 1, j0 = int(std::floor(vlo / a)) - 1;
@@ -204,22 +228,7 @@ LatticeSites generate_rotated(LatticeKind kind, double r0, const Region& region,
     const double hs = 0.5 * s;
     return turn((i + i0 + hs) * a, (j + j0 + hs) * a, b.lo[2] + (k + hs) * a);
   };
-  auto nbrs = [second](int i, int j, int k, int s, auto&& emit) { // as in the unturned lattice
-    const int lo = s == 0 ? -1 : 0;
-    for (int dk = 0; dk < 2; ++dk)
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di)
-          emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
-    if (second) {
-      emit(i + 1, j, k, s, 1);
-      emit(i - 1, j, k, s, 1);
-      emit(i, j + 1, k, s, 1);
-      emit(i, j - 1, k, s, 1);
-      emit(i, j, k + 1, s, 1);
-      emit(i, j, k - 1, s, 1);
-    }
-  };
-  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, nbrs);
+  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, bcc_neighbours(second));
 }
 
 } // namespace
@@ -244,17 +253,7 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
     auto pos = [&](int i, int j, int, int) {
       return Vec3{b.lo[0] + (i + 0.5 * (j & 1)) * r0, b.lo[1] + j * h, 0.0};
     };
-    // Slot order: +x, -x, then the four diagonal neighbours (row parity decides the column).
-    auto nbrs = [](int i, int j, int, int, auto&& emit) {
-      const int o = (j & 1) ? 1 : 0; // odd rows are shifted by +r0/2
-      emit(i + 1, j, 0, 0, 0);
-      emit(i - 1, j, 0, 0, 0);
-      emit(i - 1 + o, j + 1, 0, 0, 0);
-      emit(i + o, j + 1, 0, 0, 0);
-      emit(i - 1 + o, j - 1, 0, 0, 0);
-      emit(i + o, j - 1, 0, 0, 0);
-    };
-    return build(2, 6, ni, nj, 1, 1, r0, region, pos, nbrs);
+    return build(2, 6, ni, nj, 1, 1, r0, region, pos, hex_neighbours);
   }
   const double a =
       2.0 * r0 / std::sqrt(3.0); // cubic cell edge; nearest distance sqrt(3) a / 2 = r0
@@ -266,23 +265,7 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
     const double h = 0.5 * s;
     return Vec3{b.lo[0] + (i + h) * a, b.lo[1] + (j + h) * a, b.lo[2] + (k + h) * a};
   };
-  // Corner site s = 0 at (i, j, k); body site s = 1 at (i, j, k) + (1/2, 1/2, 1/2).
-  auto nbrs = [second](int i, int j, int k, int s, auto&& emit) {
-    const int lo = s == 0 ? -1 : 0; // corner: body sites of the 8 cells around it
-    for (int dk = 0; dk < 2; ++dk)
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di)
-          emit(i + lo + di, j + lo + dj, k + lo + dk, 1 - s, 0);
-    if (second) {
-      emit(i + 1, j, k, s, 1);
-      emit(i - 1, j, k, s, 1);
-      emit(i, j + 1, k, s, 1);
-      emit(i, j - 1, k, s, 1);
-      emit(i, j, k + 1, s, 1);
-      emit(i, j, k - 1, s, 1);
-    }
-  };
-  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, nbrs);
+  return build(3, second ? 14 : 8, ni, nj, nk, 2, r0, region, pos, bcc_neighbours(second));
 }
 
 } // namespace pm
