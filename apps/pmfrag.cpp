@@ -23,6 +23,7 @@
 #endif
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
+#include "pm/run/option_values.hpp"
 #include "pm/run/run_fragments.hpp"
 #include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
@@ -101,19 +102,6 @@ struct RunArgs {
   int threads = 0;
 };
 
-double parse_number(const std::string& option, const std::string& v) {
-  std::size_t used = 0;
-  double x = 0;
-  try {
-    x = std::stod(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || !std::isfinite(x))
-    throw pm::UsageError(option + " expects a number, got '" + v + "'");
-  return x;
-}
-
 RunArgs parse_run_args(const std::vector<std::string>& args) {
   RunArgs r;
   r.options.progress = isatty(STDERR_FILENO) != 0; // no carriage-return redraws in logs
@@ -128,22 +116,14 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
       r.options.out_dir = value();
       r.out_given = true;
     } else if (a == "--checkpoint-every" || a == "--checkpoint-wall") {
-      const double t = parse_number(a, value());
+      const double t = pm::option_number(a, value());
       if (!(t > 0))
         throw pm::UsageError(a + " expects a positive number of seconds");
       (a == "--checkpoint-every" ? r.options.checkpoint_every : r.options.checkpoint_wall) = t;
     } else if (a == "--restart") {
       r.restart = value();
     } else if (a == "--threads") {
-      const std::string v = value();
-      std::size_t used = 0;
-      try {
-        r.threads = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || r.threads < 1)
-        throw pm::UsageError("--threads expects a positive integer, got '" + v + "'");
+      r.threads = pm::option_thread_count(a, value());
     } else if (a == "--no-progress") {
       r.options.progress = false;
     } else if (a == "--overwrite") {
@@ -222,7 +202,7 @@ int cmd_fragments(const std::vector<std::string>& args) {
       return args[++k];
     };
     if (a == "--at") {
-      at = parse_number(a, value());
+      at = pm::option_number(a, value());
     } else if (a == "--rule") {
       const std::string r = value();
       if (r == "two-edge")
@@ -232,7 +212,7 @@ int cmd_fragments(const std::vector<std::string>& args) {
       else
         throw pm::UsageError("--rule expects two-edge or connected, got '" + r + "'");
     } else if (a == "--debris-below") {
-      const double d = parse_number(a, value());
+      const double d = pm::option_number(a, value());
       if (!(d >= 1 && d == std::floor(d) && d < 1e9))
         throw pm::UsageError("--debris-below expects a whole number of particles >= 1");
       options.debris_below = std::size_t(d);

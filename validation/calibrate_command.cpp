@@ -13,6 +13,7 @@
 #include "bridge/strength.hpp"
 #include "fem_reference/elastic_model.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
 #include "pm/run/threads.hpp"
 #include "validation/calibration_output.hpp"
 #include "validation/dynamic_check.hpp"
@@ -679,17 +680,7 @@ int run_calibrate_command(const std::vector<std::string>& args, std::ostream& ou
     } else if (a == "--out") {
       opt.out_dir = value();
     } else if (a == "--threads") {
-      const std::string v = value();
-      std::size_t used = 0;
-      int n = 0;
-      try {
-        n = std::stoi(v, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != v.size() || n < 1)
-        throw pm::UsageError("--threads expects a positive integer, got '" + v + "'");
-      opt.threads = n;
+      opt.threads = pm::option_thread_count(a, value());
     } else if (!a.empty() && a[0] == '-') {
       throw pm::UsageError("calibrate: unknown option '" + a + "'\n" + kCalibrateUsage);
     } else if (path.empty()) {

@@ -5,6 +5,7 @@
 
 #include "bridge/case_targets.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
 #include "validation/wave_validation.hpp"
 
 namespace validation {
@@ -23,17 +24,6 @@ const char* const kValidateUsage =
 
 namespace {
 
-double number(const std::string& key, const std::string& v) {
-  try {
-    std::size_t used = 0;
-    const double x = std::stod(v, &used);
-    if (used == v.size())
-      return x;
-  } catch (const std::exception&) {
-  }
-  throw pm::UsageError("validate: " + key + " expects a number, got '" + v + "'");
-}
-
 int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   WaveOptions opt;
   std::string case_path;
@@ -48,25 +38,22 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
     if (a == "--out") {
       opt.out_dir = value(), out_given = true;
     } else if (a == "--threads") {
-      const double n = number(a, value());
-      if (!(n >= 1 && n == static_cast<int>(n)))
-        throw pm::UsageError("validate: --threads expects a positive integer");
-      opt.threads = static_cast<int>(n);
+      opt.threads = pm::option_thread_count(a, value());
     } else if (a == "--mesh-size") {
-      opt.fem_mesh_size = number(a, value());
+      opt.fem_mesh_size = pm::option_number(a, value());
       if (!(opt.fem_mesh_size > 0))
         throw pm::UsageError("validate: --mesh-size must be positive");
     } else if (a == "--degree") {
-      const double d = number(a, value());
+      const double d = pm::option_number(a, value());
       if (d != 1 && d != 2)
         throw pm::UsageError("validate: --degree must be 1 or 2");
       opt.fem_degree = static_cast<unsigned>(d);
     } else if (a == "--fraction") {
-      opt.fraction = number(a, value());
+      opt.fraction = pm::option_number(a, value());
       if (!(opt.fraction > 0 && opt.fraction < 1))
         throw pm::UsageError("validate: --fraction must lie in (0, 1)");
     } else if (a == "--l2-tolerance") {
-      opt.l2_tolerance = number(a, value());
+      opt.l2_tolerance = pm::option_number(a, value());
       if (!(opt.l2_tolerance > 0))
         throw pm::UsageError("validate: --l2-tolerance must be positive");
     } else if (!a.empty() && a[0] == '-') {

@@ -552,9 +552,10 @@ TEST_F(RunFile, SigkillFromOutsideAtRandomMomentsLeavesReadableFile) {
 }
 
 // Flushing after every frame, so most of the child's time is spent inside H5Fflush, and
-// killed after a random delay: whatever moment the kill hits, the file opens, every frame it
-// lists reads whole (an incomplete newest frame is left out by the reader) and holds the
-// series rows and break events of the frames before it.
+// killed after a random delay: every file that opens lists only frames that read whole (an
+// incomplete newest frame is left out by the reader) with the series rows and break events
+// of the frames before them; a file whose /frames group was itself half flushed is refused
+// with an OutputError (the known gap below), never misread.
 TEST_F(RunFile, SigkillAtRandomMomentsIncludingInsideFlushesLeavesReadableFile) {
   pm::Simulation sim = breaking_sim();
   std::srand(20261212);

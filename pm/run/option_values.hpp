@@ -1,0 +1,42 @@
+// Values of command-line options, read the same way by every subcommand (`pmfrag run`,
+// `fragments`, `calibrate`, `validate`): the whole text must be the value, or the option's
+// UsageError (exit 1) names what was expected and what was given.
+#pragma once
+
+#include <cmath>
+#include <exception>
+#include <string>
+
+#include "pm/errors.hpp"
+
+namespace pm {
+
+// A finite number ("1e-5"; not "1e-5s", "nan" or "inf").
+inline double option_number(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double x = 0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !std::isfinite(x))
+    throw UsageError(option + " expects a number, got '" + text + "'");
+  return x;
+}
+
+// A thread count: a positive integer.
+inline int option_thread_count(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  int n = 0;
+  try {
+    n = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || n < 1)
+    throw UsageError(option + " expects a positive integer, got '" + text + "'");
+  return n;
+}
+
+} // namespace pm
