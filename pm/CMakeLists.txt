@@ -7,6 +7,7 @@
 add_library(pm_core
   bond_forces.cpp
   build_info.cpp
+  contact_pair_list.cpp
   contacts.cpp
   fracture.cpp
   fragments.cpp

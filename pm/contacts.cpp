@@ -1,89 +1,12 @@
 #include "contacts.hpp"
 
-#include "bond_forces.hpp"
+#include "bond_forces.hpp" // kMinParallelItems
 
-#include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
 namespace pm {
-namespace {
-
-// Calls emit(i, j) for every pair i < j closer than cutoff, in ascending (i, j) order.
-// Particles are binned into cubic cells of edge `cutoff` that exist only where particles
-// are: each particle's cell coordinates are packed into one 64-bit key (x in the low bits,
-// kCellBits per axis) and the particles sorted by key. The cells of a neighbour row
-// (dx = -1..1 at fixed dy, dz) are then consecutive keys, found by one binary search. The
-// cost is O(n log n) whatever the extent of the cloud: debris flying far apart neither grows
-// a dense grid nor coarsens it (a coarse grid around a dense core makes the search
-// quadratic). Coordinates beyond 2^kCellBits cells from the lowest particle are clamped into
-// the last cell, which only makes that cell fuller: the distance test decides.
-template <class Emit> void for_pairs_within(const Particles& p, double cutoff, Emit&& emit) {
-  const std::size_t n = p.size();
-  if (n == 0)
-    return;
-  constexpr int kCellBits = 20;
-  constexpr std::int64_t kCellMax = (std::int64_t(1) << kCellBits) - 3; // room for the +-1
-  const int D = p.dim;
-  Vec3 lo{0, 0, 0};
-  for (int d = 0; d < D; ++d)
-    lo[d] = *std::min_element(p.x[d].begin(), p.x[d].end());
-  // Cell coordinate of particle i along d, offset by 1 so that c - 1 >= 0. Computed in
-  // double and clamped before the cast: a state that blew up (inf, NaN or 1e300 positions,
-  // before the run's guard stops it, or read from a damaged checkpoint) must not overflow the
-  // conversion (UB; found by fuzz_checkpoint). NaN lands in cell 1.
-  auto cell_of = [&](std::size_t i, int d) -> std::int64_t {
-    const double c = std::floor((p.x[d][i] - lo[d]) / cutoff);
-    return 1 + (c > 0 ? std::int64_t(std::min(c, double(kCellMax))) : std::int64_t(0));
-  };
-  auto key_of = [](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-    return std::uint64_t(cx) | std::uint64_t(cy) << kCellBits |
-           std::uint64_t(cz) << (2 * kCellBits);
-  };
-  std::vector<std::array<std::int64_t, 3>> cell(n);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < 3; ++d)
-      cell[i][std::size_t(d)] = d < D ? cell_of(i, d) : 1;
-    sorted[i] = {key_of(cell[i][0], cell[i][1], cell[i][2]), std::uint32_t(i)};
-  }
-  std::sort(sorted.begin(), sorted.end());
-  const double cut2 = cutoff * cutoff;
-  std::vector<std::uint32_t> found;
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& c = cell[i];
-    found.clear();
-    for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
-      for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy) {
-        // The row of cells (c0 - 1 .. c0 + 1, c1 + dy, c2 + dz): consecutive keys.
-        const std::uint64_t first = key_of(c[0] - 1, c[1] + dy, c[2] + dz);
-        const std::uint64_t last = key_of(c[0] + 1, c[1] + dy, c[2] + dz);
-        auto it = std::lower_bound(sorted.begin(), sorted.end(),
-                                   std::pair<std::uint64_t, std::uint32_t>{first, 0});
-        for (; it != sorted.end() && it->first <= last; ++it) {
-          const std::uint32_t j = it->second;
-          if (j <= i)
-            continue;
-          double r2 = 0;
-          for (int d = 0; d < D; ++d) {
-            const double e = p.x[d][i] - p.x[d][j];
-            r2 += e * e;
-          }
-          if (r2 <= cut2)
-            found.push_back(j);
-        }
-      }
-    std::sort(found.begin(), found.end());
-    for (std::uint32_t j : found)
-      emit(std::uint32_t(i), j);
-  }
-}
-
-constexpr std::uint32_t kNoSlot = ~0u;
-
-} // namespace
 
 Contacts::Contacts(const ContactSettings& settings, const Particles& p, const BondSlots& slots)
     : settings_(settings) {
@@ -93,89 +16,40 @@ Contacts::Contacts(const ContactSettings& settings, const Particles& p, const Bo
     throw std::invalid_argument("contacts need a positive activation distance and stiffness");
   if (!(settings_.skin > 0))
     throw std::invalid_argument("contacts need a positive Verlet skin");
-  if (settings_.mode == ContactMode::Paper) {
-    if (!(settings_.candidate_radius >= settings_.law.activation))
-      throw std::invalid_argument("paper-mode contacts need candidate radius R >= activation r1");
-    candidate_start_.assign(p.size() + 1, 0);
-    for_pairs_within(p, settings_.candidate_radius, [&](std::uint32_t i, std::uint32_t j) {
-      ++candidate_start_[i + 1];
-      candidate_.push_back(j); // emitted in ascending (i, j) order
-    });
-    for (std::size_t i = 0; i < p.size(); ++i)
-      candidate_start_[i + 1] += candidate_start_[i];
-  }
-  build_pairs(p, slots);
-}
-
-bool Contacts::is_candidate(std::uint32_t i, std::uint32_t j) const {
-  const auto b = candidate_.begin() + candidate_start_[i],
-             e = candidate_.begin() + candidate_start_[i + 1];
-  return std::binary_search(b, e, j);
-}
-
-void Contacts::build_pairs(const Particles& p, const BondSlots& slots) {
-  pair_i_.clear();
-  pair_j_.clear();
-  pair_slot_.clear();
   const bool paper = settings_.mode == ContactMode::Paper;
-  for_pairs_within(p, settings_.law.activation + settings_.skin,
-                   [&](std::uint32_t i, std::uint32_t j) {
-                     if (paper && !is_candidate(i, j))
-                       return;
-                     std::uint32_t slot = kNoSlot;
-                     for (int k = 0; k < slots.stride; ++k)
-                       if (slots.neighbour[slots.slot(i, k)] == j)
-                         slot = std::uint32_t(slots.slot(i, k));
-                     pair_i_.push_back(i);
-                     pair_j_.push_back(j);
-                     pair_slot_.push_back(slot);
-                   });
-  for (int d = 0; d < p.dim; ++d)
-    reference_[d] = p.x[d];
-  ++rebuilds_;
-}
-
-bool Contacts::needs_rebuild(const Particles& p) const {
-  const double half_skin2 = 0.25 * settings_.skin * settings_.skin;
-  const std::size_t n = p.size();
-  int moved = 0;
-#pragma omp parallel for reduction(| : moved) schedule(static) if (n >= kMinParallelItems)
-  for (std::size_t i = 0; i < n; ++i) {
-    double d2 = 0;
-    for (int d = 0; d < p.dim; ++d) {
-      const double e = p.x[d][i] - reference_[d][i];
-      d2 += e * e;
-    }
-    moved |= d2 > half_skin2;
-  }
-  return moved != 0;
+  if (paper && !(settings_.candidate_radius >= settings_.law.activation))
+    throw std::invalid_argument("paper-mode contacts need candidate radius R >= activation r1");
+  list_ = ContactPairList(settings_.law.activation + settings_.skin, settings_.skin,
+                          paper ? settings_.candidate_radius : 0.0, p, slots);
 }
 
 void Contacts::add_forces(Particles& p, const BondSlots& slots) {
   active_ = 0;
   if (settings_.mode == ContactMode::Off)
     return;
-  if (needs_rebuild(p))
-    build_pairs(p, slots);
+  list_.update(p, slots);
+  const std::uint32_t* pair_i = list_.pair_i().data();
+  const std::uint32_t* pair_j = list_.pair_j().data();
+  const std::uint32_t* pair_slot = list_.pair_slot().data();
   const double ra2 = settings_.law.activation * settings_.law.activation;
-  const std::size_t np = pair_i_.size();
+  const std::size_t np = list_.size();
   const int D = p.dim;
   // Detect active pairs in parallel (flag per pair), apply them serially in list order.
   std::vector<std::uint8_t> active(np, 0);
 #pragma omp parallel for schedule(static) if (np >= kMinParallelItems)
   for (std::size_t k = 0; k < np; ++k) {
-    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
     double r2 = 0;
     for (int d = 0; d < D; ++d) {
       const double e = p.x[d][i] - p.x[d][j];
       r2 += e * e;
     }
-    active[k] = r2 < ra2 && (pair_slot_[k] == kNoSlot || slots.bond_class[pair_slot_[k]] == 0);
+    active[k] = r2 < ra2 && (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
   }
   for (std::size_t k = 0; k < np; ++k) {
     if (!active[k])
       continue;
-    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
     double e[3] = {0, 0, 0}, r2 = 0;
     for (int d = 0; d < D; ++d) {
       e[d] = p.x[d][i] - p.x[d][j];
@@ -196,13 +70,16 @@ void Contacts::add_forces(Particles& p, const BondSlots& slots) {
 double Contacts::energy(const Particles& p, const BondSlots& slots) const {
   if (settings_.mode == ContactMode::Off)
     return 0.0;
+  const std::vector<std::uint32_t>& pi = list_.pair_i();
+  const std::vector<std::uint32_t>& pj = list_.pair_j();
+  const std::vector<std::uint32_t>& ps = list_.pair_slot();
   double u = 0.0;
-  for (std::size_t k = 0; k < pair_i_.size(); ++k) {
-    if (pair_slot_[k] != kNoSlot && slots.bond_class[pair_slot_[k]] != 0)
+  for (std::size_t k = 0; k < pi.size(); ++k) {
+    if (ps[k] != kNoBondSlot && slots.bond_class[ps[k]] != 0)
       continue;
     double r2 = 0;
     for (int d = 0; d < p.dim; ++d) {
-      const double e = p.x[d][pair_i_[k]] - p.x[d][pair_j_[k]];
+      const double e = p.x[d][pi[k]] - p.x[d][pj[k]];
       r2 += e * e;
     }
     u += settings_.law.potential(std::sqrt(r2));
@@ -211,29 +88,12 @@ double Contacts::energy(const Particles& p, const BondSlots& slots) const {
 }
 
 ContactsState Contacts::save() const {
-  ContactsState s;
-  s.candidate_start = candidate_start_;
-  s.candidate = candidate_;
-  s.pair_i = pair_i_;
-  s.pair_j = pair_j_;
-  s.pair_slot = pair_slot_;
-  for (int d = 0; d < 3; ++d)
-    s.reference[d] = reference_[d];
-  s.active = active_;
-  s.rebuilds = rebuilds_;
-  return s;
+  return ContactsState{list_.save(), active_};
 }
 
 void Contacts::restore(const ContactsState& s) {
-  candidate_start_ = s.candidate_start;
-  candidate_ = s.candidate;
-  pair_i_ = s.pair_i;
-  pair_j_ = s.pair_j;
-  pair_slot_ = s.pair_slot;
-  for (int d = 0; d < 3; ++d)
-    reference_[d] = s.reference[d];
+  list_.restore(s.list);
   active_ = std::size_t(s.active);
-  rebuilds_ = std::size_t(s.rebuilds);
 }
 
 } // namespace pm

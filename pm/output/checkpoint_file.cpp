@@ -104,15 +104,15 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
   {
     const ContactsState& k = c.simulation.contacts;
     Handle g = h5::create_group(file.get(), "contacts", path);
-    put(g.get(), "candidate_start", k.candidate_start, path);
-    put(g.get(), "candidate", k.candidate, path);
-    put(g.get(), "pair_i", k.pair_i, path);
-    put(g.get(), "pair_j", k.pair_j, path);
-    put(g.get(), "pair_slot", k.pair_slot, path);
+    put(g.get(), "candidate_start", k.list.candidate_start, path);
+    put(g.get(), "candidate", k.list.candidate, path);
+    put(g.get(), "pair_i", k.list.pair_i, path);
+    put(g.get(), "pair_j", k.list.pair_j, path);
+    put(g.get(), "pair_slot", k.list.pair_slot, path);
     for (int d = 0; d < 3; ++d)
-      put(g.get(), std::string("reference_") + kXyz[d], k.reference[d], path);
+      put(g.get(), std::string("reference_") + kXyz[d], k.list.reference[d], path);
     put_u64(g.get(), "active", k.active, path);
-    put_u64(g.get(), "rebuilds", k.rebuilds, path);
+    put_u64(g.get(), "rebuilds", k.list.rebuilds, path);
   }
   h5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "cannot flush the checkpoint");
   h5::check(file.close(), path, "cannot close the checkpoint");
@@ -236,26 +236,27 @@ CheckpointData read_checkpoint(const std::string& path) {
 
     Handle k = h5::open_group(file.get(), "contacts", path);
     ContactsState& cs = c.simulation.contacts;
-    cs.candidate_start = get<std::uint32_t>(k.get(), "candidate_start", path);
-    cs.candidate = get<std::uint32_t>(k.get(), "candidate", path);
-    cs.pair_i = get<std::uint32_t>(k.get(), "pair_i", path);
-    cs.pair_j = get<std::uint32_t>(k.get(), "pair_j", path);
-    cs.pair_slot = get<std::uint32_t>(k.get(), "pair_slot", path);
+    cs.list.candidate_start = get<std::uint32_t>(k.get(), "candidate_start", path);
+    cs.list.candidate = get<std::uint32_t>(k.get(), "candidate", path);
+    cs.list.pair_i = get<std::uint32_t>(k.get(), "pair_i", path);
+    cs.list.pair_j = get<std::uint32_t>(k.get(), "pair_j", path);
+    cs.list.pair_slot = get<std::uint32_t>(k.get(), "pair_slot", path);
     for (int d = 0; d < 3; ++d)
-      cs.reference[d] = get<double>(k.get(), std::string("reference_") + kXyz[d], path);
+      cs.list.reference[d] = get<double>(k.get(), std::string("reference_") + kXyz[d], path);
     cs.active = h5::read_uint64_attribute(k.get(), "active", path, "/contacts");
-    cs.rebuilds = h5::read_uint64_attribute(k.get(), "rebuilds", path, "/contacts");
-    if (cs.pair_j.size() != cs.pair_i.size() || cs.pair_slot.size() != cs.pair_i.size())
+    cs.list.rebuilds = h5::read_uint64_attribute(k.get(), "rebuilds", path, "/contacts");
+    if (cs.list.pair_j.size() != cs.list.pair_i.size() ||
+        cs.list.pair_slot.size() != cs.list.pair_i.size())
       throw std::runtime_error(path + ": /contacts pair lists differ in length");
-    if (!cs.candidate_start.empty() && cs.candidate_start.size() != n + 1)
+    if (!cs.list.candidate_start.empty() && cs.list.candidate_start.size() != n + 1)
       throw std::runtime_error(path + ": /contacts/candidate_start has the wrong length");
-    for (std::size_t q = 0; q < cs.pair_i.size(); ++q)
-      if (cs.pair_i[q] >= n || cs.pair_j[q] >= n)
+    for (std::size_t q = 0; q < cs.list.pair_i.size(); ++q)
+      if (cs.list.pair_i[q] >= n || cs.list.pair_j[q] >= n)
         throw std::runtime_error(path + ": /contacts pair names a particle out of range");
-    for (std::uint32_t q : cs.candidate_start)
-      if (q > cs.candidate.size())
+    for (std::uint32_t q : cs.list.candidate_start)
+      if (q > cs.list.candidate.size())
         throw std::runtime_error(path + ": /contacts/candidate_start out of range");
-    for (std::uint32_t q : cs.candidate)
+    for (std::uint32_t q : cs.list.candidate)
       if (q >= n)
         throw std::runtime_error(path + ": /contacts/candidate names a particle out of range");
   } catch (const Error&) {
