@@ -92,6 +92,7 @@ Exit codes (every subcommand):
   5 not enough memory  6 internal error (a defect in pmfrag; please report it)
   7 stopped by SIGINT or SIGTERM after a step, the last state written (a second signal
     stops at once)
+  8 calibrate / validate: every output is written, but a check is outside its tolerance
 )";
 
 struct RunArgs {

@@ -12,13 +12,15 @@ namespace pm {
 // Exit codes scripts can rely on; the same table for every subcommand (README, --help).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitUsage = 1,     // bad command line
-  kExitCase = 2,      // bad case file or a model that cannot be built from it
-  kExitUnstable = 3,  // the run went unstable; the last state was written
-  kExitIo = 4,        // a file could not be read or written
-  kExitResources = 5, // not enough memory for what the case asks
-  kExitInternal = 6,  // a defect in pmfrag (please report it)
-  kExitStopped = 7,   // stopped by SIGINT/SIGTERM; the last state was written
+  kExitUsage = 1,        // bad command line
+  kExitCase = 2,         // bad case file or a model that cannot be built from it
+  kExitUnstable = 3,     // the run went unstable; the last state was written
+  kExitIo = 4,           // a file could not be read or written
+  kExitResources = 5,    // not enough memory for what the case asks
+  kExitInternal = 6,     // a defect in pmfrag (please report it)
+  kExitStopped = 7,      // stopped by SIGINT/SIGTERM; the last state was written
+  kExitChecksFailed = 8, // calibrate / validate ran and wrote everything, but a check is
+                         // outside its tolerance (listed in the output and summary.json)
 };
 
 class Error : public std::runtime_error {

@@ -711,7 +711,7 @@ int run_calibrate_command(const std::vector<std::string>& args, std::ostream& ou
   for (const std::string& f : rec.files)
     out << " " << f;
   out << "\n" << failed << " of " << rec.checks.size() << " checks outside tolerance\n";
-  return 0;
+  return failed > 0 ? pm::kExitChecksFailed : pm::kExitOk;
 }
 
 } // namespace validation

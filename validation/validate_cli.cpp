@@ -99,7 +99,7 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
     out << "  note: " << s << "\n";
   out << "  " << passed << " of " << r.record.checks.size() << " checks pass; files in "
       << opt.out_dir << "\n";
-  return pm::kExitOk;
+  return passed == int(r.record.checks.size()) ? pm::kExitOk : pm::kExitChecksFailed;
 }
 
 } // namespace

@@ -1,5 +1,6 @@
-// `pmfrag calibrate` end to end: the shipped ore spec writes every file with a valid
-// summary.json whose checks pass; a case file tests each phase; spec errors carry file:line.
+// `pmfrag calibrate` and `pmfrag validate` end to end: the shipped ore spec writes every file
+// with a valid summary.json whose checks pass; a case file tests each phase; spec errors carry
+// file:line; a check outside its tolerance gives exit code 8 with every output written.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -100,12 +101,38 @@ TEST(CalibrateCli, CaseFileTestsEveryPhaseWithItsOwnBond) {
   const int rc = run(std::string("calibrate ") + PMFRAG_SOURCE_DIR +
                          "/cases/drop_weight_hex.toml --out " + out.string(),
                      out.string() + ".log");
-  ASSERT_EQ(rc, 0) << slurp(out.string() + ".log");
+  ASSERT_TRUE(rc == 0 || rc == 8) << slurp(out.string() + ".log");
   EXPECT_TRUE(fs::exists(out / "displacements_ore.csv"));
   EXPECT_TRUE(fs::exists(out / "displacements_plate.csv"));
   const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
   EXPECT_EQ(j["kind"], "calibration");
   EXPECT_GE(j["checks"].size(), 10u);
+  // The exit code says whether every check passed (0) or not (8).
+  bool all_pass = true;
+  for (const auto& c : j["checks"])
+    all_pass = all_pass && c["pass"].get<bool>();
+  EXPECT_EQ(rc, all_pass ? 0 : 8) << slurp(out.string() + ".log");
+}
+
+TEST(ValidateCli, ACheckOutsideItsToleranceExitsEightWithEveryOutputWritten) {
+  // The reduced wave case passes at the default L2 tolerance (3 %, report.workflows); at
+  // 1e-9 the PM-FEM L2 checks must fail, and the run's outputs must still all be written.
+  const fs::path out = fs::path(PMFRAG_TEST_OUT_DIR) / "validate_tight";
+  fs::remove_all(out);
+  const int rc = run(std::string("validate waves ") + PMFRAG_SOURCE_DIR +
+                         "/tests/data/validation/wave_pulse_small.toml --out " + out.string() +
+                         " --threads 1 --l2-tolerance 1e-9",
+                     out.string() + ".log");
+  const std::string log = slurp(out.string() + ".log");
+  EXPECT_EQ(rc, 8) << log;
+  EXPECT_NE(log.find("FAIL"), std::string::npos) << log;
+  const auto j = nlohmann::json::parse(slurp(out / "summary.json"));
+  int failed = 0;
+  for (const auto& c : j["checks"])
+    failed += !c["pass"].get<bool>();
+  EXPECT_GT(failed, 0);
+  for (const auto& f : j["files"])
+    EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
 }
 
 TEST(CalibrateCli, SpecErrorsNameFileAndLineAndStrengthIsSkipped) {
