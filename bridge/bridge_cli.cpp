@@ -16,6 +16,7 @@
 #include "forward_report.hpp"
 #include "md_mapping.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
 #include "sweep.hpp"
 
 namespace bridge {
@@ -63,16 +64,7 @@ public:
     return parse_number(k, str(k));
   }
   static double parse_number(const std::string& k, const std::string& v) {
-    std::size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(v, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != v.size() || !std::isfinite(x))
-      throw UsageError("option --" + k + ": '" + v + "' is not a number");
-    return x;
+    return pm::option_number("option --" + k, v);
   }
   static std::pair<int, int> parse_pq(const std::string& k, const std::string& v) {
     const auto comma = v.find(',');

@@ -17,6 +17,7 @@
 #include "fem_reference/hdf5_output.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
 
 namespace fem {
 
@@ -42,19 +43,6 @@ struct Options {
   PlaneModel plane = PlaneModel::PlaneStress;
 };
 
-unsigned parse_unsigned(const std::string& opt, const std::string& v) {
-  std::size_t used = 0;
-  unsigned long x = 0;
-  try {
-    x = std::stoul(v, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != v.size() || v.empty() || v[0] == '-' || x > 1000000)
-    throw pm::UsageError(opt + ": expected a non-negative integer, got '" + v + "'");
-  return static_cast<unsigned>(x);
-}
-
 Options parse(const std::vector<std::string>& args) {
   Options o;
   if (args.empty())
@@ -72,13 +60,13 @@ Options parse(const std::vector<std::string>& args) {
     if (a == "--out")
       o.out_dir = value();
     else if (a == "--refine")
-      o.refine = parse_unsigned(a, value());
+      o.refine = pm::option_count(a, value(), 1000000);
     else if (a == "--degree") {
-      o.degree = parse_unsigned(a, value());
+      o.degree = pm::option_count(a, value(), 1000000);
       if (o.degree < 1 || o.degree > 2)
         throw pm::UsageError("--degree: expected 1 or 2");
     } else if (a == "--threads")
-      o.threads = parse_unsigned(a, value());
+      o.threads = pm::option_count(a, value(), 1000000);
     else if (a == "--mesh-size") {
       const std::string& v = value();
       try {

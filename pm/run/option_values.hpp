@@ -1,6 +1,6 @@
 // Values of command-line options, read the same way by every subcommand (`pmfrag run`,
-// `fragments`, `calibrate`, `validate`): the whole text must be the value, or the option's
-// UsageError (exit 1) names what was expected and what was given.
+// `fragments`, `calibrate`, `validate`, `bridge`, `fem`): the whole text must be the value, or the
+// option's UsageError (exit 1) names what was expected and what was given.
 #pragma once
 
 #include <cmath>
@@ -37,6 +37,21 @@ inline int option_thread_count(const std::string& option, const std::string& tex
   if (used != text.size() || n < 1)
     throw UsageError(option + " expects a positive integer, got '" + text + "'");
   return n;
+}
+
+// A count in [0, max]: a non-negative integer ("3"; not "-1", "3.5" or "").
+inline unsigned option_count(const std::string& option, const std::string& text, unsigned max) {
+  std::size_t used = 0;
+  unsigned long n = 0;
+  try {
+    n = std::stoul(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty() || text[0] == '-' || n > max)
+    throw UsageError(option + " expects an integer from 0 to " + std::to_string(max) + ", got '" +
+                     text + "'");
+  return unsigned(n);
 }
 
 } // namespace pm

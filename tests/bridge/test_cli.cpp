@@ -107,7 +107,7 @@ TEST(BridgeCli, BadArgumentsExitWith1AndBadValuesWith2) {
   EXPECT_TRUE(has(r.err, "exactly one"));
   r = run({"forward", "--lattice", "hex2d", "--k", "abc", "--r0", "0.002", "--rho", "1"});
   EXPECT_EQ(r.code, 1); // usage error
-  EXPECT_TRUE(has(r.err, "not a number"));
+  EXPECT_TRUE(has(r.err, "--k expects a number, got 'abc'"));
   r = run({"forward", "--lattice", "square", "--k", "1", "--r0", "0.002", "--rho", "1"});
   EXPECT_EQ(r.code, 1); // usage error
   r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--pq",
