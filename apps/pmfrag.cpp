@@ -108,11 +108,7 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
   r.options.progress = isatty(STDERR_FILENO) != 0; // no carriage-return redraws in logs
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    auto value = [&]() -> std::string {
-      if (k + 1 >= args.size())
-        throw pm::UsageError(a + " needs a value");
-      return args[++k];
-    };
+    auto value = [&]() -> const std::string& { return pm::option_value(args, k); };
     if (a == "--out") {
       r.options.out_dir = value();
       r.out_given = true;
@@ -197,11 +193,7 @@ int cmd_fragments(const std::vector<std::string>& args) {
   std::vector<std::string> phases;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    auto value = [&]() -> std::string {
-      if (k + 1 >= args.size())
-        throw pm::UsageError(a + " needs a value");
-      return args[++k];
-    };
+    auto value = [&]() -> const std::string& { return pm::option_value(args, k); };
     if (a == "--at") {
       at = pm::option_number(a, value());
     } else if (a == "--rule") {

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
 
 #ifndef PMFRAG_REPORT_DIR
 #error "PMFRAG_REPORT_DIR (the folder holding pmfrag_report/) must be defined by the build"
@@ -47,9 +48,7 @@ std::string directory_argument(const std::vector<std::string>& args) {
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     if (a == "--out") {
-      if (k + 1 >= args.size())
-        throw pm::UsageError("--out needs a value");
-      ++k;
+      pm::option_value(args, k);
     } else if (!a.empty() && a[0] == '-') {
       throw pm::UsageError("unknown option '" + a + "' for report");
     } else if (dir.empty()) {

@@ -52,11 +52,7 @@ Options parse(const std::vector<std::string>& args) {
     throw pm::UsageError("fem: unknown mode '" + o.mode + "' (expected static or dynamic)");
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size())
-        throw pm::UsageError(a + ": missing value");
-      return args[++i];
-    };
+    auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
     if (a == "--out")
       o.out_dir = value();
     else if (a == "--refine")

@@ -669,11 +669,7 @@ int run_calibrate_command(const std::vector<std::string>& args, std::ostream& ou
   std::string path;
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
-    auto value = [&]() -> std::string {
-      if (k + 1 >= args.size())
-        throw pm::UsageError(a + " needs a value");
-      return args[++k];
-    };
+    auto value = [&]() -> const std::string& { return pm::option_value(args, k); };
     if (a == "--help" || a == "-h") {
       out << kCalibrateUsage;
       return 0;

@@ -30,11 +30,7 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
   bool out_given = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size())
-        throw pm::UsageError("validate: " + a + " needs a value");
-      return args[++i];
-    };
+    auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
     if (a == "--out") {
       opt.out_dir = value(), out_given = true;
     } else if (a == "--threads") {

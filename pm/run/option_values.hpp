@@ -6,10 +6,18 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "pm/errors.hpp"
 
 namespace pm {
+
+// The value after args[k] (the option), advancing k past it: "--out" must be followed by one.
+inline const std::string& option_value(const std::vector<std::string>& args, std::size_t& k) {
+  if (k + 1 >= args.size())
+    throw UsageError(args[k] + " needs a value");
+  return args[++k];
+}
 
 // A finite number ("1e-5"; not "1e-5s", "nan" or "inf").
 inline double option_number(const std::string& option, const std::string& text) {
