@@ -5,6 +5,11 @@
 // Which pairs are looked at is the Verlet list's business (contact_pair_list.hpp); this file
 // holds the contact law's forces and energy. Pairs whose bond is intact are skipped; broken
 // bonds therefore turn into contacts.
+//
+// Optional Coulomb friction (friction = mu > 0): each active pair carries a tangential
+// elastic displacement xi (the shear spring's history), F_t = -k_t xi on i (+k_t xi on j),
+// capped at mu F_n (the contact slips). The slip's dissipation is returned per step for the
+// ledger; k_t |xi|^2 / 2 is part of the contact energy. doc/model.md gives the algorithm.
 #pragma once
 
 #include <cstdint>
@@ -24,12 +29,16 @@ struct ContactSettings {
   ContactLaw law;              // activation r_a [m] and stiffness k_c [N/m]
   double candidate_radius = 0; // paper mode R [m]
   double skin = 0;             // Verlet skin [m]
+  double friction = 0;         // Coulomb coefficient mu >= 0 (0: frictionless, no history)
+  double tangential_ratio = 1; // k_t / k_c in (0, 1] (doc/case_file.md says why 1)
 };
 
 // Everything a Contacts object holds between steps (checkpoints; restored bitwise).
 struct ContactsState {
   ContactPairListState list;
   std::uint64_t active = 0;
+  // Friction: xi of each listed pair, aligned with list.pair_i [m]; empty when mu = 0.
+  std::vector<double> shear[3];
 };
 
 class Contacts {
@@ -37,9 +46,12 @@ public:
   Contacts() = default;
   Contacts(const ContactSettings& settings, const Particles& p, const BondSlots& slots);
 
-  // Adds contact forces to p.f (deterministic: pairs applied in list order).
-  void add_forces(Particles& p, const BondSlots& slots);
-  // Potential energy of the active contacts [J].
+  // Adds contact forces to p.f (deterministic: pairs applied in list order). With friction,
+  // advances the shear history by dt with the velocities in p.v (the drift's v(t + dt/2)
+  // inside a step; dt = 0 evaluates the forces without moving the history) and returns the
+  // energy the step's slips dissipated [J]; 0 without friction.
+  double add_forces(Particles& p, const BondSlots& slots, double dt);
+  // Potential energy of the active contacts [J], with k_t |xi|^2 / 2 of the shear springs.
   double energy(const Particles& p, const BondSlots& slots) const;
 
   const ContactSettings& settings() const { return settings_; }
@@ -48,6 +60,11 @@ public:
   std::size_t listed_pairs() const { return list_.size(); }
   std::size_t active_pairs() const { return active_; }
   std::size_t rebuilds() const { return list_.rebuilds(); }
+  bool friction() const { return settings_.friction > 0; }
+  double tangential_stiffness() const { return k_t_; } // k_t [N/m] (0 without friction)
+  // The shear history xi (dimension d) of the listed pairs, aligned with the list [m].
+  const std::vector<double>& shear(int d) const { return shear_[d]; }
+  const ContactPairList& list() const { return list_; }
 
   ContactsState save() const;
   void restore(const ContactsState& s);
@@ -56,6 +73,17 @@ private:
   ContactSettings settings_;
   ContactPairList list_;
   std::size_t active_ = 0;
+  // Friction only: k_t, the history aligned with the list, the list's (i, j) it is aligned
+  // with (kept to carry xi over a rebuild), and per-step scratch.
+  double k_t_ = 0;
+  std::vector<double> shear_[3];
+  std::vector<std::uint32_t> shear_i_, shear_j_;
+  std::vector<double> pair_force_[3], slip_energy_;
+  std::vector<std::uint8_t> active_flag_;
+
+  void add_frictionless_forces(Particles& p, const BondSlots& slots);
+  double add_frictional_forces(Particles& p, const BondSlots& slots, double dt);
+  double carry_history_over(); // after a rebuild; returns the energy of pairs that left
 };
 
 } // namespace pm

@@ -40,15 +40,21 @@ struct State {
   double broken_energy = 0; // bond energy carried off by broken bonds [J]
   double boundary_work = 0; // work done by prescribed motion [J]
   double damped_energy = 0; // energy taken out by local damping [J] (>= 0 on the whole)
+  double friction_energy = 0; // dissipated by contact friction slips [J] (>= 0 on the whole)
   std::uint64_t broken_bonds = 0;
 };
 
 struct EnergyLedger {
   double kinetic = 0, bond = 0, contact = 0, broken = 0, work = 0;
-  double damped = 0;  // dissipated by local damping (0 when off)
-  double initial = 0; // kinetic + bond + contact at t = 0
-  // kinetic + bond + contact + broken + damped - work - initial: zero up to integration error.
-  double residual() const { return kinetic + bond + contact + broken + damped - work - initial; }
+  double damped = 0;   // dissipated by local damping (0 when off)
+  double friction = 0; // dissipated by contact friction (0 when off); contact holds the
+                       // shear springs' k_t |xi|^2 / 2
+  double initial = 0;  // kinetic + bond + contact at t = 0
+  // kinetic + bond + contact + broken + damped + friction - work - initial: zero up to
+  // integration error.
+  double residual() const {
+    return kinetic + bond + contact + broken + damped + friction - work - initial;
+  }
 };
 
 } // namespace pm

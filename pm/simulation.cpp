@@ -144,8 +144,9 @@ void Simulation::compute_forces(double t) {
     case ForceSource::Bonds: // overwrites f, so it comes first
       compute_bond_forces(state_.slots, model_.classes, state_.particles, over_break_);
       break;
-    case ForceSource::Contacts:
-      contacts_.add_forces(state_.particles, state_.slots);
+    case ForceSource::Contacts: // in a step the friction history advances by dt
+      state_.friction_energy +=
+          contacts_.add_forces(state_.particles, state_.slots, in_step_ ? model_.dt : 0.0);
       break;
     case ForceSource::GroupForces:
       add_group_forces(t);
@@ -305,6 +306,7 @@ EnergyLedger Simulation::energy() const {
   e.broken = state_.broken_energy;
   e.work = state_.boundary_work;
   e.damped = state_.damped_energy;
+  e.friction = state_.friction_energy;
   e.initial = initial_energy_;
   return e;
 }

@@ -441,6 +441,16 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       c.skin = ct->number_or("skin", 0.3 * sp.r0, positive());
       // Absent: the stiffest bond at rest, resolved by build_model (0 marks the default).
       c.law.stiffness = ct->optional_number("stiffness", positive()).value_or(0.0);
+      // Coulomb friction; absent: exactly 0 and not written back (the resolved case of a
+      // frictionless run stays as it was).
+      c.friction = ct->optional_number("friction", non_negative()).value_or(0.0);
+      if (c.friction > 0) {
+        c.tangential_ratio = ct->number_or("tangential_ratio", 1.0, [](double v) {
+          return v > 0 && v <= 1 ? std::string() : std::string("a number in (0, 1] (k_t / k_c)");
+        });
+      } else if (ct->has("tangential_ratio")) {
+        ct->fail("tangential_ratio", "only used with friction > 0");
+      }
       ct->finish();
     }
   }

@@ -114,6 +114,15 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put_u64(g.get(), "active", k.active, path);
     put_u64(g.get(), "rebuilds", k.list.rebuilds, path);
   }
+  {
+    // Contact friction: the dissipated energy and each listed pair's shear history xi
+    // (aligned with /contacts/pair_i; empty datasets without friction).
+    const ContactsState& k = c.simulation.contacts;
+    Handle g = h5::create_group(file.get(), "friction", path);
+    put_f64(g.get(), "dissipated", s.friction_energy, path);
+    for (int d = 0; d < 3; ++d)
+      put(g.get(), std::string("shear_") + kXyz[d], k.shear[d], path);
+  }
   h5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "cannot flush the checkpoint");
   h5::check(file.close(), path, "cannot close the checkpoint");
 }
@@ -259,6 +268,18 @@ CheckpointData read_checkpoint(const std::string& path) {
     for (std::uint32_t q : cs.list.candidate)
       if (q >= n)
         throw std::runtime_error(path + ": /contacts/candidate names a particle out of range");
+    // /friction: absent in checkpoints written before contact friction (no history, nothing
+    // dissipated; a case with friction then refuses the checkpoint in Simulation::restore).
+    if (h5::link_exists(file.get(), "friction")) {
+      Handle fr = h5::open_group(file.get(), "friction", path);
+      s.friction_energy = h5::read_double_attribute(fr.get(), "dissipated", path, "/friction");
+      for (int d = 0; d < 3; ++d) {
+        cs.shear[d] = get<double>(fr.get(), std::string("shear_") + kXyz[d], path);
+        if (!cs.shear[d].empty())
+          expect(cs.shear[d].size(), cs.list.pair_i.size(),
+                 std::string("/friction/shear_") + kXyz[d]);
+      }
+    }
   } catch (const Error&) {
     throw;
   } catch (const std::runtime_error& e) {

@@ -33,6 +33,8 @@ void print_summary(const RunPlan& plan, const RunSummary& r, std::ostream& log) 
       << ", broken " << e.broken;
   if (e.damped != 0)
     log << ", damped " << e.damped;
+  if (e.friction != 0)
+    log << ", friction " << e.friction;
   log << ", work in " << e.work << ", balance residual " << e.residual() << " ("
       << e.residual() / energy_scale(e) << " of the energy scale)\n"
       << "  output: " << r.output_path << " (+ .xmf, _series.csv)\n";

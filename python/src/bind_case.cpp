@@ -92,6 +92,7 @@ py::dict energy_to_dict(const pm::EnergyLedger& e) {
   d["broken"] = e.broken;
   d["work"] = e.work;
   d["damped"] = e.damped;
+  d["friction"] = e.friction;
   d["initial"] = e.initial;
   d["residual"] = e.residual();
   d["scale"] = pm::energy_scale(e);
