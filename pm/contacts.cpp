@@ -135,8 +135,8 @@ double Contacts::add_frictional_forces(Particles& p, const BondSlots& slots, dou
       a2 += a[d] * a[d];
       du[d] = dt * (p.v[d][i] - p.v[d][j]);
     }
-    const bool touching =
-        r2 < ra2 && r2 > 0.0 && (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
+    const bool touching = r2 < ra2 && r2 > 0.0 &&
+                          (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
     if (!touching) {
       if (a2 > 0.0) { // the contact opened: the spring slips back to 0 (b = 0)
         double adu = 0;

@@ -37,9 +37,9 @@ struct State {
   BondSlots slots;
   double time = 0; // [s]
   std::uint64_t step = 0;
-  double broken_energy = 0; // bond energy carried off by broken bonds [J]
-  double boundary_work = 0; // work done by prescribed motion [J]
-  double damped_energy = 0; // energy taken out by local damping [J] (>= 0 on the whole)
+  double broken_energy = 0;   // bond energy carried off by broken bonds [J]
+  double boundary_work = 0;   // work done by prescribed motion [J]
+  double damped_energy = 0;   // energy taken out by local damping [J] (>= 0 on the whole)
   double friction_energy = 0; // dissipated by contact friction slips [J] (>= 0 on the whole)
   std::uint64_t broken_bonds = 0;
 };

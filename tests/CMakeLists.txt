@@ -9,6 +9,7 @@ pmfrag_add_test(test_heterogeneity SOURCES pm/test_heterogeneity.cpp LIBS pmfrag
 pmfrag_add_test(test_physics_options SOURCES pm/test_physics_options.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_physics_options PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_physics_options pmfrag)
+pmfrag_add_test(test_friction SOURCES pm/test_friction.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_fragments SOURCES pm/test_fragments.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_case_file SOURCES pm/test_case_file.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_golden SOURCES pm/test_golden.cpp LIBS pmfrag::pm)
