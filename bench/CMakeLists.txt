@@ -10,3 +10,7 @@ if(PMFRAG_BUILD_FEM)
   add_executable(bench_fem bench_fem.cpp)
   target_link_libraries(bench_fem PRIVATE pmfrag::fem pmfrag_options)
 endif()
+# Contact friction's cost: the same mid-run state stepped with and without friction.
+add_executable(bench_friction bench_friction.cpp)
+target_link_libraries(bench_friction PRIVATE pmfrag::pm pmfrag_options)
+target_compile_definitions(bench_friction PRIVATE PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

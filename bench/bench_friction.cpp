@@ -1,0 +1,144 @@
+// Cost of Coulomb friction on contacts (doc/benchmarks.md, "Contact friction").
+//
+//   bench_friction [--case FILE] [--until T] [--mu MU] [--reps N] [--threads LIST]
+//
+// Runs the case (default cases/drop_weight_hex.toml) without friction to t = T (default
+// 2e-5 s: the plate is crushing the ore, many contacts active), then steps copies of that
+// state, timed alone and alternating so that both see the same machine load:
+//   off   the case as given (friction = 0: the frictionless contact path);
+//   mu    the same state with [contacts] friction = MU (default 0.3) added to the case, its
+//         shear history starting from 0 at that state.
+// For each thread count: the median seconds per step over N repetitions (default 5) of
+// 200 steps each, and mu / off. /proc/loadavg is printed before and after. The friction
+// variant is set through the case text, so the program also builds against a tree without
+// friction (it then times `off` only), which is how the frictionless path is compared with
+// the code before friction existed.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pm/case/case_file.hpp"
+#include "pm/errors.hpp"
+#include "pm/run/run_plan.hpp"
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+std::string loadavg() {
+  std::ifstream in("/proc/loadavg");
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) {
+    std::fprintf(stderr, "bench_friction: cannot read %s\n", path.c_str());
+    std::exit(2);
+  }
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Seconds per step of `steps` steps of a copy of sim.
+double time_steps(const pm::Simulation& sim, int steps) {
+  pm::Simulation copy = sim;
+  copy.step(); // warm
+  const double t0 = now();
+  for (int s = 0; s < steps; ++s)
+    copy.step();
+  return (now() - t0) / steps;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::string file = std::string(PMFRAG_SOURCE_DIR) + "/cases/drop_weight_hex.toml";
+  double until = 2e-5, mu = 0.3;
+  int reps = 5, steps = 200;
+  std::vector<int> threads = {1, 2};
+  for (int a = 1; a + 1 < argc; a += 2) {
+    const std::string key = argv[a], value = argv[a + 1];
+    if (key == "--case")
+      file = value;
+    else if (key == "--until")
+      until = std::stod(value);
+    else if (key == "--mu")
+      mu = std::stod(value);
+    else if (key == "--reps")
+      reps = std::stoi(value);
+    else if (key == "--threads") {
+      threads.clear();
+      std::stringstream s(value);
+      for (std::string t; std::getline(s, t, ',');)
+        threads.push_back(std::stoi(t));
+    } else {
+      std::fprintf(stderr, "bench_friction: unknown option %s\n", key.c_str());
+      return 2;
+    }
+  }
+  const std::string text = read_text(file);
+  std::printf("bench_friction: %s to t = %g s, mu = %g, %d reps of %d steps\nloadavg before: %s\n",
+              file.c_str(), until, mu, reps, steps, loadavg().c_str());
+
+  pm::RunPlan plan = pm::make_run_plan(pm::read_case_text(text, file));
+  pm::Simulation& sim = *plan.simulation;
+  if (sim.contacts().settings().mode == pm::ContactMode::Off) {
+    std::fprintf(stderr, "bench_friction: the case has no contacts\n");
+    return 2;
+  }
+  while (sim.state().time < until)
+    sim.step();
+
+  // The same state under the friction variant of the case (same dt: the same case).
+  std::optional<pm::Simulation> with_mu;
+  const auto at = text.find("[contacts]");
+  if (at != std::string::npos) {
+    std::string t = text;
+    t.insert(at + std::string("[contacts]").size(), "\nfriction = " + std::to_string(mu));
+    try {
+      pm::RunPlan fp = pm::make_run_plan(pm::read_case_text(t, file));
+      pm::Model model = fp.simulation->model();
+      model.dt = sim.model().dt;
+      with_mu.emplace(std::move(model), sim.state());
+    } catch (const pm::Error& e) {
+      std::printf("friction variant not available in this build: %s\n", e.what());
+    }
+  }
+  std::printf("%zu particles, %zu listed contact pairs, %zu active, dt %.4g s\n",
+              sim.state().particles.size(), sim.contacts().listed_pairs(),
+              sim.contacts().active_pairs(), sim.model().dt);
+
+  std::printf("%8s %14s %14s %8s\n", "threads", "off [s/step]", "mu [s/step]", "mu/off");
+  for (int n : threads) {
+    omp_set_num_threads(n);
+    std::vector<double> off, on;
+    for (int r = 0; r < reps; ++r) {
+      off.push_back(time_steps(sim, steps));
+      if (with_mu)
+        on.push_back(time_steps(*with_mu, steps));
+    }
+    const double a = median(off), b = median(on);
+    std::printf("%8d %14.4g %14.4g %8.3f\n", n, a, b, with_mu ? b / a : 0.0);
+  }
+  std::printf("loadavg after: %s\n", loadavg().c_str());
+  return 0;
+}
