@@ -110,10 +110,11 @@ int main(int argc, char** argv) {
 
   // The same state under the friction variant of the case (same dt: the same case).
   std::optional<pm::Simulation> with_mu;
-  const auto at = text.find("[contacts]");
+  const std::string header = "\n[contacts]"; // the table's line, not a mention in a comment
+  const auto at = text.find(header);
   if (at != std::string::npos) {
     std::string t = text;
-    t.insert(at + std::string("[contacts]").size(), "\nfriction = " + std::to_string(mu));
+    t.insert(at + header.size(), "\nfriction = " + std::to_string(mu));
     try {
       pm::RunPlan fp = pm::make_run_plan(pm::read_case_text(t, file));
       pm::Model model = fp.simulation->model();

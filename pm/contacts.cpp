@@ -116,11 +116,13 @@ double Contacts::add_frictional_forces(Particles& p, const BondSlots& slots, dou
   const double ra2 = law.activation * law.activation, mu = settings_.friction, kt = k_t_;
   const std::size_t np = list_.size();
   const int D = p.dim;
-  active_flag_.assign(np, 0);
-  slip_energy_.assign(np, 0.0);
+  // flag per pair: 0 nothing to do, 1 touching (force and slip[k]), 2 opened (slip[k] only);
+  // slip[k] and the pair force are written only where the flag says, and read only there.
+  active_flag_.resize(np);
+  slip_energy_.resize(np);
   for (int d = 0; d < D; ++d)
     pair_force_[d].resize(np);
-  std::uint8_t* active = active_flag_.data();
+  std::uint8_t* flag = active_flag_.data();
   double* slip = slip_energy_.data();
   double* xi[3] = {shear_[0].data(), shear_[1].data(), shear_[2].data()};
   double* fk[3] = {pair_force_[0].data(), pair_force_[1].data(), pair_force_[2].data()};
@@ -133,22 +135,27 @@ double Contacts::add_frictional_forces(Particles& p, const BondSlots& slots, dou
       r2 += e[d] * e[d];
       a[d] = xi[d][k];
       a2 += a[d] * a[d];
-      du[d] = dt * (p.v[d][i] - p.v[d][j]);
     }
     const bool touching = r2 < ra2 && r2 > 0.0 &&
                           (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
-    if (!touching) {
-      if (a2 > 0.0) { // the contact opened: the spring slips back to 0 (b = 0)
-        double adu = 0;
-        for (int d = 0; d < D; ++d) {
-          adu += a[d] * du[d];
-          xi[d][k] = 0.0;
-        }
-        slip[k] = 0.5 * kt * (adu + a2);
-      }
+    if (!touching && a2 == 0.0) { // most listed pairs: apart, no history
+      flag[k] = 0;
       continue;
     }
-    active[k] = 1;
+    for (int d = 0; d < D; ++d)
+      du[d] = dt * (p.v[d][i] - p.v[d][j]);
+    if (!touching) { // the contact opened: the spring slips back to 0 (b = 0)
+      double adu = 0;
+      for (int d = 0; d < D; ++d) {
+        adu += a[d] * du[d];
+        xi[d][k] = 0.0;
+      }
+      slip[k] = 0.5 * kt * (adu + a2);
+      flag[k] = 2;
+      continue;
+    }
+    flag[k] = 1;
+    slip[k] = 0.0;
     const double r = std::sqrt(r2), fn = law.force(r);
     double n[3] = {0, 0, 0}, an = 0, dun = 0;
     for (int d = 0; d < D; ++d) {
@@ -187,8 +194,10 @@ double Contacts::add_frictional_forces(Particles& p, const BondSlots& slots, dou
   }
   double dissipated = 0.0;
   for (std::size_t k = 0; k < np; ++k) {
+    if (flag[k] == 0)
+      continue;
     dissipated += slip[k]; // fixed order
-    if (!active[k])
+    if (flag[k] != 1)
       continue;
     const std::uint32_t i = pair_i[k], j = pair_j[k];
     for (int d = 0; d < D; ++d) {
