@@ -60,7 +60,7 @@ public:
   std::size_t listed_pairs() const { return list_.size(); }
   std::size_t active_pairs() const { return active_; }
   std::size_t rebuilds() const { return list_.rebuilds(); }
-  bool friction() const { return settings_.friction > 0; }
+  bool friction() const { return settings_.mode != ContactMode::Off && settings_.friction > 0; }
   double tangential_stiffness() const { return k_t_; } // k_t [N/m] (0 without friction)
   // The shear history xi (dimension d) of the listed pairs, aligned with the list [m].
   const std::vector<double>& shear(int d) const { return shear_[d]; }
