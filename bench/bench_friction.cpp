@@ -8,17 +8,19 @@
 //   off   the case as given (friction = 0: the frictionless contact path);
 //   mu    the same state with [contacts] friction = MU (default 0.3) added to the case, its
 //         shear history starting from 0 at that state.
-// For each thread count: the median seconds per step over N repetitions (default 5) of
-// 200 steps each, and mu / off. /proc/loadavg is printed before and after. The friction
-// variant is set through the case text, so the program also builds against a tree without
-// friction (it then times `off` only), which is how the frictionless path is compared with
-// the code before friction existed.
+// For each thread count: the median wall and process-CPU seconds per step over N
+// repetitions (default 5) of 200 steps each, and mu / off (CPU time: the time the process
+// ran, less sensitive to a loaded machine; with 2 threads it includes OpenMP's spin-waits).
+// /proc/loadavg is printed before and after. The friction variant is set through the case text, so
+// the program also builds against a tree without friction (it then times `off` only), which is how
+// the frictionless path is compared with the code before friction existed.
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -33,6 +35,14 @@ namespace {
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of the whole process (all threads): on a loaded machine the time we were
+// actually running, which the wall clock is not.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 std::string loadavg() {
@@ -58,14 +68,18 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-// Seconds per step of `steps` steps of a copy of sim.
-double time_steps(const pm::Simulation& sim, int steps) {
+struct PerStep {
+  double wall = 0, cpu = 0; // [s/step]
+};
+
+// Wall and CPU seconds per step of `steps` steps of a copy of sim.
+PerStep time_steps(const pm::Simulation& sim, int steps) {
   pm::Simulation copy = sim;
   copy.step(); // warm
-  const double t0 = now();
+  const double t0 = now(), c0 = cpu_now();
   for (int s = 0; s < steps; ++s)
     copy.step();
-  return (now() - t0) / steps;
+  return {(now() - t0) / steps, (cpu_now() - c0) / steps};
 }
 
 } // namespace
@@ -128,17 +142,24 @@ int main(int argc, char** argv) {
               sim.state().particles.size(), sim.contacts().listed_pairs(),
               sim.contacts().active_pairs(), sim.model().dt);
 
-  std::printf("%8s %14s %14s %8s\n", "threads", "off [s/step]", "mu [s/step]", "mu/off");
+  std::printf("%8s %14s %14s %8s %16s %16s %8s\n", "threads", "off [s/step]", "mu [s/step]",
+              "mu/off", "off [cpu s/step]", "mu [cpu s/step]", "mu/off");
   for (int n : threads) {
     omp_set_num_threads(n);
-    std::vector<double> off, on;
+    std::vector<double> off, on, off_cpu, on_cpu;
     for (int r = 0; r < reps; ++r) {
-      off.push_back(time_steps(sim, steps));
-      if (with_mu)
-        on.push_back(time_steps(*with_mu, steps));
+      const PerStep a = time_steps(sim, steps);
+      off.push_back(a.wall);
+      off_cpu.push_back(a.cpu);
+      if (with_mu) {
+        const PerStep b = time_steps(*with_mu, steps);
+        on.push_back(b.wall);
+        on_cpu.push_back(b.cpu);
+      }
     }
-    const double a = median(off), b = median(on);
-    std::printf("%8d %14.4g %14.4g %8.3f\n", n, a, b, with_mu ? b / a : 0.0);
+    const double a = median(off), b = median(on), ac = median(off_cpu), bc = median(on_cpu);
+    std::printf("%8d %14.4g %14.4g %8.3f %16.4g %16.4g %8.3f\n", n, a, b, with_mu ? b / a : 0.0, ac,
+                bc, with_mu ? bc / ac : 0.0);
   }
   std::printf("loadavg after: %s\n", loadavg().c_str());
   return 0;

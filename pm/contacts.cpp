@@ -41,15 +41,9 @@ double Contacts::add_forces(Particles& p, const BondSlots& slots, double dt) {
   if (settings_.mode == ContactMode::Off)
     return 0.0;
   const bool rebuilt = list_.update(p, slots);
-  if (!friction()) {
-    add_frictionless_forces(p, slots);
-    return 0.0;
-  }
-  const double lost = rebuilt ? carry_history_over() : 0.0;
-  return lost + add_frictional_forces(p, slots, dt);
-}
-
-void Contacts::add_frictionless_forces(Particles& p, const BondSlots& slots) {
+  if (friction())
+    return (rebuilt ? carry_history_over() : 0.0) + add_frictional_forces(p, slots, dt);
+  // Frictionless: the contact law alone.
   const std::uint32_t* pair_i = list_.pair_i().data();
   const std::uint32_t* pair_j = list_.pair_j().data();
   const std::uint32_t* pair_slot = list_.pair_slot().data();
@@ -87,6 +81,7 @@ void Contacts::add_frictionless_forces(Particles& p, const BondSlots& slots) {
     }
     ++active_;
   }
+  return 0.0;
 }
 
 // Coulomb friction, per listed pair k (i < j), e = x_i - x_j, n = e / r, on an active pair:

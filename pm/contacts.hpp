@@ -81,7 +81,6 @@ private:
   std::vector<double> pair_force_[3], slip_energy_;
   std::vector<std::uint8_t> active_flag_;
 
-  void add_frictionless_forces(Particles& p, const BondSlots& slots);
   double add_frictional_forces(Particles& p, const BondSlots& slots, double dt);
   double carry_history_over(); // after a rebuild; returns the energy of pairs that left
 };
