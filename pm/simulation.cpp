@@ -364,6 +364,11 @@ void Simulation::restore(SimulationSnapshot s) {
   for (std::uint8_t c : s.state.slots.bond_class)
     if (c >= model_.classes.size())
       throw ModelError("the checkpoint holds a bond class this model does not have");
+  if (contacts_.friction())
+    for (int d = 0; d < 3; ++d)
+      if (s.contacts.shear[d].size() != s.contacts.list.pair_i.size())
+        throw ModelError("the checkpoint holds no friction history, but this case has contact "
+                         "friction ([contacts] friction)");
   state_ = std::move(s.state);
   initial_energy_ = s.initial_energy;
   constrained_force_before_ = std::move(s.constrained_force_before);

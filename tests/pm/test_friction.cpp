@@ -415,7 +415,9 @@ TEST(Friction, CheckpointRestartIsBitwise) {
   // A frictionless snapshot cannot continue a case with friction (it has no history).
   pm::Simulation frictionless = make_sim(oblique_platen(0.0, 0.05), 0.3);
   pm::Simulation c = make_sim(spec, 0.3);
+  frictionless.step();
   EXPECT_THROW(c.restore(frictionless.snapshot()), pm::ModelError);
+  EXPECT_EQ(c.state().step, 0u) << "a refused checkpoint leaves the simulation as it was";
 }
 
 // mu = 0 is the frictionless code path: no history is kept and the step is today's (the
