@@ -17,11 +17,25 @@
 // /proc/loadavg before and after are printed. The OpenMP wait policy is pmfrag's default
 // (pm::apply_default_wait_policy) unless OMP_WAIT_POLICY or GOMP_SPINCOUNT is set.
 //
+// --laws L1,L2,...: the same lattice with several law layouts (bond kernel "fixed" against
+// "mixed", doc/benchmarks.md "Mixed force laws"), every bond at the same k:
+//   single   every bond (7,14) (the default, the only layout without --laws);
+//   regions  the drop-weight case's three laws laid out like its specimen: "plate" (7,14)
+//            in the bottom and top 15 % of the height (z in 3-D), "ore" (3,5) between, (2,10)
+//            across the two interfaces;
+//   composite four laws: three equal bands (7,14), (3,5), (5,10) with (2,10) interfaces;
+//   checker  the drop-weight laws in alternating columns one site wide (x stripes of r0 in
+//            hex, of the cubic cell a in BCC): the worst case, every 8-particle chunk mixes.
+// Each layout is timed interleaved with the others (same background) and, besides the
+// step, its bond kernel alone (pm::compute_bond_forces on the thermal state, particle-
+// evaluations/s); the table gives both as ratios to "single" at the same thread count.
+//
 // Usage: bench_lattice [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5]
-//                      [--threads 1,2,2t] [--loaded]
+//                      [--threads 1,2,2t] [--loaded] [--jitter F]
+//                      [--laws single,regions,composite,checker]
 // "2t" is 2 threads with the runner's adaptive thread count (pm::ThreadTuner, fresh for each
 // timing, as in a new run): what `pmfrag run` does by default.
-// Prints a table and one "RESULT key=value ..." line per (case, threads, load).
+// Prints a table and one "RESULT key=value ..." line per (case, layout, threads, load).
 #include <omp.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -34,6 +48,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <random>
 #include <sstream>
 #include <string>
@@ -64,23 +79,66 @@ struct Case {
   double n_target;
 };
 
-pm::BondTypeSpec bond_type(bool bcc) {
+pm::BondTypeSpec bond_type(bool bcc, const std::string& a = "rock", const std::string& b2 = "rock",
+                           int p = 7, int q = 14) {
   pm::BondTypeSpec b;
-  b.name = "rock-rock";
-  b.phase_a = b.phase_b = "rock";
-  b.nearest.p = 7;
-  b.nearest.q = 14;
+  b.name = a + "-" + b2;
+  b.phase_a = a;
+  b.phase_b = b2;
+  b.nearest.p = p;
+  b.nearest.q = q;
   b.nearest.k = kK;
   if (bcc)
-    b.next = pm::ShellLawSpec{7, 14, 0.5 * kK, std::nullopt};
+    b.next = pm::ShellLawSpec{p, q, 0.5 * kK, std::nullopt};
   b.rule = pm::BreakRule::PeakForce;
   return b;
+}
+
+// The --laws layouts (see the header): phases, their bond types and where they sit. The
+// specimen spans [0, ext[0]] x [0, ext[1]] (x [0, ext[2]]); `cell` is the column width of
+// "checker" (r0 in hex, a in BCC), whose stripes [(u - 1/4) cell, (u + 3/4) cell) hold the
+// sites at x = u cell and u cell + cell/2.
+void apply_layout(pm::ModelSpec& s, const std::string& layout, const double ext[3], double cell) {
+  if (layout == "single")
+    return;
+  const bool bcc = s.specimen.lattice == pm::LatticeKind::Bcc3D;
+  const int dim = bcc ? 3 : 2, up = dim - 1; // the axis of the bands: y in 2-D, z in 3-D
+  auto band = [&](double lo, double hi) {
+    pm::Vec3 a{-1, -1, -1}, b{1e3, 1e3, 1e3};
+    a[up] = lo;
+    b[up] = hi;
+    return pm::make_box(dim, a, b);
+  };
+  const double H = ext[up];
+  s.phases = {{"plate", kRho}, {"ore", kRho}};
+  s.specimen.base_phase = "ore";
+  s.specimen.inclusions.clear();
+  s.bond_types = {bond_type(bcc, "plate", "plate", 7, 14), bond_type(bcc, "ore", "ore", 3, 5),
+                  bond_type(bcc, "plate", "ore", 2, 10)};
+  if (layout == "regions") {
+    s.specimen.inclusions = {{band(-1, 0.15 * H), "plate"}, {band(0.85 * H, H + 1), "plate"}};
+  } else if (layout == "composite") {
+    s.phases.push_back({"third", kRho});
+    s.bond_types.push_back(bond_type(bcc, "third", "third", 5, 10));
+    s.bond_types.push_back(bond_type(bcc, "plate", "third", 2, 10));
+    s.bond_types.push_back(bond_type(bcc, "ore", "third", 2, 10));
+    s.specimen.inclusions = {{band(-1, H / 3), "plate"}, {band(2 * H / 3, H + 1), "third"}};
+  } else if (layout == "checker") {
+    for (long u = 1; (double(u) - 0.25) * cell < ext[0] + cell; u += 2)
+      s.specimen.inclusions.push_back({pm::make_box(dim, {(double(u) - 0.25) * cell, -1, -1},
+                                                    {(double(u) + 0.75) * cell, 1e3, 1e3}),
+                                       "plate"});
+  } else {
+    std::fprintf(stderr, "unknown law layout %s (single, regions, composite, checker)\n",
+                 layout.c_str());
+    std::exit(2);
+  }
 }
 
 // Hex: C columns x R rows with C r0 ~ R (sqrt(3)/2) r0 and C R ~ N. Box width (C - 1/2) r0
 // holds C sites in even and odd rows alike; this reproduces the peers' N exactly
 // (10044, 99960, 999894). BCC: a cube of m^3 cells, 2 m^3 sites.
-pm::ModelSpec make_spec(const Case& c) {
+pm::ModelSpec make_spec(const Case& c, const std::string& layout) {
   pm::ModelSpec s;
   s.specimen.r0 = kR0;
   s.specimen.base_phase = "rock";
@@ -94,6 +152,8 @@ pm::ModelSpec make_spec(const Case& c) {
     s.specimen.shape =
         pm::make_box(2, {0, 0, 0}, {(double(cols) - 0.5) * kR0, (double(rows) - 0.75) * h, 0});
     s.bond_types = {bond_type(false)};
+    const double ext[3] = {(double(cols) - 0.5) * kR0, (double(rows) - 0.75) * h, 0};
+    apply_layout(s, layout, ext, kR0);
   } else {
     const double a = 2.0 * kR0 / std::sqrt(3.0);
     const long m = std::lround(std::cbrt(c.n_target / 2.0));
@@ -101,6 +161,8 @@ pm::ModelSpec make_spec(const Case& c) {
     s.specimen.lattice = pm::LatticeKind::Bcc3D;
     s.specimen.shape = pm::make_box(3, {0, 0, 0}, {edge, edge, edge});
     s.bond_types = {bond_type(true)};
+    const double ext[3] = {edge, edge, edge};
+    apply_layout(s, layout, ext, a);
   }
   return s;
 }
@@ -113,11 +175,11 @@ pm::ModelSpec make_spec(const Case& c) {
 // kernel's per-bond rest-length path; 0 (default): the regular lattice.
 double g_jitter = 0.0;
 
-pm::CaseFile make_case(const Case& c) {
+pm::CaseFile make_case(const Case& c, const std::string& layout) {
   pm::CaseFile cf;
   cf.name = "bench_" + c.name;
-  cf.path = "bench_lattice:" + c.name;
-  cf.model = make_spec(c);
+  cf.path = "bench_lattice:" + c.name + ":" + layout;
+  cf.model = make_spec(c, layout);
   cf.model.site_jitter = {g_jitter, kSeed};
   const double t = c.lattice == "hex2d" ? kR0 : 1.0;
   const double m = kRho * (pm::site_measure(cf.model.specimen.lattice, kR0) * t);
@@ -287,6 +349,10 @@ std::vector<std::string> split(const std::string& s) {
 
 struct Row {
   std::string name;
+  std::string layout; // --laws
+  std::string kernel; // Simulation::kernel_name
+  double kernel_rate; // bond kernel alone, median particle-evaluations/s
+  double kernel_cpu;  // the same per CPU-second of our threads x threads (robust to load)
   std::size_t n;
   int threads;
   bool loaded;
@@ -317,6 +383,7 @@ int main(int argc, char** argv) {
   double seconds = 1.0;
   std::vector<std::string> case_names = {"hex1e4", "hex1e5", "hex1e6", "bcc1e5"};
   std::vector<int> thread_counts = {1, 2}; // -2: "2t"
+  std::vector<std::string> layouts = {"single"};
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     auto next = [&]() -> std::string {
@@ -340,10 +407,13 @@ int main(int argc, char** argv) {
       with_load = true;
     else if (arg == "--jitter")
       g_jitter = std::stod(next());
+    else if (arg == "--laws")
+      layouts = split(next());
     else {
       std::fprintf(stderr,
                    "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] "
-                   "[--threads 1,2,2t] [--loaded] [--jitter F]\n",
+                   "[--threads 1,2,2t] [--loaded] [--jitter F] "
+                   "[--laws single,regions,composite,checker]\n",
                    argv[0]);
       return 2;
     }
@@ -378,71 +448,110 @@ int main(int argc, char** argv) {
       return 2;
     }
     const Case& c = *it;
-    pm::RunPlan plan = pm::make_run_plan(make_case(c));
-    pm::Simulation& sim = *plan.simulation;
-    const pm::StableStep st = plan.time_step.stable;
-    // Forces at t = 0 do not depend on v, so setting v after the plan is built gives the
-    // same trajectory as setting it before.
-    thermal_velocities(sim.mutable_state());
-    const std::size_t n = sim.state().particles.size();
-    const Footprint fp = footprint(sim);
-    const double bpp = double(fp.total()) / double(n);
-    auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
-    std::printf("# %s: N = %zu, lattice %s, kernel %s (Simulation::kernel_name) / %s "
-                "(pm::bond_kernel_isa), dt = %.6e s (%.3f of the Gershgorin "
-                "bound %.4e s), "
-                "%.1f B/particle (x %.1f v %.1f f %.1f tags %.1f neighbour %.1f class %.1f initial "
-                "%.1f groups %.1f)\n",
-                c.name.c_str(), n, c.lattice.c_str(), sim.kernel_name(), pm::bond_kernel_isa(),
-                sim.model().dt, sim.model().dt / st.bound, st.bound, bpp, per(fp.x), per(fp.v),
-                per(fp.f), per(fp.tags), per(fp.neighbour), per(fp.bond_class), per(fp.initial),
-                per(fp.groups));
+    // One simulation per law layout, all timed in the same repetitions.
+    struct Layout {
+      std::string name;
+      pm::RunPlan plan;
+      long steps = 0, calls = 0; // timed steps, timed kernel calls
+    };
+    std::vector<Layout> lays;
+    for (const std::string& layout : layouts)
+      lays.push_back({layout, pm::make_run_plan(make_case(c, layout))});
+    for (Layout& lay : lays) {
+      pm::Simulation& sim = *lay.plan.simulation;
+      const pm::StableStep st = lay.plan.time_step.stable;
+      // Forces at t = 0 do not depend on v, so setting v after the plan is built gives the
+      // same trajectory as setting it before.
+      thermal_velocities(sim.mutable_state());
+      const std::size_t n = sim.state().particles.size();
+      const Footprint fp = footprint(sim);
+      const double bpp = double(fp.total()) / double(n);
+      auto per = [n](std::size_t nbytes) { return double(nbytes) / double(n); };
+      std::printf("# %s, laws %s: N = %zu, lattice %s, %zu bond classes, kernel %s "
+                  "(Simulation::kernel_name) / %s (pm::bond_kernel_isa), dt = %.6e s (%.3f of "
+                  "the Gershgorin bound %.4e s), %.1f B/particle (x %.1f v %.1f f %.1f tags %.1f "
+                  "neighbour %.1f class %.1f initial %.1f groups %.1f)\n",
+                  c.name.c_str(), lay.name.c_str(), n, c.lattice.c_str(),
+                  sim.model().classes.size() - 1, sim.kernel_name(), pm::bond_kernel_isa(),
+                  sim.model().dt, sim.model().dt / st.bound, st.bound, bpp, per(fp.x), per(fp.v),
+                  per(fp.f), per(fp.tags), per(fp.neighbour), per(fp.bond_class), per(fp.initial),
+                  per(fp.groups));
 
-    // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
-    long probe = std::max(2L, long(2e6 / double(n)));
-    double t = run_steps(sim, probe, 1).wall;
-    while (t < 0.2) {
-      probe *= 2;
-      t = run_steps(sim, probe, 1).wall;
-    }
-    for (int th : thread_counts) // warm the thread pool at each count
-      run_steps(sim, std::max(1L, probe / 4), th);
-    const long steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
-
-    // Repetitions interleaved over thread counts, so background load hits all alike.
-    // Rate per CPU-second of our threads: a check of how much descheduling (background load)
-    // cost; equal to the wall-clock rate on a quiet machine.
-    const std::size_t nk = thread_counts.size() * scenarios.size();
-    std::vector<std::vector<double>> rate(nk), bg(nk), cpu_rate(nk), comp(nk);
-    for (int r = 0; r < reps; ++r)
-      for (std::size_t k = 0; k < thread_counts.size(); ++k)
-        for (std::size_t l = 0; l < scenarios.size(); ++l) {
-          const std::size_t kl = k * scenarios.size() + l;
-          Competitor competitor;
-          if (scenarios[l])
-            competitor = start_competitor();
-          const Timing tm = run_steps(sim, steps, thread_counts[k]);
-          if (scenarios[l])
-            comp[kl].push_back(stop_competitor(competitor));
-          rate[kl].push_back(double(n) * double(steps) / tm.wall);
-          bg[kl].push_back(tm.bg_pct);
-          cpu_rate[kl].push_back(double(n) * double(steps) * std::abs(thread_counts[k]) / tm.cpu);
-        }
-    const std::string health = sim.health_check();
-    const std::uint64_t broken = sim.state().broken_bonds;
-    if (!health.empty() || broken != 0) {
-      std::fprintf(stderr, "%s: unhealthy run (%s), %llu broken bonds\n", c.name.c_str(),
-                   health.c_str(), (unsigned long long)broken);
-      ++failures;
-    }
-    for (std::size_t l = 0; l < scenarios.size(); ++l)
-      for (std::size_t k = 0; k < thread_counts.size(); ++k) {
-        const std::size_t kl = k * scenarios.size() + l;
-        const auto [lo, hi] = std::minmax_element(rate[kl].begin(), rate[kl].end());
-        rows.push_back({c.name, n, thread_counts[k], scenarios[l], steps, reps, median(rate[kl]),
-                        *lo, *hi, bpp, *std::max_element(bg[kl].begin(), bg[kl].end()),
-                        median(cpu_rate[kl]), comp[kl].empty() ? 0.0 : median(comp[kl])});
+      // Warm-up (caches, page faults, clocks), then size the timed runs to >= `seconds`.
+      long probe = std::max(2L, long(2e6 / double(n)));
+      double t = run_steps(sim, probe, 1).wall;
+      while (t < 0.2) {
+        probe *= 2;
+        t = run_steps(sim, probe, 1).wall;
       }
+      for (int th : thread_counts) // warm the thread pool at each count
+        run_steps(sim, std::max(1L, probe / 4), th);
+      lay.steps = std::max(1L, long(std::ceil(seconds * double(probe) / t)));
+      // The kernel alone: about half the step's timed duration.
+      lay.calls = std::max(1L, lay.steps / 2);
+    }
+
+    // Repetitions interleaved over layouts and thread counts, so background load hits all
+    // alike. Rate per CPU-second of our threads: a check of how much descheduling
+    // (background load) cost; equal to the wall-clock rate on a quiet machine.
+    const std::size_t nk = lays.size() * thread_counts.size() * scenarios.size();
+    std::vector<std::vector<double>> rate(nk), krate(nk), kcpu(nk), bg(nk), cpu_rate(nk), comp(nk);
+    auto key = [&](std::size_t y, std::size_t k, std::size_t l) {
+      return (y * thread_counts.size() + k) * scenarios.size() + l;
+    };
+    for (int r = 0; r < reps; ++r)
+      for (std::size_t y = 0; y < lays.size(); ++y)
+        for (std::size_t k = 0; k < thread_counts.size(); ++k)
+          for (std::size_t l = 0; l < scenarios.size(); ++l) {
+            pm::Simulation& sim = *lays[y].plan.simulation;
+            const std::size_t n = sim.state().particles.size();
+            const long steps = lays[y].steps;
+            const std::size_t kl = key(y, k, l);
+            Competitor competitor;
+            if (scenarios[l])
+              competitor = start_competitor();
+            const Timing tm = run_steps(sim, steps, thread_counts[k]);
+            // The bond kernel alone on the current (thermal, intact) state, on a copy.
+            omp_set_num_threads(std::abs(thread_counts[k]));
+            pm::Particles p = sim.state().particles;
+            std::vector<std::uint8_t> over;
+            const double kc0 = process_cpu_seconds();
+            const auto k0 = std::chrono::steady_clock::now();
+            for (long call = 0; call < lays[y].calls; ++call)
+              pm::compute_bond_forces(sim.state().slots, sim.model().classes, p, over);
+            const double kt =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count();
+            const double kc = process_cpu_seconds() - kc0;
+            if (scenarios[l])
+              comp[kl].push_back(stop_competitor(competitor));
+            rate[kl].push_back(double(n) * double(steps) / tm.wall);
+            krate[kl].push_back(double(n) * double(lays[y].calls) / kt);
+            kcpu[kl].push_back(double(n) * double(lays[y].calls) * std::abs(thread_counts[k]) / kc);
+            bg[kl].push_back(tm.bg_pct);
+            cpu_rate[kl].push_back(double(n) * double(steps) * std::abs(thread_counts[k]) / tm.cpu);
+          }
+    for (std::size_t y = 0; y < lays.size(); ++y) {
+      const pm::Simulation& sim = *lays[y].plan.simulation;
+      const std::size_t n = sim.state().particles.size();
+      const double bpp = double(footprint(sim).total()) / double(n);
+      const std::string health = sim.health_check();
+      const std::uint64_t broken = sim.state().broken_bonds;
+      if (!health.empty() || broken != 0) {
+        std::fprintf(stderr, "%s, laws %s: unhealthy run (%s), %llu broken bonds\n", c.name.c_str(),
+                     lays[y].name.c_str(), health.c_str(), (unsigned long long)broken);
+        ++failures;
+      }
+      for (std::size_t l = 0; l < scenarios.size(); ++l)
+        for (std::size_t k = 0; k < thread_counts.size(); ++k) {
+          const std::size_t kl = key(y, k, l);
+          const auto [lo, hi] = std::minmax_element(rate[kl].begin(), rate[kl].end());
+          rows.push_back({c.name, lays[y].name, sim.kernel_name(), median(krate[kl]),
+                          median(kcpu[kl]), n, thread_counts[k], scenarios[l], lays[y].steps, reps,
+                          median(rate[kl]), *lo, *hi, bpp,
+                          *std::max_element(bg[kl].begin(), bg[kl].end()), median(cpu_rate[kl]),
+                          comp[kl].empty() ? 0.0 : median(comp[kl])});
+        }
+    }
     std::fflush(stdout);
   }
 
@@ -450,13 +559,30 @@ int main(int argc, char** argv) {
   std::printf("\n# /proc/loadavg before: %s; after: %s\n", load_before.c_str(), load_after.c_str());
   auto one_thread = [&](const Row& r) {
     for (const Row& o : rows)
-      if (o.name == r.name && o.loaded == r.loaded && o.threads == 1)
+      if (o.name == r.name && o.layout == r.layout && o.loaded == r.loaded && o.threads == 1)
         return o.med;
     return 0.0;
   };
-  std::printf("\n| lattice | N | load | threads | steps | median particle-steps/s | min | max | "
-              "B/particle | vs 1 thread, same load | bg CPU %% (max) | competitor CPU %% |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  // The single-law row of the same lattice, load and threads (if it was timed).
+  auto single = [&](const Row& r) -> const Row* {
+    for (const Row& o : rows)
+      if (o.name == r.name && o.layout == "single" && o.loaded == r.loaded &&
+          o.threads == r.threads)
+        return &o;
+    return nullptr;
+  };
+  auto ratio = [](double a, const Row* b, double Row::*field) {
+    char buf[32] = "-";
+    if (b && b->*field > 0)
+      std::snprintf(buf, sizeof buf, "%.2fx", a / (b->*field));
+    return std::string(buf);
+  };
+  std::printf(
+      "\n| lattice | laws | kernel | N | load | threads | steps | median particle-steps/s | "
+      "min | max | B/particle | vs 1 thread, same load | bg CPU %% (max) | competitor "
+      "CPU %% | bond kernel alone [p-evals/s] | per CPU-s | step vs single | kernel vs single | "
+      "kernel per CPU-s vs single |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
     char speedup[32] = "-";
@@ -465,22 +591,33 @@ int main(int argc, char** argv) {
     char comp[16] = "-";
     if (r.loaded)
       std::snprintf(comp, sizeof comp, "%.0f", r.competitor_pct);
-    std::printf("| %s | %zu | %s | %s | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f | %s |\n",
-                r.name.c_str(), r.n, r.loaded ? "loaded" : "unloaded",
-                threads_label(r.threads).c_str(), r.steps, r.med, r.lo, r.hi, r.bpp, speedup,
-                r.bg_max, comp);
+    const Row* s1 = single(r);
+    std::printf("| %s | %s | %s | %zu | %s | %s | %ld | %.3e | %.3e | %.3e | %.1f | %s | %.0f | %s "
+                "| %.3e | %.3e | %s | %s | %s |\n",
+                r.name.c_str(), r.layout.c_str(), r.kernel.c_str(), r.n,
+                r.loaded ? "loaded" : "unloaded", threads_label(r.threads).c_str(), r.steps, r.med,
+                r.lo, r.hi, r.bpp, speedup, r.bg_max, comp, r.kernel_rate, r.kernel_cpu,
+                ratio(r.med, s1, &Row::med).c_str(),
+                ratio(r.kernel_rate, s1, &Row::kernel_rate).c_str(),
+                ratio(r.kernel_cpu, s1, &Row::kernel_cpu).c_str());
   }
   std::printf("\n");
   for (const Row& r : rows) {
     const double base = one_thread(r);
-    std::printf("RESULT case=%s N=%zu load=%s threads=%s steps=%ld reps=%d median=%.6e min=%.6e "
-                "max=%.6e bytes_per_particle=%.2f speedup=%.4f bg_cpu_pct_max=%.0f "
-                "per_cpu_time=%.6e competitor_cpu_pct=%.0f seed=%u wait_policy=%s "
-                "spincount=%s\n",
-                r.name.c_str(), r.n, r.loaded ? "loaded" : "unloaded",
-                threads_label(r.threads).c_str(), r.steps, r.reps, r.med, r.lo, r.hi, r.bpp,
-                base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate, r.competitor_pct, kSeed,
-                env_or("OMP_WAIT_POLICY", "unset"), env_or("GOMP_SPINCOUNT", "unset"));
+    const Row* s1 = single(r);
+    std::printf("RESULT case=%s laws=%s kernel=%s N=%zu load=%s threads=%s steps=%ld reps=%d "
+                "median=%.6e min=%.6e max=%.6e bytes_per_particle=%.2f speedup=%.4f "
+                "bg_cpu_pct_max=%.0f per_cpu_time=%.6e competitor_cpu_pct=%.0f "
+                "kernel_median=%.6e kernel_per_cpu_time=%.6e vs_single=%.4f kernel_vs_single=%.4f "
+                "kernel_per_cpu_vs_single=%.4f seed=%u "
+                "wait_policy=%s spincount=%s\n",
+                r.name.c_str(), r.layout.c_str(), r.kernel.c_str(), r.n,
+                r.loaded ? "loaded" : "unloaded", threads_label(r.threads).c_str(), r.steps, r.reps,
+                r.med, r.lo, r.hi, r.bpp, base > 0 ? r.med / base : 0.0, r.bg_max, r.cpu_rate,
+                r.competitor_pct, r.kernel_rate, r.kernel_cpu, s1 ? r.med / s1->med : 0.0,
+                s1 ? r.kernel_rate / s1->kernel_rate : 0.0,
+                s1 ? r.kernel_cpu / s1->kernel_cpu : 0.0, kSeed, env_or("OMP_WAIT_POLICY", "unset"),
+                env_or("GOMP_SPINCOUNT", "unset"));
   }
   return failures == 0 ? 0 : 1;
 }

@@ -2,6 +2,7 @@
 // and the break length; the kernel reads them as small parallel arrays indexed by class id.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ struct BondClassTable {
   // Kernel views (filled by finalize()).
   std::vector<double> G, H, break2, u_rest;
   std::vector<int> p, q;
+  // Per class, as 64-bit lanes for the AVX-512 kernel's permutes and gathers: the exponent
+  // group (force_law.hpp: index into kCompiledExponents, or kRuntimeGroup), 1 << group (0 for
+  // class 0, so an OR over a segment's classes tells which laws it holds), p + 1 and q + 1.
+  std::vector<std::int64_t> group, group_bit, p1, q1;
 
   int add(const BondClass& c) {
     classes.push_back(c);
@@ -42,6 +47,15 @@ struct BondClassTable {
     return true;
   }
 
+  // OR of 1 << group over the real classes: which exponent groups the table uses (after
+  // finalize()).
+  std::int64_t groups_used() const {
+    std::int64_t bits = 0;
+    for (std::size_t c = 1; c < group_bit.size(); ++c)
+      bits |= group_bit[c];
+    return bits;
+  }
+
   void finalize() {
     const std::size_t n = classes.size();
     G.resize(n);
@@ -50,12 +64,20 @@ struct BondClassTable {
     u_rest.resize(n);
     p.resize(n);
     q.resize(n);
+    group.resize(n);
+    group_bit.resize(n);
+    p1.resize(n);
+    q1.resize(n);
     for (std::size_t c = 0; c < n; ++c) {
       const BondClass& b = classes[c];
       G[c] = b.law.G;
       H[c] = b.law.H;
       p[c] = b.law.p;
       q[c] = b.law.q;
+      group[c] = c == 0 ? 0 : exponent_group(b.law.p, b.law.q);
+      group_bit[c] = c == 0 ? 0 : std::int64_t(1) << group[c];
+      p1[c] = b.law.p + 1;
+      q1[c] = b.law.q + 1;
       break2[c] = b.break_length >= 1e150 ? 1e300 : b.break_length * b.break_length;
       u_rest[c] = c == 0 ? 0.0 : b.law.potential(b.rest_length);
     }

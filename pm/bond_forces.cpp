@@ -1,6 +1,7 @@
 #include "bond_forces.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
@@ -12,8 +13,10 @@
 #if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
 #define PM_BOND_KERNEL_AVX512 1
 #include <immintrin.h>
-// GCC 12 flags the _mm512_undefined_*() placeholders inside its own intrinsic headers.
+// GCC 12 flags the _mm512_undefined_*() placeholders inside its own intrinsic headers (the
+// reductions' and shuffles' too).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 namespace pm {
@@ -31,6 +34,35 @@ void kick_block(Particles& p, std::size_t i0, std::size_t m, const InverseMassTa
     for (std::size_t i = i0; i < i0 + m; ++i)
       v[i] += h * f[i] * w[mo[i]];
   }
+}
+
+// The compile-time law of exponent group g (force_law.hpp, kCompiledExponents), and a call of
+// fn with it: fn(FixedExponents<P, Q>{}) for a compiled group, fn(RuntimeExponents{}) for
+// kRuntimeGroup. Segments and rows whose bonds share a law run that law's fixed kernel.
+template <int G>
+using GroupExponents = FixedExponents<kCompiledExponents[G].p, kCompiledExponents[G].q>;
+
+template <class Fn> inline decltype(auto) with_group(std::int64_t g, Fn&& fn) {
+  static_assert(kCompiledGroups == 5, "one case per entry of kCompiledExponents");
+  switch (g) {
+  case 0:
+    return fn(GroupExponents<0>{});
+  case 1:
+    return fn(GroupExponents<1>{});
+  case 2:
+    return fn(GroupExponents<2>{});
+  case 3:
+    return fn(GroupExponents<3>{});
+  case 4:
+    return fn(GroupExponents<4>{});
+  default:
+    return fn(RuntimeExponents{});
+  }
+}
+
+// The only exponent group in a set of group bits (1 << g), or -1 if there are several.
+inline int single_group(std::uint64_t bits) {
+  return bits != 0 && (bits & (bits - 1)) == 0 ? std::countr_zero(bits) : -1;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -58,6 +90,15 @@ inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
 // rho^2 > b^2 as b^2 (1/rho)^2 < 1, with a 1e-12 margin so that rounding never hides a bond
 // the exact check would break (it only flags a block a little early).
 inline constexpr double kScaledOver = 1.0 + 1e-12;
+
+// The exponent group of a row whose bonds mix classes: the single group of every bonded
+// entry, or -1 if the row mixes laws too (an interface row).
+inline int row_group(const std::uint8_t* cn, std::size_t m, const std::int64_t* group_bit) {
+  std::uint64_t bits = 0;
+  for (std::size_t l = 0; l < m; ++l)
+    bits |= std::uint64_t(group_bit[cn[l]]);
+  return single_group(bits);
+}
 
 template <int D, class Exponents, bool Uniform, bool Scaled>
 int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, std::size_t i0,
@@ -152,6 +193,23 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
       if (c_row == 0)
         continue; // no bond in this row
       const double* sr = Scaled ? scl + r : nullptr;
+      if constexpr (!Exponents::fixed) {
+        // Several laws in the run: a row whose bonds share one compiled law (every row
+        // inside a phase) runs that law's fixed-exponent formula; only rows that mix laws
+        // (interfaces) or hold a law without a compiled kernel pay for square-and-multiply.
+        const int g = c_row > 0 ? int(t.group[std::size_t(c_row)])
+                                : row_group(cls + r, m, t.group_bit.data());
+        if (g >= 0 && g < kRuntimeGroup) {
+          over |= with_group(g, [&](auto e) {
+            using E = decltype(e);
+            return c_row > 0
+                       ? row_forces<D, E, true, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x, f)
+                       : row_forces<D, E, false, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x,
+                                                         f);
+          });
+          continue;
+        }
+      }
       over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled>(nbr + r, cls + r, sr, i0, m, t,
                                                                  c_row, x, f)
                         : row_forces<D, Exponents, false, Scaled>(nbr + r, cls + r, sr, i0, m, t,
@@ -164,7 +222,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 }
 
 // ---------------------------------------------------------------------------------------
-// AVX-512 kernel for compile-time exponents.
+// AVX-512 kernel.
 //
 // Eight particles (one zmm) at a time, all S slots accumulated in registers, so f is
 // written once per particle and never re-read; the optional half-kick follows while the
@@ -178,7 +236,19 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 //     nearest slots), otherwise a gather.
 // The arithmetic per bond is the generic kernel's: same formula (force_law.hpp, on vector
 // types), same slot order, so results do not depend on the thread count.
+//
+// Law = FixedExponents<P, Q>: every class has that law. Law = MixedExponents: the classes
+// mix laws. Then each chunk of 8 particles first ORs 1 << group over its bonded slots
+// (S permutes): a chunk whose bonds share one law (inside a phase: nearly all) runs that
+// law's FixedExponents code, the same instructions as a single-law run; a chunk that holds
+// several (at an interface) picks per slot segment: one law, or each present law on all 8
+// lanes blended by the lanes' group. Each bond thus gets its own law's formula wherever it
+// sits, and a law without a compiled kernel gets square-and-multiply on the lanes.
 #ifdef PM_BOND_KERNEL_AVX512
+
+struct MixedExponents {
+  static constexpr bool fixed = false;
+};
 
 // Per-class (or per-motion-class) values, lane c = class c: in a register when there are at
 // most 8 entries (one permute per lookup), else gathered from the table (L1-resident).
@@ -196,8 +266,84 @@ LaneTable lane_table(const double* values, std::size_t count) {
 inline __m512d lookup(const LaneTable& t, __m512i c) {
   return t.in_register ? _mm512_permutexvar_pd(c, t.reg) : _mm512_i64gather_pd(c, t.mem, 8);
 }
+// The same for 64-bit integers (exponent groups, exponents).
+struct LaneTableInt {
+  __m512i reg;
+  const std::int64_t* mem;
+  bool in_register;
+};
+LaneTableInt lane_table(const std::int64_t* values, std::size_t count) {
+  alignas(64) std::int64_t lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c)
+    lanes[c] = values[c];
+  return {_mm512_load_si512(lanes), values, count <= 8};
+}
+inline __m512i lookup(const LaneTableInt& t, __m512i c) {
+  return t.in_register ? _mm512_permutexvar_epi64(c, t.reg)
+                       : _mm512_i64gather_epi64(c, reinterpret_cast<const long long*>(t.mem), 8);
+}
 
-template <int D, class Exponents, bool Scaled>
+// The class tables the laws read.
+struct LawTables {
+  LaneTable G, H;
+  LaneTableInt group, group_bit, p1, q1;
+  std::uint64_t used; // BondClassTable::groups_used()
+};
+
+// r^-n per lane for run-time n in [0, 31] from pw[b] = (1/r)^(2^b): inv_pow_runtime on 8
+// lanes. Where the scalar code multiplies by 1.0 (exact) the masked product keeps acc, so
+// every lane equals inv_pow_runtime bit for bit.
+inline __m512d inv_pow_lanes(const __m512d pw[5], __m512i n) {
+  __m512d acc = _mm512_set1_pd(1.0);
+  for (int b = 0; b < 5; ++b)
+    acc =
+        _mm512_mask_mul_pd(acc, _mm512_test_epi64_mask(n, _mm512_set1_epi64(1LL << b)), acc, pw[b]);
+  return acc;
+}
+
+// F(r)/r on 8 lanes of classes c, all with law E (class 0 lanes: G = H = 0, so 0).
+template <class E>
+__attribute__((always_inline)) inline __m512d lane_force(const LawTables& L, __m512d inv_r,
+                                                         __m512i c) {
+  const __m512d G = lookup(L.G, c), H = lookup(L.H, c);
+  if constexpr (E::fixed) {
+    return E::force_over_r(inv_r, G, H, 0, 0);
+  } else { // RuntimeExponents::force_over_r with per-lane p + 1, q + 1
+    __m512d pw[5];
+    pw[0] = inv_r;
+    for (int b = 1; b < 5; ++b)
+      pw[b] = pw[b - 1] * pw[b - 1];
+    return -G * inv_pow_lanes(pw, lookup(L.p1, c)) + H * inv_pow_lanes(pw, lookup(L.q1, c));
+  }
+}
+
+// A slot segment of a chunk that holds several laws: every law the table uses, on all 8
+// lanes, blended by the lanes' groups (lanes without a bond stay 0). The used set is fixed
+// for the run, so the tests are perfectly predicted and the unrolled laws have no indirect
+// jumps; at 2-4 laws this beat picking the segment's own laws with a reduction and a switch
+// (a data-dependent branch per segment; measured on the "checker" layout, bench_lattice).
+struct SeveralGroups {};
+template <int G = 0>
+__attribute__((always_inline)) inline __m512d
+blend_groups(const LawTables& L, __m512d inv_r, __m512i c, __m512i g, __mmask8 bonded, __m512d fr) {
+  if constexpr (G <= kCompiledGroups) {
+    if ((L.used >> G) & 1) {
+      using E =
+          std::conditional_t<(G < kCompiledGroups),
+                             GroupExponents<std::min(G, kCompiledGroups - 1)>, RuntimeExponents>;
+      const __mmask8 in_g = _mm512_mask_cmpeq_epi64_mask(bonded, g, _mm512_set1_epi64(G));
+      fr = _mm512_mask_blend_pd(in_g, fr, lane_force<E>(L, inv_r, c));
+    }
+    return blend_groups<G + 1>(L, inv_r, c, g, bonded, fr);
+  } else {
+    return fr;
+  }
+}
+inline __m512d segment_force(const LawTables& L, __m512d inv_r, __m512i c, __mmask8 bonded) {
+  return blend_groups(L, inv_r, c, lookup(L.group, c), bonded, _mm512_setzero_pd());
+}
+
+template <int D, class Law, bool Scaled>
 void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p,
                    std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
                    double half_dt) {
@@ -226,8 +372,12 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       v[d] = p.v[d].data();
       im[d] = lane_table(inv_mass.table[d].data(), inv_mass.table[d].size());
     }
-    const LaneTable G = lane_table(t.G.data(), t.size()), H = lane_table(t.H.data(), t.size()),
-                    B2 = lane_table(t.break2.data(), t.size());
+    const std::size_t nc = t.size();
+    const LawTables L{lane_table(t.G.data(), nc),     lane_table(t.H.data(), nc),
+                      lane_table(t.group.data(), nc), lane_table(t.group_bit.data(), nc),
+                      lane_table(t.p1.data(), nc),    lane_table(t.q1.data(), nc),
+                      std::uint64_t(t.groups_used())};
+    const LaneTable B2 = lane_table(t.break2.data(), nc);
     const bool kick = kick_inverse_mass != nullptr;
     const __m512d one = _mm512_set1_pd(1.0), zero = _mm512_setzero_pd();
     const __m512d h = _mm512_set1_pd(half_dt);
@@ -269,58 +419,82 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           xi[d] = _mm512_maskz_loadu_pd(live, x[d] + i);
           acc[d] = zero;
         }
-        for (int k = 0; k < S; ++k) {
-          const std::size_t s = std::size_t(k) * kBlock + l0; // slots.row(blk, k) + l0
-          const __m512i c =
-              _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cls_b + s)));
-          const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
-          if (!bonded)
-            continue; // an all-empty row segment adds nothing
-          const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
-          const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
-          // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
-          // interleaved runs (even lanes j0 + u, odd lanes j1 - 1 + u: BCC's nearest
-          // neighbours, whose two sublattices alternate in particle order; two loads and a
-          // blend), or anything else (gather).
-          const __m256i run0 = _mm256_add_epi32(_mm256_set1_epi32(j0), iota);
-          const __mmask8 consecutive = _mm256_mask_cmpeq_epi32_mask(live, j, run0);
-          int how = consecutive == live ? 0 : 2;
-          int j1m = 0;
-          if (how == 2 && live == 0xFF) {
-            j1m = _mm256_extract_epi32(j, 1) - 1;
-            const __m256i run1 = _mm256_add_epi32(_mm256_set1_epi32(j1m), iota);
-            const __mmask8 two = (_mm256_cmpeq_epi32_mask(j, run0) & 0x55) |
-                                 (_mm256_cmpeq_epi32_mask(j, run1) & 0xAA);
-            if (two == 0xFF)
-              how = 1;
-          }
-          __m512d dx[D];
-          for (int d = 0; d < D; ++d) {
-            __m512d xj;
-            if (how == 0)
-              xj = _mm512_maskz_loadu_pd(live, x[d] + j0);
-            else if (how == 1)
-              xj = _mm512_mask_blend_pd(0xAA, _mm512_maskz_loadu_pd(0x55, x[d] + j0),
-                                        _mm512_maskz_loadu_pd(0xAA, x[d] + j1m));
+        // All S slots of the chunk with one law policy: an exponent type (every bonded lane
+        // has that law) or SeveralGroups.
+        auto chunk = [&](auto law) __attribute__((always_inline)) {
+          for (int k = 0; k < S; ++k) {
+            const std::size_t s = std::size_t(k) * kBlock + l0; // slots.row(blk, k) + l0
+            const __m512i c =
+                _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(cls_b + s)));
+            const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
+            if (!bonded)
+              continue; // an all-empty row segment adds nothing
+            const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
+            const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
+            // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
+            // interleaved runs (even lanes j0 + u, odd lanes j1 - 1 + u: BCC's nearest
+            // neighbours, whose two sublattices alternate in particle order; two loads and a
+            // blend), or anything else (gather).
+            const __m256i run0 = _mm256_add_epi32(_mm256_set1_epi32(j0), iota);
+            const __mmask8 consecutive = _mm256_mask_cmpeq_epi32_mask(live, j, run0);
+            int how = consecutive == live ? 0 : 2;
+            int j1m = 0;
+            if (how == 2 && live == 0xFF) {
+              j1m = _mm256_extract_epi32(j, 1) - 1;
+              const __m256i run1 = _mm256_add_epi32(_mm256_set1_epi32(j1m), iota);
+              const __mmask8 two = (_mm256_cmpeq_epi32_mask(j, run0) & 0x55) |
+                                   (_mm256_cmpeq_epi32_mask(j, run1) & 0xAA);
+              if (two == 0xFF)
+                how = 1;
+            }
+            __m512d dx[D];
+            for (int d = 0; d < D; ++d) {
+              __m512d xj;
+              if (how == 0)
+                xj = _mm512_maskz_loadu_pd(live, x[d] + j0);
+              else if (how == 1)
+                xj = _mm512_mask_blend_pd(0xAA, _mm512_maskz_loadu_pd(0x55, x[d] + j0),
+                                          _mm512_maskz_loadu_pd(0xAA, x[d] + j1m));
+              else
+                xj = _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
+              dx[d] = xi[d] - xj;
+            }
+            __m512d r2 = dx[0] * dx[0] + dx[1] * dx[1];
+            if constexpr (D == 3)
+              r2 = r2 + dx[2] * dx[2];
+            r2 = _mm512_mask_blend_pd(bonded, one, r2); // an empty slot points at i (r = 0)
+            __m512d inv_r = one / _mm512_sqrt_pd(r2);
+            if constexpr (Scaled) // padded rows: the load needs no mask
+              inv_r = inv_r * _mm512_loadu_pd(scl_b + s);
+            __m512d fr;
+            if constexpr (std::is_same_v<decltype(law), SeveralGroups>)
+              fr = segment_force(L, inv_r, c, bonded);
             else
-              xj = _mm512_mask_i32gather_pd(zero, live, j, x[d], 8);
-            dx[d] = xi[d] - xj;
+              fr = lane_force<decltype(law)>(L, inv_r, c);
+            if constexpr (Scaled) // rho = r/s against the class's length (row_forces)
+              over |= _mm512_mask_cmp_pd_mask(bonded, lookup(B2, c) * (inv_r * inv_r),
+                                              _mm512_set1_pd(kScaledOver), _CMP_LT_OQ);
+            else
+              over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
+            for (int d = 0; d < D; ++d)
+              acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
           }
-          __m512d r2 = dx[0] * dx[0] + dx[1] * dx[1];
-          if constexpr (D == 3)
-            r2 = r2 + dx[2] * dx[2];
-          r2 = _mm512_mask_blend_pd(bonded, one, r2); // an empty slot points at i itself (r = 0)
-          __m512d inv_r = one / _mm512_sqrt_pd(r2);
-          if constexpr (Scaled) // padded rows: the load needs no mask
-            inv_r = inv_r * _mm512_loadu_pd(scl_b + s);
-          const __m512d fr = Exponents::force_over_r(inv_r, lookup(G, c), lookup(H, c), 0, 0);
-          if constexpr (Scaled) // rho = r/s against the class's length (row_forces)
-            over |= _mm512_mask_cmp_pd_mask(bonded, lookup(B2, c) * (inv_r * inv_r),
-                                            _mm512_set1_pd(kScaledOver), _CMP_LT_OQ);
+        };
+        if constexpr (Law::fixed) {
+          chunk(Law{});
+        } else {
+          // The exponent groups of the chunk's bonds (class 0 and dead lanes add none).
+          __m512i bits = _mm512_setzero_si512();
+          for (int k = 0; k < S; ++k) {
+            const __m512i c = _mm512_cvtepu8_epi64(_mm_loadl_epi64(
+                reinterpret_cast<const __m128i*>(cls_b + std::size_t(k) * kBlock + l0)));
+            bits = _mm512_or_si512(bits, lookup(L.group_bit, c));
+          }
+          const int only = single_group(std::uint64_t(_mm512_mask_reduce_or_epi64(live, bits)));
+          if (only >= 0)
+            with_group(only, chunk);
           else
-            over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
-          for (int d = 0; d < D; ++d)
-            acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
+            chunk(SeveralGroups{}); // also a chunk without bonds: every segment is skipped
         }
         for (int d = 0; d < D; ++d)
           _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
@@ -338,22 +512,11 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
 }
 #endif
 
-// The (p, q) pairs with a compile-time kernel: the paper's, LJ 12-6 and its 2-D cousin.
-template <int D, class Fn> void dispatch(const BondClassTable& t, Fn&& fn) {
+// The law every class of the table shares, as its exponent group, or kRuntimeGroup if the
+// classes mix laws or share one without a compiled kernel.
+int uniform_group(const BondClassTable& t) {
   int p = 0, q = 0;
-  if (t.uniform_exponents(p, q)) {
-    if (p == 7 && q == 14)
-      return fn(FixedExponents<7, 14>{});
-    if (p == 3 && q == 5)
-      return fn(FixedExponents<3, 5>{});
-    if (p == 5 && q == 10)
-      return fn(FixedExponents<5, 10>{});
-    if (p == 2 && q == 10)
-      return fn(FixedExponents<2, 10>{});
-    if (p == 7 && q == 13)
-      return fn(FixedExponents<7, 13>{});
-  }
-  return fn(RuntimeExponents{});
+  return t.uniform_exponents(p, q) ? exponent_group(p, q) : kRuntimeGroup;
 }
 
 template <int D>
@@ -362,16 +525,33 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
          double half_dt) {
   auto go = [&](auto scaled) {
     constexpr bool S = decltype(scaled)::value;
-    dispatch<D>(classes, [&](auto e) {
-      using E = decltype(e);
 #ifdef PM_BOND_KERNEL_AVX512
-      // The gathers take signed 32-bit indices.
-      if constexpr (E::fixed)
-        if (p.size() < (std::size_t(1) << 31))
-          return kernel_avx512<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+    // The gathers take signed 32-bit indices.
+    const bool simd = p.size() < (std::size_t(1) << 31);
+#else
+    const bool simd = false;
 #endif
-      kernel_generic<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
-    });
+    const int g = uniform_group(classes);
+    if (g < kRuntimeGroup)
+      return with_group(g, [&](auto e) {
+        using E = decltype(e);
+        if constexpr (E::fixed) {
+#ifdef PM_BOND_KERNEL_AVX512
+          if (simd)
+            return kernel_avx512<D, E, S>(slots, classes, p, over_break, kick_inverse_mass,
+                                          half_dt);
+#endif
+          kernel_generic<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+        }
+      });
+#ifdef PM_BOND_KERNEL_AVX512
+    if (simd)
+      return kernel_avx512<D, MixedExponents, S>(slots, classes, p, over_break, kick_inverse_mass,
+                                                 half_dt);
+#endif
+    (void)simd;
+    kernel_generic<D, RuntimeExponents, S>(slots, classes, p, over_break, kick_inverse_mass,
+                                           half_dt);
   };
   // Perturbed sites (per-bond rest lengths) get their own instantiation, so the regular
   // lattice's kernel is the same code as before.
@@ -419,12 +599,14 @@ void compute_bond_forces_and_kick_in_team(const BondSlots& slots, const BondClas
 }
 
 const char* bond_kernel_name(const BondClassTable& classes) {
-  const char* name = "runtime";
-  dispatch<2>(classes, [&](auto e) {
-    if constexpr (decltype(e)::fixed)
-      name = "fixed";
-  });
-  return name;
+  if (classes.size() < 2)
+    return "runtime";
+  if (uniform_group(classes) < kRuntimeGroup)
+    return "fixed";
+  for (std::size_t c = 1; c < classes.size(); ++c)
+    if (exponent_group(classes.classes[c].law.p, classes.classes[c].law.q) == kRuntimeGroup)
+      return "runtime";
+  return "mixed";
 }
 
 const char* bond_kernel_isa() {

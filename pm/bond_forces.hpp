@@ -40,7 +40,12 @@ void compute_bond_forces_and_kick_in_team(const BondSlots& slots, const BondClas
                                           Particles& p, std::vector<std::uint8_t>& over_break,
                                           const InverseMassTable& inverse_mass, double half_dt);
 
-// Which kernel compute_bond_forces uses for this table: "fixed" or "runtime".
+// Which kernel compute_bond_forces uses for this table: "fixed" (every class has the same
+// law among force_law.hpp's kCompiledExponents: that law's compile-time kernel), "mixed"
+// (several laws, all compiled: each chunk of 8 particles, or row of the generic kernel, whose
+// bonds share a law runs that law's fixed code; chunks at interfaces evaluate each bond with
+// its own law) or "runtime" (some class's law has no compiled kernel: its bonds use
+// square-and-multiply with run-time exponents, the other classes' as in "mixed").
 const char* bond_kernel_name(const BondClassTable& classes);
 // The instruction set of the fixed-exponent kernel in this build: "avx512" (explicit SIMD,
 // needs AVX-512F/BW/VL at compile time, e.g. -march=native on Zen 4/5) or "generic".

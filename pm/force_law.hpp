@@ -103,6 +103,24 @@ template <int P, int Q> struct FixedExponents {
   }
 };
 
+// The (p, q) pairs with compile-time kernels: the paper's (7,14), (3,5), (5,10), (2,10) and
+// LJ 12-6's force (7,13). A bond class's "exponent group" is its pair's index here, or
+// kRuntimeGroup for any other pair (square-and-multiply with run-time exponents). The bond
+// kernel picks FixedExponents<P, Q> per group (bond_forces.cpp), so one run can mix laws.
+struct ExponentPair {
+  int p, q;
+};
+inline constexpr ExponentPair kCompiledExponents[] = {{7, 14}, {3, 5}, {5, 10}, {2, 10}, {7, 13}};
+inline constexpr int kCompiledGroups =
+    int(sizeof kCompiledExponents / sizeof kCompiledExponents[0]);
+inline constexpr int kRuntimeGroup = kCompiledGroups;
+constexpr int exponent_group(int p, int q) {
+  for (int g = 0; g < kCompiledGroups; ++g)
+    if (kCompiledExponents[g].p == p && kCompiledExponents[g].q == q)
+      return g;
+  return kRuntimeGroup;
+}
+
 // The same for exponents known only at run time (a run mixing several (p, q)).
 struct RuntimeExponents {
   static constexpr bool fixed = false;
