@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <type_traits>
 
 // The fixed-exponent law (the production case) has an explicit 8-lane AVX-512 path. GCC's
@@ -250,36 +251,45 @@ struct MixedExponents {
   static constexpr bool fixed = false;
 };
 
-// Per-class (or per-motion-class) values, lane c = class c: in a register when there are at
-// most 8 entries (one permute per lookup), else gathered from the table (L1-resident).
+// Per-class (or per-motion-class) values, lane c = class c: in one register when there are
+// at most 8 entries (one vpermpd per lookup), in two when at most 16 (one vpermt2pd: BCC's
+// two shells of 3-6 bond types), else gathered from the table (L1-resident; a gather costs
+// several times a permute).
 struct LaneTable {
-  __m512d reg;
+  __m512d lo, hi;
   const double* mem;
-  bool in_register;
+  int regs; // 1, 2, or 0: gather
 };
-LaneTable lane_table(const double* values, std::size_t count) {
-  alignas(64) double lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c)
+struct LaneTableInt { // exponent groups, exponents
+  __m512i lo, hi;
+  const std::int64_t* mem;
+  int regs;
+};
+template <class Table, class T> Table lane_table_of(const T* values, std::size_t count) {
+  alignas(64) T lanes[16] = {};
+  for (std::size_t c = 0; c < std::min<std::size_t>(count, 16); ++c)
     lanes[c] = values[c];
-  return {_mm512_load_pd(lanes), values, count <= 8};
+  Table t;
+  std::memcpy(&t.lo, lanes, 64);
+  std::memcpy(&t.hi, lanes + 8, 64);
+  t.mem = values;
+  t.regs = count <= 8 ? 1 : count <= 16 ? 2 : 0;
+  return t;
+}
+LaneTable lane_table(const double* values, std::size_t count) {
+  return lane_table_of<LaneTable>(values, count);
+}
+LaneTableInt lane_table(const std::int64_t* values, std::size_t count) {
+  return lane_table_of<LaneTableInt>(values, count);
 }
 inline __m512d lookup(const LaneTable& t, __m512i c) {
-  return t.in_register ? _mm512_permutexvar_pd(c, t.reg) : _mm512_i64gather_pd(c, t.mem, 8);
-}
-// The same for 64-bit integers (exponent groups, exponents).
-struct LaneTableInt {
-  __m512i reg;
-  const std::int64_t* mem;
-  bool in_register;
-};
-LaneTableInt lane_table(const std::int64_t* values, std::size_t count) {
-  alignas(64) std::int64_t lanes[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  for (std::size_t c = 0; c < std::min<std::size_t>(count, 8); ++c)
-    lanes[c] = values[c];
-  return {_mm512_load_si512(lanes), values, count <= 8};
+  return t.regs == 1   ? _mm512_permutexvar_pd(c, t.lo)
+         : t.regs == 2 ? _mm512_permutex2var_pd(t.lo, c, t.hi)
+                       : _mm512_i64gather_pd(c, t.mem, 8);
 }
 inline __m512i lookup(const LaneTableInt& t, __m512i c) {
-  return t.in_register ? _mm512_permutexvar_epi64(c, t.reg)
+  return t.regs == 1   ? _mm512_permutexvar_epi64(c, t.lo)
+         : t.regs == 2 ? _mm512_permutex2var_epi64(t.lo, c, t.hi)
                        : _mm512_i64gather_epi64(c, reinterpret_cast<const long long*>(t.mem), 8);
 }
 

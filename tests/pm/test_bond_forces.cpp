@@ -217,6 +217,13 @@ TEST(BondForces, BccMatchesReference) {
 TEST(BondForces, BccMatchesReferenceManyClasses) {
   check_against_reference(striped_spec(bcc_spec(7 * r0), 3, 7 * r0));
 }
+// The AVX-512 kernel holds a class table in one register up to 8 entries (class 0 included),
+// in two up to 16, and gathers it beyond: 10 phases in stripes give 20 hex classes.
+TEST(BondForces, HexMatchesReferenceGatheredClasses) {
+  const pm::ModelSpec s = striped_spec(hex_spec(50 * r0, 12 * r0), 10, 50 * r0);
+  EXPECT_GT(pm::build_model(s).model.classes.size(), 16u);
+  check_against_reference(s, "fixed");
+}
 
 // Mixed laws: every bond with its own law in the kernel that dispatches per chunk / row.
 // Hex, 3 laws in wide stripes (3 classes: chunks inside a phase and at the interfaces).
@@ -245,9 +252,17 @@ TEST(BondForces, HexMixedLawsManyClassesMatchReference) {
   const std::vector<Law> four = {{7, 14}, {3, 5}, {5, 10}, {7, 13}};
   const pm::ModelSpec s =
       mixed_law_spec(hex_spec(50 * r0, 12 * r0), four, kInterface, 2 * r0, 50 * r0);
-  EXPECT_GT(pm::build_model(s).model.classes.size(), 8u); // > 8 table entries: gathered
+  EXPECT_GT(pm::build_model(s).model.classes.size(), 8u); // two registers per table
   check_against_reference(s, "mixed");
   check_against_reference(jittered(s), "mixed");
+  // Nine phases cycling through the five compiled laws: > 16 classes, gathered tables.
+  const std::vector<Law> nine = {{7, 14}, {3, 5},  {5, 10}, {7, 13}, {2, 10},
+                                 {3, 5},  {7, 14}, {5, 10}, {7, 13}};
+  const pm::ModelSpec g =
+      mixed_law_spec(hex_spec(50 * r0, 12 * r0), nine, kInterface, 2 * r0, 50 * r0);
+  EXPECT_GT(pm::build_model(g).model.classes.size(), 16u);
+  check_against_reference(g, "mixed");
+  check_against_reference(jittered(g), "mixed");
 }
 // A law without a compiled kernel among compiled ones: its bonds get square-and-multiply.
 TEST(BondForces, HexLawWithoutCompiledKernelMatchesReference) {
@@ -265,9 +280,14 @@ TEST(BondForces, BccMixedLawsMatchReference) {
 }
 TEST(BondForces, BccMixedLawsManyClassesMatchReference) {
   const pm::ModelSpec s = mixed_law_spec(bcc_spec(7 * r0), kComposite, kInterface, r0, 7 * r0);
-  EXPECT_GT(pm::build_model(s).model.classes.size(), 8u);
+  EXPECT_GT(pm::build_model(s).model.classes.size(), 8u); // 12 classes: two registers
   check_against_reference(s, "mixed");
   check_against_reference(jittered(s), "mixed");
+  const std::vector<Law> five = {{7, 14}, {3, 5}, {5, 10}, {7, 13}, {3, 5}};
+  const pm::ModelSpec g = mixed_law_spec(bcc_spec(7 * r0), five, kInterface, r0, 7 * r0);
+  EXPECT_GT(pm::build_model(g).model.classes.size(), 16u); // gathered
+  check_against_reference(g, "mixed");
+  check_against_reference(jittered(g), "mixed");
 }
 
 TEST(BondForces, KernelNameSaysWhatRuns) {
