@@ -311,11 +311,11 @@ inline __m512d inv_pow_lanes(const __m512d pw[5], __m512i n) {
   return acc;
 }
 
-// F(r)/r on 8 lanes of classes c, all with law E (class 0 lanes: G = H = 0, so 0).
+// F(r)/r on 8 lanes of classes c, all with law E, from the lanes' G = G[c], H = H[c]
+// (class 0 lanes: G = H = 0, so 0).
 template <class E>
 __attribute__((always_inline)) inline __m512d lane_force(const LawTables& L, __m512d inv_r,
-                                                         __m512i c) {
-  const __m512d G = lookup(L.G, c), H = lookup(L.H, c);
+                                                         __m512i c, __m512d G, __m512d H) {
   if constexpr (E::fixed) {
     return E::force_over_r(inv_r, G, H, 0, 0);
   } else { // RuntimeExponents::force_over_r with per-lane p + 1, q + 1
@@ -328,29 +328,33 @@ __attribute__((always_inline)) inline __m512d lane_force(const LawTables& L, __m
 }
 
 // A slot segment of a chunk that holds several laws: every law the table uses, on all 8
-// lanes, blended by the lanes' groups (lanes without a bond stay 0). The used set is fixed
-// for the run, so the tests are perfectly predicted and the unrolled laws have no indirect
-// jumps; at 2-4 laws this beat picking the segment's own laws with a reduction and a switch
-// (a data-dependent branch per segment; measured on the "checker" layout, bench_lattice).
+// lanes, blended by the lanes' groups (lanes without a bond stay 0), so each bond gets its
+// own law's formula, bit for bit as in a chunk of that law alone (a bond's force seen from
+// its two ends stays exactly opposite). The used set is fixed for the run: the tests are
+// perfectly predicted and the unrolled laws have no indirect jumps. Picking only the
+// segment's own laws (a reduction and a switch per segment) was measured too: on the
+// "checker" layout 0.51-0.63x of the single-law kernel against 0.61-0.67x for this (load 7).
 struct SeveralGroups {};
 template <int G = 0>
-__attribute__((always_inline)) inline __m512d
-blend_groups(const LawTables& L, __m512d inv_r, __m512i c, __m512i g, __mmask8 bonded, __m512d fr) {
+__attribute__((always_inline)) inline __m512d blend_groups(const LawTables& L, __m512d inv_r,
+                                                           __m512i c, __m512d Gc, __m512d Hc,
+                                                           __m512i g, __mmask8 bonded, __m512d fr) {
   if constexpr (G <= kCompiledGroups) {
     if ((L.used >> G) & 1) {
       using E =
           std::conditional_t<(G < kCompiledGroups),
                              GroupExponents<std::min(G, kCompiledGroups - 1)>, RuntimeExponents>;
       const __mmask8 in_g = _mm512_mask_cmpeq_epi64_mask(bonded, g, _mm512_set1_epi64(G));
-      fr = _mm512_mask_blend_pd(in_g, fr, lane_force<E>(L, inv_r, c));
+      fr = _mm512_mask_blend_pd(in_g, fr, lane_force<E>(L, inv_r, c, Gc, Hc));
     }
-    return blend_groups<G + 1>(L, inv_r, c, g, bonded, fr);
+    return blend_groups<G + 1>(L, inv_r, c, Gc, Hc, g, bonded, fr);
   } else {
     return fr;
   }
 }
 inline __m512d segment_force(const LawTables& L, __m512d inv_r, __m512i c, __mmask8 bonded) {
-  return blend_groups(L, inv_r, c, lookup(L.group, c), bonded, _mm512_setzero_pd());
+  return blend_groups(L, inv_r, c, lookup(L.G, c), lookup(L.H, c), lookup(L.group, c), bonded,
+                      _mm512_setzero_pd());
 }
 
 template <int D, class Law, bool Scaled>
@@ -480,7 +484,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
             if constexpr (std::is_same_v<decltype(law), SeveralGroups>)
               fr = segment_force(L, inv_r, c, bonded);
             else
-              fr = lane_force<decltype(law)>(L, inv_r, c);
+              fr = lane_force<decltype(law)>(L, inv_r, c, lookup(L.G, c), lookup(L.H, c));
             if constexpr (Scaled) // rho = r/s against the class's length (row_forces)
               over |= _mm512_mask_cmp_pd_mask(bonded, lookup(B2, c) * (inv_r * inv_r),
                                               _mm512_set1_pd(kScaledOver), _CMP_LT_OQ);
