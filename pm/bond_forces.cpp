@@ -15,7 +15,7 @@
 #define PM_BOND_KERNEL_AVX512 1
 #include <immintrin.h>
 // GCC 12 flags the _mm512_undefined_*() placeholders inside its own intrinsic headers (the
-// reductions' and shuffles' too).
+// reductions' too).
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
@@ -229,8 +229,9 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 // written once per particle and never re-read; the optional half-kick follows while the
 // forces are still in registers. Per (8 particles, slot k):
 //   - neighbour and class entries are one contiguous 32 B / 8 B load (slot-major rows);
-//   - the law's G, H and break length come from a permute of an 8-entry table held in a
-//     register (at most 8 classes; otherwise a gather from the L1-resident table);
+//   - the law's G, H and break length come from a permute of a class table held in one
+//     register (at most 8 classes) or two (at most 16); beyond, a gather from the
+//     L1-resident table;
 //   - the partners' coordinates are one contiguous load when the 8 partners are 8
 //     consecutive particles (every slot of a row-major hex lattice interior, BCC's
 //     next-nearest slots), two loads and a blend when they are two interleaved runs (BCC's
@@ -242,9 +243,10 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 // mix laws. Then each chunk of 8 particles first ORs 1 << group over its bonded slots
 // (S permutes): a chunk whose bonds share one law (inside a phase: nearly all) runs that
 // law's FixedExponents code, the same instructions as a single-law run; a chunk that holds
-// several (at an interface) picks per slot segment: one law, or each present law on all 8
-// lanes blended by the lanes' group. Each bond thus gets its own law's formula wherever it
-// sits, and a law without a compiled kernel gets square-and-multiply on the lanes.
+// several (at an interface) evaluates, per slot segment, every law of the table on all 8
+// lanes and blends by the lanes' group (segment_force). Each bond thus gets its own law's
+// formula wherever it sits, and a law without a compiled kernel gets square-and-multiply on
+// the lanes.
 #ifdef PM_BOND_KERNEL_AVX512
 
 struct MixedExponents {
@@ -252,8 +254,8 @@ struct MixedExponents {
 };
 
 // Per-class (or per-motion-class) values, lane c = class c: in one register when there are
-// at most 8 entries (one vpermpd per lookup), in two when at most 16 (one vpermt2pd: BCC's
-// two shells of 3-6 bond types), else gathered from the table (L1-resident; a gather costs
+// at most 8 entries (one vpermpd per lookup), in two when at most 16 (one vpermt2pd: up to 7
+// bond types in BCC's two shells), else gathered from the table (L1-resident; a gather costs
 // several times a permute).
 struct LaneTable {
   __m512d lo, hi;
