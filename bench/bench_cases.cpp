@@ -1,6 +1,6 @@
 // Speed of the paper's fracturing runs (doc/benchmarks.md, "The paper's runs").
 //
-//   bench_cases [--reps N] [--cases DIR] [--out DIR]
+//   bench_cases [--reps N] [--cases DIR] [--out DIR] [--only TEXT]
 //
 // For each scenario (the drop-weight case with contacts off / paper / dynamic, the same
 // case with every bond type set to (7,14) at its own k, and the 3-D compression block with
@@ -20,6 +20,7 @@
 //   intact rate   the bond kernel on the intact lattice at t = 0 (particle-evaluations/s),
 //                 mixed laws against the single-law variant of the same lattice.
 // Medians over --reps repetitions (default 3); /proc/loadavg is printed before and after.
+// --only TEXT runs only the scenarios whose name contains TEXT (e.g. "bcc", "paper").
 #include <omp.h>
 
 #include <algorithm>
@@ -195,6 +196,7 @@ int main(int argc, char** argv) {
   int reps = 3;
   std::string cases = std::string(PMFRAG_SOURCE_DIR) + "/cases";
   std::string out = std::filesystem::temp_directory_path() / "pmfrag_bench_cases";
+  std::string only;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
     if (a == "--reps")
@@ -203,6 +205,8 @@ int main(int argc, char** argv) {
       cases = argv[i + 1];
     else if (a == "--out")
       out = argv[i + 1];
+    else if (a == "--only")
+      only = argv[i + 1];
   }
   std::filesystem::create_directories(out);
   const std::string dw = cases + "/drop_weight_hex.toml", bcc = cases + "/bcc_compression_3d.toml";
@@ -235,6 +239,8 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Scenario& sc : scenarios)
     for (int threads : {1, 2}) {
+      if (sc.name.find(only) == std::string::npos)
+        continue;
       const Result r = measure(sc, threads, reps, out);
       const double rest = std::max(0.0, r.t_step - r.t_bonds - r.t_contacts - r.t_break);
       auto pct = [&](double t) { return r.t_step > 0 ? 100.0 * t / r.t_step : 0.0; };
