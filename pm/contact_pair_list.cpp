@@ -2,51 +2,60 @@
 
 #include "bond_forces.hpp" // kMinParallelItems
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace pm {
 namespace {
 
-// Calls emit(i, j) for every pair i < j closer than cutoff, in ascending (i, j) order.
-// Particles are binned into cubic cells of edge `cutoff` that exist only where particles
-// are: each particle's cell coordinates are packed into one 64-bit key (x in the low bits,
-// kCellBits per axis) and the particles sorted by key. The cells of a neighbour row
-// (dx = -1..1 at fixed dy, dz) are then consecutive keys, found by one binary search. The
-// cost is O(n log n) whatever the extent of the cloud: debris flying far apart neither grows
-// a dense grid nor coarsens it (a coarse grid around a dense core makes the search
-// quadratic). Coordinates beyond 2^kCellBits cells from the lowest particle are clamped into
-// the last cell, which only makes that cell fuller: the distance test decides.
+// Cell keys: a particle's cell coordinates (cells of edge h) packed into one 64-bit key,
+// x in the low bits, kCellBits per axis. Particles sorted by key put the cells of a
+// neighbour row (dx = -1..1 at fixed dy, dz) at consecutive keys, found by one binary
+// search; the cells exist only where particles are, so debris flying far apart neither grows
+// a dense grid nor coarsens it. Coordinates beyond the 2^kCellBits cells are clamped into
+// the edge cells, which only makes those cells fuller: the distance test decides.
+constexpr int kCellBits = 20;
+constexpr std::int64_t kCellMax = (std::int64_t(1) << kCellBits) - 3; // room for the +-1
+
+// Cell coordinate of x along one axis, offset by 1 so that c - 1 >= 0. Computed in double
+// and clamped before the cast: a state that blew up (inf, NaN or 1e300 positions, before the
+// run's guard stops it, or read from a damaged checkpoint) must not overflow the conversion
+// (UB; found by fuzz_checkpoint). NaN lands in cell 1.
+inline std::int64_t cell_coordinate(double x, double origin, double h) {
+  const double c = std::floor((x - origin) / h);
+  return 1 + (c > 0 ? std::int64_t(std::min(c, double(kCellMax))) : std::int64_t(0));
+}
+
+inline std::uint64_t pack_cell(std::int64_t cx, std::int64_t cy, std::int64_t cz) {
+  return std::uint64_t(cx) | std::uint64_t(cy) << kCellBits | std::uint64_t(cz) << (2 * kCellBits);
+}
+
+inline std::uint64_t pack_pair(std::uint32_t i, std::uint32_t j) {
+  return std::uint64_t(i) << 32 | j;
+}
+
+// Calls emit(i, j) for every pair i < j closer than cutoff, in ascending (i, j) order (the
+// paper-mode candidates at t = 0; one pass, so a plain cell list from the lowest particle).
 template <class Emit> void for_pairs_within(const Particles& p, double cutoff, Emit&& emit) {
   const std::size_t n = p.size();
   if (n == 0)
     return;
-  constexpr int kCellBits = 20;
-  constexpr std::int64_t kCellMax = (std::int64_t(1) << kCellBits) - 3; // room for the +-1
   const int D = p.dim;
-  Vec3 lo{0, 0, 0};
+  std::array<double, 3> lo{0, 0, 0};
   for (int d = 0; d < D; ++d)
-    lo[d] = *std::min_element(p.x[d].begin(), p.x[d].end());
-  // Cell coordinate of particle i along d, offset by 1 so that c - 1 >= 0. Computed in
-  // double and clamped before the cast: a state that blew up (inf, NaN or 1e300 positions,
-  // before the run's guard stops it, or read from a damaged checkpoint) must not overflow the
-  // conversion (UB; found by fuzz_checkpoint). NaN lands in cell 1.
-  auto cell_of = [&](std::size_t i, int d) -> std::int64_t {
-    const double c = std::floor((p.x[d][i] - lo[d]) / cutoff);
-    return 1 + (c > 0 ? std::int64_t(std::min(c, double(kCellMax))) : std::int64_t(0));
-  };
-  auto key_of = [](std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-    return std::uint64_t(cx) | std::uint64_t(cy) << kCellBits |
-           std::uint64_t(cz) << (2 * kCellBits);
-  };
+    lo[std::size_t(d)] = *std::min_element(p.x[d].begin(), p.x[d].end());
   std::vector<std::array<std::int64_t, 3>> cell(n);
   std::vector<std::pair<std::uint64_t, std::uint32_t>> sorted(n);
   for (std::size_t i = 0; i < n; ++i) {
     for (int d = 0; d < 3; ++d)
-      cell[i][std::size_t(d)] = d < D ? cell_of(i, d) : 1;
-    sorted[i] = {key_of(cell[i][0], cell[i][1], cell[i][2]), std::uint32_t(i)};
+      cell[i][std::size_t(d)] = d < D ? cell_coordinate(p.x[d][i], lo[std::size_t(d)], cutoff) : 1;
+    sorted[i] = {pack_cell(cell[i][0], cell[i][1], cell[i][2]), std::uint32_t(i)};
   }
   std::sort(sorted.begin(), sorted.end());
   const double cut2 = cutoff * cutoff;
@@ -56,9 +65,8 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
     found.clear();
     for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
       for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy) {
-        // The row of cells (c0 - 1 .. c0 + 1, c1 + dy, c2 + dz): consecutive keys.
-        const std::uint64_t first = key_of(c[0] - 1, c[1] + dy, c[2] + dz);
-        const std::uint64_t last = key_of(c[0] + 1, c[1] + dy, c[2] + dz);
+        const std::uint64_t first = pack_cell(c[0] - 1, c[1] + dy, c[2] + dz);
+        const std::uint64_t last = pack_cell(c[0] + 1, c[1] + dy, c[2] + dz);
         auto it = std::lower_bound(sorted.begin(), sorted.end(),
                                    std::pair<std::uint64_t, std::uint32_t>{first, 0});
         for (; it != sorted.end() && it->first <= last; ++it) {
@@ -80,11 +88,42 @@ template <class Emit> void for_pairs_within(const Particles& p, double cutoff, E
   }
 }
 
+// Runs body(k, out) for k = 0 .. count - 1, each appending to `out`, and returns the
+// concatenation in k order whatever the thread count: each thread takes one contiguous
+// range of k and its own buffer; the buffers are joined in thread order.
+template <class Body>
+void ordered_collect(std::size_t count, std::vector<std::uint64_t>& out, Body&& body) {
+  out.clear();
+  const bool parallel = count >= kMinParallelItems / 16 && omp_get_max_threads() > 1;
+  if (!parallel) {
+    for (std::size_t k = 0; k < count; ++k)
+      body(k, out);
+    return;
+  }
+  std::vector<std::vector<std::uint64_t>> part(static_cast<std::size_t>(omp_get_max_threads()));
+#pragma omp parallel
+  {
+    const std::size_t t = std::size_t(omp_get_thread_num()),
+                      nt = std::size_t(omp_get_num_threads());
+    const std::size_t k0 = count * t / nt, k1 = count * (t + 1) / nt;
+    for (std::size_t k = k0; k < k1; ++k)
+      body(k, part[t]);
+  }
+  std::size_t total = 0;
+  for (const auto& v : part)
+    total += v.size();
+  out.reserve(total);
+  for (const auto& v : part)
+    out.insert(out.end(), v.begin(), v.end());
+}
+
 } // namespace
 
 ContactPairList::ContactPairList(double cutoff, double skin, double candidate_radius,
-                                 const Particles& p, const BondSlots& slots)
-    : cutoff_(cutoff), skin_(skin), paper_(candidate_radius > 0) {
+                                 const Particles& p, const BondSlots& slots,
+                                 double max_mover_fraction)
+    : cutoff_(cutoff), skin_(skin), max_mover_fraction_(max_mover_fraction),
+      paper_(candidate_radius > 0) {
   if (paper_) {
     candidate_start_.assign(p.size() + 1, 0);
     for_pairs_within(p, candidate_radius, [&](std::uint32_t i, std::uint32_t j) {
@@ -103,46 +142,239 @@ bool ContactPairList::is_candidate(std::uint32_t i, std::uint32_t j) const {
   return std::binary_search(b, e, j);
 }
 
-void ContactPairList::build(const Particles& p, const BondSlots& slots) {
-  pair_i_.clear();
-  pair_j_.clear();
-  pair_slot_.clear();
-  for_pairs_within(p, cutoff_, [&](std::uint32_t i, std::uint32_t j) {
-    if (paper_ && !is_candidate(i, j))
-      return;
+std::uint64_t ContactPairList::cell_key(std::uint32_t i) const {
+  std::int64_t c[3] = {1, 1, 1};
+  for (int d = 0; d < 3; ++d)
+    if (!reference_[d].empty())
+      c[d] = cell_coordinate(reference_[d][i], cell_origin_[std::size_t(d)], cutoff_);
+  return pack_cell(c[0], c[1], c[2]);
+}
+
+// The particles sorted by (cell key of their reference, index).
+void ContactPairList::sort_cells() {
+  const std::size_t n = reference_[0].size();
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> s(n);
+#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
+  for (std::size_t i = 0; i < n; ++i)
+    s[i] = {cell_key(std::uint32_t(i)), std::uint32_t(i)};
+  std::sort(s.begin(), s.end());
+  cell_key_.resize(n);
+  cell_particle_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell_key_[k] = s[k].first;
+    cell_particle_[k] = s[k].second;
+  }
+  cells_current_ = true;
+}
+
+// Calls f(j) for every particle j != i whose reference is within the cutoff of i's.
+template <class F> void ContactPairList::search(std::uint32_t i, int D, F&& f) const {
+  std::int64_t c[3] = {1, 1, 1};
+  for (int d = 0; d < D; ++d)
+    c[d] = cell_coordinate(reference_[d][i], cell_origin_[std::size_t(d)], cutoff_);
+  const double cut2 = cutoff_ * cutoff_;
+  const double xi[3] = {reference_[0][i], D > 1 ? reference_[1][i] : 0.0,
+                        D > 2 ? reference_[2][i] : 0.0};
+  const std::uint64_t* keys = cell_key_.data();
+  const std::size_t n = cell_key_.size();
+  for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
+    for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy) {
+      // The row of cells (c0 - 1 .. c0 + 1, c1 + dy, c2 + dz): consecutive keys.
+      const std::uint64_t first = pack_cell(c[0] - 1, c[1] + dy, c[2] + dz);
+      const std::uint64_t last = pack_cell(c[0] + 1, c[1] + dy, c[2] + dz);
+      for (std::size_t k = std::size_t(std::lower_bound(keys, keys + n, first) - keys);
+           k < n && keys[k] <= last; ++k) {
+        const std::uint32_t j = cell_particle_[k];
+        if (j == i)
+          continue;
+        double r2 = 0;
+        for (int d = 0; d < D; ++d) {
+          const double e = xi[d] - reference_[d][j];
+          r2 += e * e;
+        }
+        if (r2 <= cut2)
+          f(j);
+      }
+    }
+}
+
+// Pair arrays from packed, sorted (i, j), with the slot of each pair's bond in i's row.
+void ContactPairList::emit_pairs(const std::vector<std::uint64_t>& packed, const BondSlots& slots,
+                                 std::vector<std::uint32_t>& pi, std::vector<std::uint32_t>& pj,
+                                 std::vector<std::uint32_t>& ps) const {
+  const std::size_t m = packed.size();
+  pi.resize(m);
+  pj.resize(m);
+  ps.resize(m);
+#pragma omp parallel for schedule(static) if (m >= kMinParallelItems)
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::uint32_t i = std::uint32_t(packed[q] >> 32), j = std::uint32_t(packed[q]);
     std::uint32_t slot = kNoBondSlot;
     for (int k = 0; k < slots.stride; ++k)
       if (slots.neighbour[slots.slot(i, k)] == j)
         slot = std::uint32_t(slots.slot(i, k));
-    pair_i_.push_back(i);
-    pair_j_.push_back(j);
-    pair_slot_.push_back(slot);
-  });
-  for (int d = 0; d < p.dim; ++d)
-    reference_[d] = p.x[d];
-  ++rebuilds_;
+    pi[q] = i;
+    pj[q] = j;
+    ps[q] = slot;
+  }
 }
 
-bool ContactPairList::needs_rebuild(const Particles& p) const {
+// Every reference reset to the particle's position, the cell list sorted anew from an origin
+// 2^18 cells below the lowest particle (room for debris on either side before any clamping),
+// and every particle searched for its partners j > i.
+void ContactPairList::build(const Particles& p, const BondSlots& slots) {
+  const int D = p.dim;
+  const std::size_t n = p.size();
+  cell_origin_.assign(3, 0.0);
+  for (int d = 0; d < 3; ++d)
+    reference_[d].clear();
+  for (int d = 0; d < D; ++d) {
+    reference_[d] = p.x[d];
+    const double lo = n ? *std::min_element(p.x[d].begin(), p.x[d].end()) : 0.0;
+    cell_origin_[std::size_t(d)] = lo - double(std::int64_t(1) << 18) * cutoff_;
+  }
+  sort_cells();
+  std::vector<std::uint64_t> packed;
+  ordered_collect(n, packed, [&](std::size_t k, std::vector<std::uint64_t>& out) {
+    const std::uint32_t i = std::uint32_t(k);
+    const std::size_t first = out.size();
+    search(i, D, [&](std::uint32_t j) {
+      if (j > i && allowed(i, j))
+        out.push_back(pack_pair(i, j));
+    });
+    std::sort(out.begin() + std::ptrdiff_t(first), out.end());
+  });
+  emit_pairs(packed, slots, pair_i_, pair_j_, pair_slot_);
+  ++rebuilds_;
+  ++full_rebuilds_;
+}
+
+// Marks the particles farther than skin / 2 from their reference; returns how many.
+std::size_t ContactPairList::find_movers(const Particles& p) {
   const double half_skin2 = 0.25 * skin_ * skin_;
   const std::size_t n = p.size();
-  int moved = 0;
-#pragma omp parallel for reduction(| : moved) schedule(static) if (n >= kMinParallelItems)
+  const int D = p.dim;
+  is_mover_.resize(n);
+  std::uint8_t* mover = is_mover_.data();
+  std::size_t count = 0;
+#pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kMinParallelItems)
   for (std::size_t i = 0; i < n; ++i) {
     double d2 = 0;
-    for (int d = 0; d < p.dim; ++d) {
+    for (int d = 0; d < D; ++d) {
       const double e = p.x[d][i] - reference_[d][i];
       d2 += e * e;
     }
-    moved |= d2 > half_skin2;
+    mover[i] = d2 > half_skin2;
+    count += mover[i];
   }
-  return moved != 0;
+  return count;
+}
+
+// The movers get new references and are searched against everyone; pairs with a mover are
+// replaced by what that search finds, the others kept. Both lists are sorted, so the result
+// is their merge. Cost: O(n) passes over the flags and cell keys, plus one search per mover.
+void ContactPairList::partial_update(const Particles& p, const BondSlots& slots) {
+  const int D = p.dim;
+  const std::size_t n = p.size();
+  const std::uint8_t* mover = is_mover_.data();
+  mover_list_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (mover[i])
+      mover_list_.push_back(std::uint32_t(i));
+  const std::size_t m = mover_list_.size();
+  // New references, and the movers moved in the cell list: the others' entries keep their
+  // order; the movers' new entries are sorted and merged in.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> moved(m);
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::uint32_t i = mover_list_[q];
+    for (int d = 0; d < D; ++d)
+      reference_[d][i] = p.x[d][i];
+    moved[q] = {cell_key(i), i};
+  }
+  std::sort(moved.begin(), moved.end());
+  {
+    std::vector<std::uint64_t> key(n);
+    std::vector<std::uint32_t> part(n);
+    std::size_t a = 0, b = 0, out = 0;
+    while (a < n || b < m) {
+      if (a < n && mover[cell_particle_[a]]) {
+        ++a;
+        continue;
+      }
+      const bool take_old =
+          b == m || (a < n && std::make_pair(cell_key_[a], cell_particle_[a]) < moved[b]);
+      if (take_old) {
+        key[out] = cell_key_[a];
+        part[out++] = cell_particle_[a++];
+      } else {
+        key[out] = moved[b].first;
+        part[out++] = moved[b++].second;
+      }
+    }
+    cell_key_.swap(key);
+    cell_particle_.swap(part);
+  }
+  // Pairs found from the movers; a pair of two movers is taken from its lower end only.
+  std::vector<std::uint64_t> found;
+  ordered_collect(m, found, [&](std::size_t q, std::vector<std::uint64_t>& out) {
+    const std::uint32_t i = mover_list_[q];
+    search(i, D, [&](std::uint32_t j) {
+      if (mover[j] && j < i)
+        return;
+      const std::uint32_t a = std::min(i, j), b = std::max(i, j);
+      if (allowed(a, b))
+        out.push_back(pack_pair(a, b));
+    });
+  });
+  std::sort(found.begin(), found.end());
+  std::vector<std::uint32_t> fi, fj, fs;
+  emit_pairs(found, slots, fi, fj, fs);
+  // Merge the kept pairs (neither end moved) with the found ones; both sorted, disjoint.
+  const std::size_t np = pair_i_.size(), nf = found.size();
+  std::vector<std::uint32_t> ni, nj, ns;
+  ni.reserve(np + nf);
+  nj.reserve(np + nf);
+  ns.reserve(np + nf);
+  std::size_t a = 0, b = 0;
+  while (a < np || b < nf) {
+    if (a < np && (mover[pair_i_[a]] || mover[pair_j_[a]])) {
+      ++a;
+      continue;
+    }
+    if (b == nf || (a < np && pack_pair(pair_i_[a], pair_j_[a]) < found[b])) {
+      ni.push_back(pair_i_[a]);
+      nj.push_back(pair_j_[a]);
+      ns.push_back(pair_slot_[a++]);
+    } else {
+      ni.push_back(fi[b]);
+      nj.push_back(fj[b]);
+      ns.push_back(fs[b++]);
+    }
+  }
+  pair_i_.swap(ni);
+  pair_j_.swap(nj);
+  pair_slot_.swap(ns);
+  ++rebuilds_;
+  movers_ += m;
 }
 
 bool ContactPairList::update(const Particles& p, const BondSlots& slots) {
-  if (!needs_rebuild(p))
+  for (int d = 0; d < p.dim; ++d)
+    if (reference_[d].size() != p.size())
+      throw std::invalid_argument("contact pair list: " + std::to_string(reference_[d].size()) +
+                                  " reference positions for " + std::to_string(p.size()) +
+                                  " particles");
+  const std::size_t movers = find_movers(p);
+  if (movers == 0)
     return false;
-  build(p, slots);
+  // No cell list to update in place: a checkpoint from before the partial updates.
+  if (cell_origin_.size() != 3 || double(movers) > max_mover_fraction_ * double(p.size())) {
+    build(p, slots);
+    return true;
+  }
+  if (!cells_current_)
+    sort_cells(); // after a restore: derived from the references
+  partial_update(p, slots);
   return true;
 }
 
@@ -155,7 +387,10 @@ ContactPairListState ContactPairList::save() const {
   s.pair_slot = pair_slot_;
   for (int d = 0; d < 3; ++d)
     s.reference[d] = reference_[d];
+  s.cell_origin = cell_origin_;
   s.rebuilds = rebuilds_;
+  s.full_rebuilds = full_rebuilds_;
+  s.movers = movers_;
   return s;
 }
 
@@ -167,7 +402,11 @@ void ContactPairList::restore(const ContactPairListState& s) {
   pair_slot_ = s.pair_slot;
   for (int d = 0; d < 3; ++d)
     reference_[d] = s.reference[d];
+  cell_origin_ = s.cell_origin;
   rebuilds_ = std::size_t(s.rebuilds);
+  full_rebuilds_ = std::size_t(s.full_rebuilds);
+  movers_ = std::size_t(s.movers);
+  cells_current_ = false; // the cell list is sorted again from the references when needed
 }
 
 } // namespace pm

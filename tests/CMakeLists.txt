@@ -4,6 +4,7 @@ pmfrag_add_test(test_pm_core
   LIBS pmfrag::pm)
 # The bond kernel this build must run: the generic one without -march=native.
 target_compile_definitions(test_pm_core PRIVATE PMFRAG_NATIVE_BUILD=$<BOOL:${PMFRAG_NATIVE}>)
+pmfrag_add_test(test_contact_pair_list SOURCES pm/test_contact_pair_list.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_force_boundary SOURCES pm/test_force_boundary.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_heterogeneity SOURCES pm/test_heterogeneity.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_physics_options SOURCES pm/test_physics_options.cpp LIBS pmfrag::pm)

@@ -1,5 +1,6 @@
 #include "checkpoint_file.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -111,8 +112,11 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put(g.get(), "pair_slot", k.list.pair_slot, path);
     for (int d = 0; d < 3; ++d)
       put(g.get(), std::string("reference_") + kXyz[d], k.list.reference[d], path);
+    put(g.get(), "cell_origin", k.list.cell_origin, path); // 3 values; empty: contacts off
     put_u64(g.get(), "active", k.active, path);
     put_u64(g.get(), "rebuilds", k.list.rebuilds, path);
+    put_u64(g.get(), "full_rebuilds", k.list.full_rebuilds, path);
+    put_u64(g.get(), "movers", k.list.movers, path);
   }
   h5::check(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), path, "cannot flush the checkpoint");
   h5::check(file.close(), path, "cannot close the checkpoint");
@@ -245,6 +249,28 @@ CheckpointData read_checkpoint(const std::string& path) {
       cs.list.reference[d] = get<double>(k.get(), std::string("reference_") + kXyz[d], path);
     cs.active = h5::read_uint64_attribute(k.get(), "active", path, "/contacts");
     cs.list.rebuilds = h5::read_uint64_attribute(k.get(), "rebuilds", path, "/contacts");
+    // The reference cell list's origin and the partial-update counters: absent in checkpoints
+    // written before the partial updates (the list then rebuilds in full at its next update).
+    if (h5::link_exists(k.get(), "cell_origin")) {
+      cs.list.cell_origin = get<double>(k.get(), "cell_origin", path);
+      if (!cs.list.cell_origin.empty())
+        expect(cs.list.cell_origin.size(), 3, "/contacts/cell_origin");
+      for (double o : cs.list.cell_origin)
+        if (!std::isfinite(o))
+          throw std::runtime_error(path + ": /contacts/cell_origin is not finite");
+    }
+    if (H5Aexists(k.get(), "full_rebuilds") > 0)
+      cs.list.full_rebuilds =
+          h5::read_uint64_attribute(k.get(), "full_rebuilds", path, "/contacts");
+    if (H5Aexists(k.get(), "movers") > 0)
+      cs.list.movers = h5::read_uint64_attribute(k.get(), "movers", path, "/contacts");
+    // References: one per particle for each axis of the run, or none (contacts off).
+    for (int d = 0; d < 3; ++d)
+      if (!cs.list.reference[d].empty())
+        expect(cs.list.reference[d].size(), d < p.dim ? n : 0,
+               std::string("/contacts/reference_") + kXyz[d]);
+    if (!cs.list.cell_origin.empty() && cs.list.reference[0].empty())
+      throw std::runtime_error(path + ": /contacts/cell_origin without reference positions");
     if (cs.list.pair_j.size() != cs.list.pair_i.size() ||
         cs.list.pair_slot.size() != cs.list.pair_i.size())
       throw std::runtime_error(path + ": /contacts pair lists differ in length");
