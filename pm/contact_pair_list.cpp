@@ -150,20 +150,54 @@ std::uint64_t ContactPairList::cell_key(std::uint32_t i) const {
   return pack_cell(c[0], c[1], c[2]);
 }
 
-// The particles sorted by (cell key of their reference, index).
-void ContactPairList::sort_cells() {
-  const std::size_t n = reference_[0].size();
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> s(n);
-#pragma omp parallel for schedule(static) if (n >= kMinParallelItems)
-  for (std::size_t i = 0; i < n; ++i)
-    s[i] = {cell_key(std::uint32_t(i)), std::uint32_t(i)};
-  std::sort(s.begin(), s.end());
-  cell_key_.resize(n);
-  cell_particle_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    cell_key_[k] = s[k].first;
-    cell_particle_[k] = s[k].second;
+constexpr std::uint64_t kEmptyCell = ~std::uint64_t(0); // never a key: keys use 60 bits
+constexpr std::uint32_t kEndOfChain = ~0u;
+
+// Table slot of `key`, or of the empty slot where it would go (linear probing).
+std::size_t ContactPairList::find_cell(std::uint64_t key) const {
+  const std::size_t mask = table_key_.size() - 1;
+  std::size_t h = std::size_t((key * 0x9E3779B97F4A7C15ull) >> 32) & mask; // Fibonacci hashing
+  while (table_key_[h] != key && table_key_[h] != kEmptyCell)
+    h = (h + 1) & mask;
+  return h;
+}
+
+void ContactPairList::file_particle(std::uint32_t i) {
+  const std::uint64_t key = cell_key(i);
+  const std::size_t h = find_cell(key);
+  if (table_key_[h] == kEmptyCell) {
+    table_key_[h] = key;
+    table_head_[h] = kEndOfChain;
+    ++table_used_;
   }
+  chain_next_[i] = table_head_[h];
+  table_head_[h] = i;
+  particle_cell_[i] = key;
+}
+
+// Takes i out of its cell's chain (chains are a few particles long: cells of edge r_a + skin).
+// An emptied cell keeps its table slot until the next build_table.
+void ContactPairList::unfile_particle(std::uint32_t i) {
+  const std::size_t h = find_cell(particle_cell_[i]);
+  std::uint32_t* link = &table_head_[h];
+  while (*link != i)
+    link = &chain_next_[*link];
+  *link = chain_next_[i];
+}
+
+// The table built afresh from the references, sized for twice the particles (load <= 1/2
+// until as many cells again have been entered by movers).
+void ContactPairList::build_table(std::size_t n) {
+  std::size_t size = 16;
+  while (size < 4 * n)
+    size *= 2;
+  table_key_.assign(size, kEmptyCell);
+  table_head_.assign(size, kEndOfChain);
+  table_used_ = 0;
+  chain_next_.assign(n, kEndOfChain);
+  particle_cell_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    file_particle(std::uint32_t(i));
   cells_current_ = true;
 }
 
@@ -175,27 +209,25 @@ template <class F> void ContactPairList::search(std::uint32_t i, int D, F&& f) c
   const double cut2 = cutoff_ * cutoff_;
   const double xi[3] = {reference_[0][i], D > 1 ? reference_[1][i] : 0.0,
                         D > 2 ? reference_[2][i] : 0.0};
-  const std::uint64_t* keys = cell_key_.data();
-  const std::size_t n = cell_key_.size();
+  const std::uint32_t* next = chain_next_.data();
   for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
-    for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy) {
-      // The row of cells (c0 - 1 .. c0 + 1, c1 + dy, c2 + dz): consecutive keys.
-      const std::uint64_t first = pack_cell(c[0] - 1, c[1] + dy, c[2] + dz);
-      const std::uint64_t last = pack_cell(c[0] + 1, c[1] + dy, c[2] + dz);
-      for (std::size_t k = std::size_t(std::lower_bound(keys, keys + n, first) - keys);
-           k < n && keys[k] <= last; ++k) {
-        const std::uint32_t j = cell_particle_[k];
-        if (j == i)
+    for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const std::size_t h = find_cell(pack_cell(c[0] + dx, c[1] + dy, c[2] + dz));
+        if (table_key_[h] == kEmptyCell)
           continue;
-        double r2 = 0;
-        for (int d = 0; d < D; ++d) {
-          const double e = xi[d] - reference_[d][j];
-          r2 += e * e;
+        for (std::uint32_t j = table_head_[h]; j != kEndOfChain; j = next[j]) {
+          if (j == i)
+            continue;
+          double r2 = 0;
+          for (int d = 0; d < D; ++d) {
+            const double e = xi[d] - reference_[d][j];
+            r2 += e * e;
+          }
+          if (r2 <= cut2)
+            f(j);
         }
-        if (r2 <= cut2)
-          f(j);
       }
-    }
 }
 
 // Pair arrays from packed, sorted (i, j), with the slot of each pair's bond in i's row.
@@ -219,7 +251,7 @@ void ContactPairList::emit_pairs(const std::vector<std::uint64_t>& packed, const
   }
 }
 
-// Every reference reset to the particle's position, the cell list sorted anew from an origin
+// Every reference reset to the particle's position, the cell table built anew from an origin
 // 2^18 cells below the lowest particle (room for debris on either side before any clamping),
 // and every particle searched for its partners j > i.
 void ContactPairList::build(const Particles& p, const BondSlots& slots) {
@@ -233,7 +265,7 @@ void ContactPairList::build(const Particles& p, const BondSlots& slots) {
     const double lo = n ? *std::min_element(p.x[d].begin(), p.x[d].end()) : 0.0;
     cell_origin_[std::size_t(d)] = lo - double(std::int64_t(1) << 18) * cutoff_;
   }
-  sort_cells();
+  build_table(n);
   std::vector<std::uint64_t> packed;
   ordered_collect(n, packed, [&](std::size_t k, std::vector<std::uint64_t>& out) {
     const std::uint32_t i = std::uint32_t(k);
@@ -272,7 +304,8 @@ std::size_t ContactPairList::find_movers(const Particles& p) {
 
 // The movers get new references and are searched against everyone; pairs with a mover are
 // replaced by what that search finds, the others kept. Both lists are sorted, so the result
-// is their merge. Cost: O(n) passes over the flags and cell keys, plus one search per mover.
+// is their merge. Cost: one O(n) pass over the mover flags, O(listed pairs) for the merge, and
+// one search (3^dim table look-ups) per mover.
 void ContactPairList::partial_update(const Particles& p, const BondSlots& slots) {
   const int D = p.dim;
   const std::size_t n = p.size();
@@ -282,37 +315,21 @@ void ContactPairList::partial_update(const Particles& p, const BondSlots& slots)
     if (mover[i])
       mover_list_.push_back(std::uint32_t(i));
   const std::size_t m = mover_list_.size();
-  // New references, and the movers moved in the cell list: the others' entries keep their
-  // order; the movers' new entries are sorted and merged in.
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> moved(m);
-  for (std::size_t q = 0; q < m; ++q) {
-    const std::uint32_t i = mover_list_[q];
-    for (int d = 0; d < D; ++d)
-      reference_[d][i] = p.x[d][i];
-    moved[q] = {cell_key(i), i};
-  }
-  std::sort(moved.begin(), moved.end());
-  {
-    std::vector<std::uint64_t> key(n);
-    std::vector<std::uint32_t> part(n);
-    std::size_t a = 0, b = 0, out = 0;
-    while (a < n || b < m) {
-      if (a < n && mover[cell_particle_[a]]) {
-        ++a;
-        continue;
-      }
-      const bool take_old =
-          b == m || (a < n && std::make_pair(cell_key_[a], cell_particle_[a]) < moved[b]);
-      if (take_old) {
-        key[out] = cell_key_[a];
-        part[out++] = cell_particle_[a++];
-      } else {
-        key[out] = moved[b].first;
-        part[out++] = moved[b++].second;
-      }
+  // New references, and the movers refiled in the cell table (built afresh if the cells
+  // entered since its build could take it past half full).
+  if (2 * (table_used_ + m) > table_key_.size()) {
+    for (std::size_t q = 0; q < m; ++q)
+      for (int d = 0; d < D; ++d)
+        reference_[d][mover_list_[q]] = p.x[d][mover_list_[q]];
+    build_table(n);
+  } else {
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::uint32_t i = mover_list_[q];
+      unfile_particle(i);
+      for (int d = 0; d < D; ++d)
+        reference_[d][i] = p.x[d][i];
+      file_particle(i);
     }
-    cell_key_.swap(key);
-    cell_particle_.swap(part);
   }
   // Pairs found from the movers; a pair of two movers is taken from its lower end only.
   std::vector<std::uint64_t> found;
@@ -373,7 +390,7 @@ bool ContactPairList::update(const Particles& p, const BondSlots& slots) {
     return true;
   }
   if (!cells_current_)
-    sort_cells(); // after a restore: derived from the references
+    build_table(p.size()); // after a restore: derived from the references
   partial_update(p, slots);
   return true;
 }
@@ -406,7 +423,7 @@ void ContactPairList::restore(const ContactPairListState& s) {
   rebuilds_ = std::size_t(s.rebuilds);
   full_rebuilds_ = std::size_t(s.full_rebuilds);
   movers_ = std::size_t(s.movers);
-  cells_current_ = false; // the cell list is sorted again from the references when needed
+  cells_current_ = false; // the cell table is built again from the references when needed
 }
 
 } // namespace pm

@@ -85,10 +85,16 @@ private:
   std::vector<double> cell_origin_;      // 3 values, or empty: no cell list yet
   std::size_t rebuilds_ = 0, full_rebuilds_ = 0, movers_ = 0;
 
-  // Derived from reference_ and cell_origin_ (not saved): the particles sorted by the key
-  // of their reference's cell. Rebuilt on demand after a restore.
-  std::vector<std::uint64_t> cell_key_;
-  std::vector<std::uint32_t> cell_particle_;
+  // Derived from reference_ and cell_origin_ (not saved; rebuilt after a restore): the
+  // reference cell list as a hash grid. Open addressing on the cell key (table_key_,
+  // power-of-two size, load <= 1/2), each cell the head of a chain of its particles
+  // (chain_next_). The order within a chain depends on the history, the search's result
+  // (a set, sorted afterwards) does not.
+  std::vector<std::uint64_t> table_key_;
+  std::vector<std::uint32_t> table_head_;
+  std::size_t table_used_ = 0;
+  std::vector<std::uint32_t> chain_next_;
+  std::vector<std::uint64_t> particle_cell_; // the key each particle is filed under
   bool cells_current_ = false;
   // Scratch, kept to avoid reallocating every step.
   std::vector<std::uint8_t> is_mover_;
@@ -96,7 +102,10 @@ private:
 
   void build(const Particles& p, const BondSlots& slots);
   void partial_update(const Particles& p, const BondSlots& slots);
-  void sort_cells();
+  void build_table(std::size_t n);
+  std::size_t find_cell(std::uint64_t key) const;
+  void file_particle(std::uint32_t i);
+  void unfile_particle(std::uint32_t i);
   void emit_pairs(const std::vector<std::uint64_t>& packed, const BondSlots& slots,
                   std::vector<std::uint32_t>& pi, std::vector<std::uint32_t>& pj,
                   std::vector<std::uint32_t>& ps) const;
