@@ -154,10 +154,13 @@ constexpr std::uint64_t kEmptyCell = ~std::uint64_t(0); // never a key: keys use
 constexpr std::uint32_t kEndOfChain = ~0u;
 
 // Table slot of `key`, or of the empty slot where it would go (linear probing).
-std::size_t ContactPairList::find_cell(std::uint64_t key) const {
-  const std::size_t mask = table_key_.size() - 1;
-  std::size_t h = std::size_t((key * 0x9E3779B97F4A7C15ull) >> 32) & mask; // Fibonacci hashing
-  while (table_key_[h] != key && table_key_[h] != kEmptyCell)
+inline std::size_t ContactPairList::find_cell(std::uint64_t key) const {
+  const std::size_t mask = table_.size() - 1;
+  // Fibonacci hashing of the row (cy, cz), plus cx: the three cells of a row (dx = -1..1)
+  // probe from adjacent slots, i.e. mostly one cache line.
+  const std::uint64_t row = key >> kCellBits, cx = key & ((std::uint64_t(1) << kCellBits) - 1);
+  std::size_t h = std::size_t(((row * 0x9E3779B97F4A7C15ull) >> 32) + cx) & mask;
+  while (table_[h].key != key && table_[h].key != kEmptyCell)
     h = (h + 1) & mask;
   return h;
 }
@@ -165,13 +168,12 @@ std::size_t ContactPairList::find_cell(std::uint64_t key) const {
 void ContactPairList::file_particle(std::uint32_t i) {
   const std::uint64_t key = cell_key(i);
   const std::size_t h = find_cell(key);
-  if (table_key_[h] == kEmptyCell) {
-    table_key_[h] = key;
-    table_head_[h] = kEndOfChain;
+  if (table_[h].key == kEmptyCell) {
+    table_[h] = {key, kEndOfChain};
     ++table_used_;
   }
-  chain_next_[i] = table_head_[h];
-  table_head_[h] = i;
+  chain_next_[i] = table_[h].head;
+  table_[h].head = i;
   particle_cell_[i] = key;
 }
 
@@ -179,7 +181,7 @@ void ContactPairList::file_particle(std::uint32_t i) {
 // An emptied cell keeps its table slot until the next build_table.
 void ContactPairList::unfile_particle(std::uint32_t i) {
   const std::size_t h = find_cell(particle_cell_[i]);
-  std::uint32_t* link = &table_head_[h];
+  std::uint32_t* link = &table_[h].head;
   while (*link != i)
     link = &chain_next_[*link];
   *link = chain_next_[i];
@@ -191,8 +193,7 @@ void ContactPairList::build_table(std::size_t n) {
   std::size_t size = 16;
   while (size < 4 * n)
     size *= 2;
-  table_key_.assign(size, kEmptyCell);
-  table_head_.assign(size, kEndOfChain);
+  table_.assign(size, Cell{kEmptyCell, kEndOfChain});
   table_used_ = 0;
   chain_next_.assign(n, kEndOfChain);
   particle_cell_.assign(n, 0);
@@ -214,9 +215,7 @@ template <class F> void ContactPairList::search(std::uint32_t i, int D, F&& f) c
     for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy)
       for (std::int64_t dx = -1; dx <= 1; ++dx) {
         const std::size_t h = find_cell(pack_cell(c[0] + dx, c[1] + dy, c[2] + dz));
-        if (table_key_[h] == kEmptyCell)
-          continue;
-        for (std::uint32_t j = table_head_[h]; j != kEndOfChain; j = next[j]) {
+        for (std::uint32_t j = table_[h].head; j != kEndOfChain; j = next[j]) {
           if (j == i)
             continue;
           double r2 = 0;
@@ -317,7 +316,7 @@ void ContactPairList::partial_update(const Particles& p, const BondSlots& slots)
   const std::size_t m = mover_list_.size();
   // New references, and the movers refiled in the cell table (built afresh if the cells
   // entered since its build could take it past half full).
-  if (2 * (table_used_ + m) > table_key_.size()) {
+  if (2 * (table_used_ + m) > table_.size()) {
     for (std::size_t q = 0; q < m; ++q)
       for (int d = 0; d < D; ++d)
         reference_[d][mover_list_[q]] = p.x[d][mover_list_[q]];

@@ -86,12 +86,15 @@ private:
   std::size_t rebuilds_ = 0, full_rebuilds_ = 0, movers_ = 0;
 
   // Derived from reference_ and cell_origin_ (not saved; rebuilt after a restore): the
-  // reference cell list as a hash grid. Open addressing on the cell key (table_key_,
+  // reference cell list as a hash grid. Open addressing on the cell key (table_,
   // power-of-two size, load <= 1/2), each cell the head of a chain of its particles
   // (chain_next_). The order within a chain depends on the history, the search's result
   // (a set, sorted afterwards) does not.
-  std::vector<std::uint64_t> table_key_;
-  std::vector<std::uint32_t> table_head_;
+  struct Cell {
+    std::uint64_t key;  // packed cell coordinates, or kEmptyCell
+    std::uint32_t head; // first particle of the cell's chain, or kEndOfChain
+  };
+  std::vector<Cell> table_; // one entry per slot: a look-up touches one cache line
   std::size_t table_used_ = 0;
   std::vector<std::uint32_t> chain_next_;
   std::vector<std::uint64_t> particle_cell_; // the key each particle is filed under
