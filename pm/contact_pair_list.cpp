@@ -146,7 +146,7 @@ std::uint64_t ContactPairList::cell_key(std::uint32_t i) const {
   std::int64_t c[3] = {1, 1, 1};
   for (int d = 0; d < 3; ++d)
     if (!reference_[d].empty())
-      c[d] = cell_coordinate(reference_[d][i], cell_origin_[std::size_t(d)], cutoff_);
+      c[d] = cell_coordinate(reference_[d][i], cell_origin_[std::size_t(d)], 2 * cutoff_);
   return pack_cell(c[0], c[1], c[2]);
 }
 
@@ -202,19 +202,33 @@ void ContactPairList::build_table(std::size_t n) {
   cells_current_ = true;
 }
 
-// Calls f(j) for every particle j != i whose reference is within the cutoff of i's.
+// Calls f(j) for every particle j != i whose reference is within the cutoff c of i's.
+// Cells have edge 2c, so along each axis the interval [x - c, x + c] lies in two cells: the
+// particle's own and the one on the side of the nearer face (2^dim cells searched, not 3^dim).
+// Clamped coordinates (far outside the grid) search both neighbours.
 template <class F> void ContactPairList::search(std::uint32_t i, int D, F&& f) const {
-  std::int64_t c[3] = {1, 1, 1};
-  for (int d = 0; d < D; ++d)
-    c[d] = cell_coordinate(reference_[d][i], cell_origin_[std::size_t(d)], cutoff_);
+  const double edge = 2 * cutoff_;
+  std::int64_t first[3] = {1, 1, 1}, last[3] = {1, 1, 1};
+  for (int d = 0; d < D; ++d) {
+    const double o = cell_origin_[std::size_t(d)], x = reference_[d][i];
+    const std::int64_t c = cell_coordinate(x, o, edge);
+    const double u = (x - o) / edge, fl = std::floor(u);
+    if (fl > 0 && fl < double(kCellMax)) {
+      first[d] = u - fl < 0.5 ? c - 1 : c;
+      last[d] = first[d] + 1;
+    } else {
+      first[d] = c - 1;
+      last[d] = c + 1;
+    }
+  }
   const double cut2 = cutoff_ * cutoff_;
   const double xi[3] = {reference_[0][i], D > 1 ? reference_[1][i] : 0.0,
                         D > 2 ? reference_[2][i] : 0.0};
   const std::uint32_t* next = chain_next_.data();
-  for (std::int64_t dz = (D > 2 ? -1 : 0); dz <= (D > 2 ? 1 : 0); ++dz)
-    for (std::int64_t dy = (D > 1 ? -1 : 0); dy <= (D > 1 ? 1 : 0); ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        const std::size_t h = find_cell(pack_cell(c[0] + dx, c[1] + dy, c[2] + dz));
+  for (std::int64_t cz = first[2]; cz <= last[2]; ++cz)
+    for (std::int64_t cy = first[1]; cy <= last[1]; ++cy)
+      for (std::int64_t cx = first[0]; cx <= last[0]; ++cx) {
+        const std::size_t h = find_cell(pack_cell(cx, cy, cz));
         for (std::uint32_t j = table_[h].head; j != kEndOfChain; j = next[j]) {
           if (j == i)
             continue;
@@ -262,7 +276,7 @@ void ContactPairList::build(const Particles& p, const BondSlots& slots) {
   for (int d = 0; d < D; ++d) {
     reference_[d] = p.x[d];
     const double lo = n ? *std::min_element(p.x[d].begin(), p.x[d].end()) : 0.0;
-    cell_origin_[std::size_t(d)] = lo - double(std::int64_t(1) << 18) * cutoff_;
+    cell_origin_[std::size_t(d)] = lo - double(std::int64_t(1) << 18) * 2 * cutoff_;
   }
   build_table(n);
   std::vector<std::uint64_t> packed;
@@ -304,7 +318,7 @@ std::size_t ContactPairList::find_movers(const Particles& p) {
 // The movers get new references and are searched against everyone; pairs with a mover are
 // replaced by what that search finds, the others kept. Both lists are sorted, so the result
 // is their merge. Cost: one O(n) pass over the mover flags, O(listed pairs) for the merge, and
-// one search (3^dim table look-ups) per mover.
+// one search (2^dim table look-ups) per mover.
 void ContactPairList::partial_update(const Particles& p, const BondSlots& slots) {
   const int D = p.dim;
   const std::size_t n = p.size();

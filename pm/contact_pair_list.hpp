@@ -12,9 +12,10 @@
 // reference (its position now) and its pairs are searched again against everyone's
 // reference; pairs among non-movers are kept. Then every unlisted pair has
 // |x_i - x_j| >= |x_ref_i - x_ref_j| - |x_i - x_ref_i| - |x_j - x_ref_j| > c - skin = r_a:
-// every pair within activation is listed. The search structure is a sorted-key cell list of
-// the references, updated in place for the movers (so it never goes stale); the whole list
-// is rebuilt only when more than max_mover_fraction of the particles move at once. Listed
+// every pair within activation is listed. The search structure is a hash grid of the
+// references (cells of edge 2c: 2^dim cells per search), in which a mover is refiled in O(1)
+// (so it never goes stale); the whole list is rebuilt only when more than max_mover_fraction
+// of the particles move at once. Listed
 // pairs are sorted (i, j), so contact forces are summed in a fixed order: which extra pairs
 // beyond activation are listed depends on the upkeep, the forces do not.
 #pragma once
