@@ -294,25 +294,39 @@ void ContactPairList::build(const Particles& p, const BondSlots& slots) {
   ++full_rebuilds_;
 }
 
+namespace {
+// mover[i] = |x_i - ref_i|^2 > half_skin2; returns how many. D fixed at compile time and
+// plain pointers, so the loop vectorises (it runs every step over every particle).
+template <int D>
+std::size_t mark_movers(const Particles& p, const std::vector<double> (&ref)[3], double half_skin2,
+                        std::uint8_t* mover) {
+  const std::size_t n = p.size();
+  // One pointer per axis (not an array of them: GCC would gather through it).
+  const double *x0 = p.x[0].data(), *x1 = p.x[1].data(), *x2 = D > 2 ? p.x[2].data() : nullptr;
+  const double *r0 = ref[0].data(), *r1 = ref[1].data(), *r2 = D > 2 ? ref[2].data() : nullptr;
+  std::size_t count = 0;
+#pragma omp parallel for simd reduction(+ : count) schedule(static) if (n >= kMinParallelItems)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e0 = x0[i] - r0[i], e1 = x1[i] - r1[i];
+    double d2 = e0 * e0 + e1 * e1;
+    if constexpr (D > 2) {
+      const double e2 = x2[i] - r2[i];
+      d2 += e2 * e2;
+    }
+    const bool m = d2 > half_skin2;
+    mover[i] = std::uint8_t(m);
+    count += std::size_t(m);
+  }
+  return count;
+}
+} // namespace
+
 // Marks the particles farther than skin / 2 from their reference; returns how many.
 std::size_t ContactPairList::find_movers(const Particles& p) {
   const double half_skin2 = 0.25 * skin_ * skin_;
-  const std::size_t n = p.size();
-  const int D = p.dim;
-  is_mover_.resize(n);
-  std::uint8_t* mover = is_mover_.data();
-  std::size_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static) if (n >= kMinParallelItems)
-  for (std::size_t i = 0; i < n; ++i) {
-    double d2 = 0;
-    for (int d = 0; d < D; ++d) {
-      const double e = p.x[d][i] - reference_[d][i];
-      d2 += e * e;
-    }
-    mover[i] = d2 > half_skin2;
-    count += mover[i];
-  }
-  return count;
+  is_mover_.resize(p.size());
+  return p.dim == 2 ? mark_movers<2>(p, reference_, half_skin2, is_mover_.data())
+                    : mark_movers<3>(p, reference_, half_skin2, is_mover_.data());
 }
 
 // The movers get new references and are searched against everyone; pairs with a mover are
