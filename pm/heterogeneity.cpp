@@ -85,6 +85,14 @@ void apply_site_jitter(const SiteJitter& jit, Model& model, State& state) {
   const std::size_t n = p.size();
   const int dim = p.dim;
   const double radius = jit.fraction * model.r0;
+  // Which phases move (all without a list).
+  std::vector<char> moves(model.phase_names.size(), jit.phases.empty() ? 1 : 0);
+  for (const std::string& name : jit.phases) {
+    const auto it = std::find(model.phase_names.begin(), model.phase_names.end(), name);
+    if (it == model.phase_names.end())
+      throw ModelError("site jitter: unknown phase '" + name + "'", "heterogeneity");
+    moves[std::size_t(it - model.phase_names.begin())] = 1;
+  }
   std::mt19937_64 g(jit.seed ^ kJitterStream);
   for (std::size_t i = 0; i < n; ++i) {
     double u[3] = {0, 0, 0}, r2 = 2.0;
@@ -95,6 +103,8 @@ void apply_site_jitter(const SiteJitter& jit, Model& model, State& state) {
         r2 += u[d] * u[d];
       }
     }
+    if (!moves[p.phase[i]])
+      continue;
     for (int d = 0; d < dim; ++d)
       p.x[d][i] += radius * u[d];
   }

@@ -13,6 +13,8 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "model.hpp"
 
@@ -33,10 +35,13 @@ struct StrengthDisorder {
 // scales with it (s r_break). Draws: std::mt19937_64 seeded with seed ^ kJitterStream (a
 // stream apart from the strength draws), particles in index order, two (three) uniforms in
 // [-1, 1) per try, rejected outside the unit disc (ball): the same seed gives the same sites
-// on every machine.
+// on every machine. With `phases` only the particles of those phases move (a rigid platen
+// keeps its flat face); the draws are still made for every particle, so a moved particle's
+// displacement does not depend on which phases are selected.
 struct SiteJitter {
   double fraction = 0; // of r0, in [0, 0.25]; 0 = off
   std::uint64_t seed = 0;
+  std::vector<std::string> phases; // empty: every phase
 };
 inline constexpr std::uint64_t kJitterStream = 0x9E3779B97F4A7C15ull;
 

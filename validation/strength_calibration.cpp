@@ -60,9 +60,162 @@ SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientati
   so.flat_angle = spec.flat_angle * 3.14159265358979323846 / 180.0;
   so.contact_stiffness = spec.contact_stiffness;
   so.weibull_modulus = spec.weibull_modulus;
+  so.normal_spread = spec.normal_spread;
+  so.site_jitter = spec.site_jitter;
+  so.rotation_deg = spec.rotation;
   so.seed = spec.seed;
   so.name = to_string(t) + "_" + to_string(o);
   return so;
+}
+
+// One row per test: its heterogeneity (seed, disorder, rotation), strength and crack path.
+void write_results_csv(const std::string& path, const StrengthSpec& spec,
+                       const std::vector<StrengthResult>& results,
+                       const std::vector<std::uint64_t>& seeds, double stretch) {
+  std::ofstream out(path);
+  out.precision(10);
+  out << "test,orientation,seed,weibull_modulus,normal_spread,site_jitter,rotation,"
+         "critical_stretch,strength,peak_force,max_reaction_mismatch,transits_to_peak,"
+         "first_break_x,first_break_y,broken,segments,row_fraction,row_angle_mean,"
+         "load_angle_mean,offset_mean,row_bin_0_5,row_bin_5_10,row_bin_10_15,row_bin_15_20,"
+         "row_bin_20_25,row_bin_25_30,particles,wall_seconds\n";
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    const StrengthResult& r = results[k];
+    const CrackPath& c = r.crack;
+    out << to_string(r.test) << "," << to_string(r.orientation) << "," << seeds[k] << ","
+        << spec.weibull_modulus.value_or(0) << "," << spec.normal_spread.value_or(0) << ","
+        << spec.site_jitter << "," << spec.rotation << "," << stretch << "," << r.strength << ","
+        << r.peak_force << "," << r.max_reaction_mismatch << "," << r.transits_to_peak << ","
+        << r.first_break_x << "," << r.first_break_y << "," << c.broken << "," << c.segments
+        << "," << c.row_fraction << "," << c.row_angle_mean << "," << c.load_angle_mean << ","
+        << c.offset_mean;
+    for (double h : c.row_histogram)
+      out << "," << h;
+    out << "," << r.particles << "," << r.wall_seconds << "\n";
+  }
+  if (!out)
+    throw pm::OutputError("cannot write " + path);
+}
+
+std::string heterogeneity_text(const StrengthSpec& spec) {
+  std::string t;
+  if (spec.weibull_modulus)
+    t += "Weibull m = " + num(*spec.weibull_modulus, 4) + " on the break stretch, ";
+  if (spec.normal_spread)
+    t += "normal spread " + num(*spec.normal_spread, 4) + " of the break stretch, ";
+  if (spec.site_jitter > 0)
+    t += "site jitter " + num(spec.site_jitter, 4) + " r0 (disc sites only), ";
+  if (spec.rotation != 0)
+    t += "lattice turned " + num(spec.rotation, 4) + " degrees, ";
+  return t.empty() ? "regular lattice, one strength" : t.substr(0, t.size() - 2);
+}
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v)
+    s += x;
+  return s / double(v.size());
+}
+double std_of(const std::vector<double>& v) { // sample standard deviation (0 for one value)
+  if (v.size() < 2)
+    return 0;
+  const double m = mean_of(v);
+  double s = 0;
+  for (double x : v)
+    s += (x - m) * (x - m);
+  return std::sqrt(s / double(v.size() - 1));
+}
+
+// Orientation mode: one bond, the chosen test across and along for every seed; the record
+// states the means, spreads and the along / across ratio with its standard error.
+StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0,
+                                        const StrengthSpec& spec, const std::string& out_dir,
+                                        ReportRecord& record, int threads) {
+  StrengthCalibration cal;
+  const auto t0 = std::chrono::steady_clock::now();
+  cal.target = spec.target ? *spec.target : bridge::tensile_strength(m0).tensile_strength;
+  cal.start_stretch = bridge::critical_stretch_for_strength(m0, cal.target);
+  const double s = spec.critical_stretch.value_or(cal.start_stretch);
+  cal.material = with_stretch(m0, s);
+  cal.converged = true;
+  const std::vector<std::uint64_t> seeds =
+      spec.seeds.empty() ? std::vector<std::uint64_t>{spec.seed} : spec.seeds;
+  std::vector<std::uint64_t> seed_of;
+  std::vector<double> across, along, ratio;
+  for (std::uint64_t seed : seeds)
+    for (LoadOrientation o : {LoadOrientation::Across, LoadOrientation::Along}) {
+      StrengthSpec one = spec;
+      one.seed = seed;
+      SpecimenOptions so = specimen(one, spec.test, o);
+      so.name += "_seed" + std::to_string(seed);
+      // Files (curve and run file) for the first seed only: the rest are the table's.
+      const bool files = seed == seeds.front() && !out_dir.empty();
+      cal.results.push_back(
+          run_strength_test(cal.material, so, spec.loading, files ? out_dir : "", threads));
+      seed_of.push_back(seed);
+      (o == LoadOrientation::Across ? across : along).push_back(cal.results.back().strength);
+    }
+  for (std::size_t k = 0; k < across.size(); ++k)
+    ratio.push_back(along[k] / across[k]);
+  const double ma = mean_of(across), ml = mean_of(along), n = double(across.size());
+  const double R = ml / ma;
+  // Standard error of the ratio of the two means (independent specimens).
+  const double sR = R * std::hypot(std_of(along) / std::sqrt(n) / ml,
+                                   std_of(across) / std::sqrt(n) / ma);
+  cal.orientation_spread_brazilian = spec.test == StrengthTest::Brazilian ? R : 0;
+  cal.orientation_spread_tension = spec.test == StrengthTest::Tension ? R : 0;
+  if (!out_dir.empty()) {
+    const std::string name = "strength_orientation.csv";
+    write_results_csv((std::filesystem::path(out_dir) / name).string(), spec, cal.results, seed_of,
+                      s);
+    record.files.push_back(name);
+  }
+  auto minmax = [](const std::vector<double>& v) {
+    const auto [a, b] = std::minmax_element(v.begin(), v.end());
+    return mpa(*a) + " - " + mpa(*b);
+  };
+  for (std::size_t k = 0; k < cal.results.size(); ++k) {
+    const StrengthResult& r = cal.results[k];
+    const CrackPath& c = r.crack;
+    record.checks.push_back(relative_check(
+        label(r.test, r.orientation) + " seed " + std::to_string(seed_of[k]) +
+            ": max |F_top / F_bottom - 1| up to the peak",
+        r.max_reaction_mismatch, 0.0, "-", spec.loading.quasi_static_tolerance,
+        "quasi-static criterion (absolute); peak after " + num(r.transits_to_peak, 3) +
+            " wave transit times"));
+    record.notes.push_back(label(r.test, r.orientation) + " seed " + std::to_string(seed_of[k]) +
+                           ": strength " + mpa(r.strength) + "; " + std::to_string(c.broken) +
+                           " broken bonds, " + std::to_string(c.segments) +
+                           " crack segments, " + num(100 * c.row_fraction, 3) +
+                           " % within 5 degrees of a row, mean " + num(c.row_angle_mean, 3) +
+                           " degrees from a row and " + num(c.load_angle_mean, 3) +
+                           " from the load axis, mean offset from the loaded diameter " +
+                           num(c.offset_mean, 3) + " R");
+    if (!r.run_file.empty()) {
+      record.runs.push_back(
+          {label(r.test, r.orientation) + " after the drop", r.run_file, r.stop_time, "strength"});
+      record.files.push_back(r.run_file);
+    }
+  }
+  record.limits.push_back(
+      "Orientation (" + heterogeneity_text(spec) + ", " + std::to_string(seeds.size()) +
+      " seeds, critical stretch " + num(s, 6) + "): " + to_string(spec.test) + " across " +
+      mpa(ma) + " (std " + mpa(std_of(across)) + ", " + minmax(across) + "), along " + mpa(ml) +
+      " (std " + mpa(std_of(along)) + ", " + minmax(along) + "); along / across = " + num(R, 4) +
+      " +- " + num(sR, 2) + " (standard error of the ratio of the means); per seed " +
+      num(mean_of(ratio), 4) + " (std " + num(std_of(ratio), 2) + ")");
+  {
+    std::ostringstream b;
+    b << "# break parameter of the orientation study (not calibrated): critical stretch " << s
+      << " (validation/strength_calibration.cpp)\n";
+    bridge::write_bond_toml(cal.material, b);
+    record.result_toml += (record.result_toml.empty() ? "" : "\n") + b.str();
+  }
+  record.notes.push_back(
+      "strength orientation study: " +
+      num(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 3) +
+      " s wall in all");
+  return cal;
 }
 
 } // namespace
@@ -91,6 +244,8 @@ double fracture_energy_scaling(const bridge::LatticeMaterial& m, double factor) 
 StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const StrengthSpec& spec,
                                        const std::string& out_dir, ReportRecord& record,
                                        int threads) {
+  if (spec.mode == StrengthSpec::Mode::Orientation)
+    return measure_orientation(m0, spec, out_dir, record, threads);
   StrengthCalibration cal;
   const auto t0 = std::chrono::steady_clock::now();
   cal.target = spec.target ? *spec.target : bridge::tensile_strength(m0).tensile_strength;
@@ -186,6 +341,12 @@ StrengthCalibration calibrate_strength(const bridge::LatticeMaterial& m0, const 
 
   // The record.
   const StrengthResult& main = cal.results.front();
+  if (!out_dir.empty()) {
+    write_results_csv((std::filesystem::path(out_dir) / "strength_orientation.csv").string(), spec,
+                      cal.results, std::vector<std::uint64_t>(cal.results.size(), spec.seed),
+                      cal.material.bond.critical_stretch);
+    record.files.push_back("strength_orientation.csv");
+  }
   if (!out_dir.empty()) {
     const std::string name = "strength_iterations.csv";
     const std::string path = (std::filesystem::path(out_dir) / name).string();

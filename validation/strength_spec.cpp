@@ -1,5 +1,6 @@
 #include "strength_spec.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 
@@ -38,8 +39,29 @@ StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file
   if (s.G_c && s.K_IC)
     r.fail("K_IC", "give G_c or K_IC, not both");
   s.weibull_modulus = r.optional_number("weibull_modulus", pm::in_range(0.1, 1000));
+  s.normal_spread = r.optional_number("normal_spread", pm::in_range(0, 1));
+  if (s.weibull_modulus && s.normal_spread)
+    r.fail("normal_spread", "weibull_modulus or normal_spread, not both");
+  s.site_jitter = r.number_or("site_jitter", 0.0, pm::in_range(0, 0.25));
+  s.rotation = r.number_or("rotation", 0.0, pm::in_range(-360, 360));
+  if (s.rotation != 0 && s.test != StrengthTest::Brazilian)
+    r.fail("rotation", "a rotation with test = \"brazilian\" only");
   if (auto seed = r.optional_integer("seed", 0, std::numeric_limits<std::int64_t>::max()))
     s.seed = std::uint64_t(*seed);
+  s.mode = r.string_or("mode", "calibrate", {"calibrate", "orientation"}) == "orientation"
+               ? StrengthSpec::Mode::Orientation
+               : StrengthSpec::Mode::Calibrate;
+  s.critical_stretch = r.optional_number("critical_stretch", pm::in_range(1e-7, 0.5));
+  if (r.has("seeds")) {
+    for (double v : r.numbers("seeds", 0)) {
+      if (!(v >= 0 && v < 9.007199254740992e15 && v == std::floor(v)))
+        r.fail("seeds", "an array of integer seeds >= 0");
+      s.seeds.push_back(std::uint64_t(v));
+    }
+  }
+  if (s.mode == StrengthSpec::Mode::Calibrate && (s.critical_stretch || !s.seeds.empty()))
+    r.fail(s.critical_stretch ? "critical_stretch" : "seeds", "mode = \"orientation\" (the "
+           "calibration finds the stretch itself, for `seed`)");
   r.finish();
   return s;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -13,6 +14,14 @@
 namespace validation {
 
 struct StrengthSpec {
+  // calibrate: the break-parameter loop, then all four tests; orientation: no loop, the
+  // chosen test across and along the rows with one bond (critical_stretch, or the bridge's
+  // for the target) for every seed in `seeds`, to measure the orientation dependence and
+  // the crack paths under disorder (doc/calibration_strength.md).
+  enum class Mode { Calibrate, Orientation };
+  Mode mode = Mode::Calibrate;
+  std::optional<double> critical_stretch; // orientation mode: the bond's stretch [-]
+  std::vector<std::uint64_t> seeds;       // orientation mode: empty = {seed}
   StrengthTest test = StrengthTest::Brazilian;
   LoadOrientation orientation = LoadOrientation::Across;
   std::optional<double> target; // [Pa]; unset: the material's tensile strength (bridge)
@@ -29,6 +38,9 @@ struct StrengthSpec {
   // Strength disorder of the specimens' bonds ([heterogeneity] of the generated cases,
   // doc/case_file.md): a Weibull modulus for the break-stretch factor (mean 1), and its seed.
   std::optional<double> weibull_modulus;
+  std::optional<double> normal_spread; // or a normal spread of that factor (not both)
+  double site_jitter = 0;              // site jitter of the specimen's sites [r0], 0..0.25
+  double rotation = 0;                 // the lattice turned by this angle [degrees] (disc)
   std::uint64_t seed = 1;
 };
 
@@ -38,7 +50,8 @@ struct StrengthSpec {
 //   target = <Pa> | "sigma_t"           size_r0, bar_length, flat_angle, contact_stiffness,
 //   tolerance, max_iterations,
 //   loading = <transit times to failure>, quasi_static_tolerance, G_c | K_IC,
-//   weibull_modulus, seed (strength disorder of the specimens' bonds)
+//   weibull_modulus | normal_spread, site_jitter, rotation, seed (heterogeneity of the
+//   specimens), mode = "calibrate" | "orientation", critical_stretch, seeds (orientation)
 StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file,
                                      const std::string& where = "strength");
 

@@ -83,6 +83,15 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   const std::string rock = m.bond.phase_a;
   if (m.bond.phase_b != rock || rock == "platen")
     throw std::invalid_argument("strength specimen: a single-phase bond other than 'platen'");
+  if (o.weibull_modulus && o.normal_spread)
+    throw std::invalid_argument("strength specimen: Weibull or normal strength disorder, not both");
+  if (!(o.site_jitter >= 0 && o.site_jitter <= 0.25))
+    throw std::invalid_argument("strength specimen: site jitter in [0, 0.25] r0 expected");
+  if (o.rotation_deg != 0 && o.test != StrengthTest::Brazilian)
+    throw std::invalid_argument("strength specimen: a lattice rotation is for the Brazilian disc "
+                                "only (the bar's width is counted in lattice rows)");
+  if (!(std::abs(o.rotation_deg) <= 360))
+    throw std::invalid_argument("strength specimen: rotation in [-360, 360] degrees expected");
 
   SpecimenGeometry geo;
   geo.axis = across ? 1 : 0;
@@ -91,13 +100,25 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   t << "# Virtual strength test (validation/strength_specimen.cpp): " << to_string(o.test)
     << ", load " << to_string(o.orientation) << " the lattice rows.\n";
   t << "[run]\nname = \"" << o.name << "\"\nend_time = " << o.end_time << "\n\n";
-  t << "[lattice]\nkind = \"hex2d\"\nr0 = " << m.r0 << "\nthickness = " << m.thickness << "\n\n";
+  t << "[lattice]\nkind = \"hex2d\"\nr0 = " << m.r0 << "\nthickness = " << m.thickness << "\n";
+  if (o.rotation_deg != 0)
+    t << "rotation = " << o.rotation_deg << "\n";
+  t << "\n";
   t << "[[phase]]\nname = \"" << rock << "\"\ndensity = " << m.density << "\n\n";
   bridge::write_bond_toml(m, t);
   t << "\n";
-  if (o.weibull_modulus)
-    t << "[heterogeneity]\nseed = " << o.seed
-      << "\nstrength = \"weibull\"\nweibull_modulus = " << *o.weibull_modulus << "\n\n";
+  if (o.weibull_modulus || o.normal_spread || o.site_jitter > 0) {
+    t << "[heterogeneity]\nseed = " << o.seed << "\n";
+    if (o.weibull_modulus)
+      t << "strength = \"weibull\"\nweibull_modulus = " << *o.weibull_modulus << "\n";
+    if (o.normal_spread)
+      t << "strength = \"normal\"\nnormal_spread = " << *o.normal_spread << "\n";
+    // Only the specimen's sites move (the platens are rigid bodies with flat faces).
+    if (o.site_jitter > 0)
+      t << "site_jitter = " << o.site_jitter << "\nsite_jitter_phases = [\"" << rock << "\"]\n";
+    t << "\n";
+  }
+  geo.activation = m.r0 * (1.0 - o.site_jitter);
 
   std::string specimen_shape, top_region, bottom_region, vtop, vbottom;
   const double v = o.speed; // the top end moves, the bottom end is held
@@ -138,6 +159,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
           rect(cx + x_half + 0.25 * m.r0, 0, cx + x_half + 0.25 * m.r0 + (np - 0.25) * m.r0, H);
     }
     const double cx = g.x(ic, jc), cy = g.y(jc);
+    geo.cx = cx;
+    geo.cy = cy;
     geo.diameter = 2 * R;
     geo.load_length = 2 * R;
     // The flats: the disc cut by a slab |x_load - c| <= R cos(alpha).
@@ -158,8 +181,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     t << "[[contact_pair]]\nphases = [\"platen\", \"" << rock << "\"]\n\n";
     // Contact from the lattice spacing on: a platen site one r0 from a disc site starts to
     // push as soon as the gap closes (k_c = the bond's k, the default); broken disc bonds
-    // also resist closing.
-    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << m.r0
+    // also resist closing. With site jitter from r0 (1 - jitter) (geo.activation).
+    t << "[contacts]\nmode = \"dynamic\"\nactivation = " << geo.activation
       << "\nstiffness = " << o.contact_stiffness * bridge::resolve_shells(m)[0].law.stiffness(m.r0)
       << "\n\n";
     t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";

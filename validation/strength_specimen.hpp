@@ -42,9 +42,18 @@ struct SpecimenOptions {
   double end_time = 0;  // [s]
   std::string name = "strength";
   std::vector<double> frame_times; // [s]; empty: the case's default frames
-  // Strength disorder: a [heterogeneity] table with this Weibull modulus and seed (unset: none).
+  // Heterogeneity, all from `seed` ([heterogeneity] of the case, so the run file records it):
+  // strength disorder of the break stretch, Weibull modulus m or normal spread s (at most
+  // one; unset: none), and site jitter of the specimen's own sites (fraction of r0, 0: off;
+  // the rigid platens keep their flat faces).
   std::optional<double> weibull_modulus;
+  std::optional<double> normal_spread;
+  double site_jitter = 0;
   std::uint64_t seed = 1;
+  // The lattice turned by this angle about z ([lattice] rotation) [degrees]; the disc only
+  // (the bar's width is counted in lattice rows). With the load along y the load is at
+  // 30 - rotation degrees from the nearest row direction, along x at rotation (mod 60).
+  double rotation_deg = 0;
 };
 
 // Geometry facts the driver needs beside the case: the load axis (0 = x, 1 = y), the
@@ -54,6 +63,11 @@ struct SpecimenGeometry {
   double load_length = 0; // disc diameter or the bar's length between the grips [m]
   double diameter = 0;    // disc: 2 R of the shape [m]
   double width = 0;       // bar: nominal width [m]
+  double cx = 0, cy = 0;  // disc centre [m]
+  // Platen contact activation distance [m]: r0, or r0 (1 - site_jitter) with jitter, so no
+  // jittered disc site starts inside a platen's contact range (every platen site is a lattice
+  // site >= r0 from every disc site before the jitter, which moves a disc site <= jitter r0).
+  double activation = 0;
 };
 
 // The case text (one [[bond]] from the material, a rigid "platen" phase for the disc with a

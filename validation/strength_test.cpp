@@ -70,6 +70,7 @@ struct Pass {
   std::size_t particles = 0;
   bool broke = false;
   double first_break_x = 0, first_break_y = 0; // [r0] from the centroid
+  std::vector<std::array<double, 2>> broken;   // midpoints at t = 0 of the broken bonds [m]
 };
 
 // One manual pass: step until the mean force falls below (1 - drop) of its maximum after a
@@ -91,6 +92,7 @@ Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o, const 
   }
   const double gap0 = mean_along(sim.state().particles, top.particles, a) -
                       mean_along(sim.state().particles, bottom.particles, a);
+  const std::vector<double> x0 = sim.state().particles.x[0], y0 = sim.state().particles.x[1];
   double fmax = 0;
   while (sim.state().time < o.end_time) {
     sim.step();
@@ -109,6 +111,8 @@ Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o, const 
       r.first_break_x = (events.front().midpoint[0] - cx) / m.r0;
       r.first_break_y = (events.front().midpoint[1] - cy) / m.r0;
     }
+    for (const pm::BreakEvent& e : events)
+      r.broken.push_back({0.5 * (x0[e.i] + x0[e.j]), 0.5 * (y0[e.i] + y0[e.j])});
     r.curve.push_back(c);
     const double f = 0.5 * (c.top + c.bottom);
     if (f > fmax) {
@@ -147,7 +151,72 @@ void write_csv(const std::string& path, const std::vector<CurvePoint>& curve, st
     throw pm::OutputError("error writing " + path);
 }
 
+// Folds an angle [deg] into [0, period).
+double wrap(double a, double period) {
+  a = std::fmod(a, period);
+  return a < 0 ? a + period : a;
+}
+
 } // namespace
+
+CrackPath crack_path(const std::vector<std::array<double, 2>>& pts, double cx, double cy,
+                     double R, int axis, double rotation_deg, double r0) {
+  CrackPath c;
+  c.broken = pts.size();
+  if (pts.empty())
+    return c;
+  const double rho2 = 9.0 * r0 * r0; // neighbourhood radius 3 r0
+  const double load_deg = axis == 1 ? 90.0 : 0.0;
+  double offset = 0, row_sum = 0, load_sum = 0;
+  std::array<std::size_t, 6> bins{};
+  for (const auto& p : pts) {
+    offset += std::abs(axis == 1 ? p[0] - cx : p[1] - cy);
+    // Second moments of the neighbours about their mean.
+    double n = 0, mx = 0, my = 0;
+    for (const auto& q : pts)
+      if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) <= rho2) {
+        n += 1;
+        mx += q[0];
+        my += q[1];
+      }
+    if (n < 4)
+      continue;
+    mx /= n;
+    my /= n;
+    double sxx = 0, syy = 0, sxy = 0;
+    for (const auto& q : pts)
+      if ((q[0] - p[0]) * (q[0] - p[0]) + (q[1] - p[1]) * (q[1] - p[1]) <= rho2) {
+        sxx += (q[0] - mx) * (q[0] - mx);
+        syy += (q[1] - my) * (q[1] - my);
+        sxy += (q[0] - mx) * (q[1] - my);
+      }
+    // Eigenvalues (tr / 2) +- sqrt(((sxx - syy) / 2)^2 + sxy^2); principal axis at
+    // 0.5 atan2(2 sxy, sxx - syy).
+    const double half = 0.5 * (sxx + syy);
+    const double dev = std::hypot(0.5 * (sxx - syy), sxy);
+    const double l1 = half + dev, l2 = half - dev;
+    if (!(l1 > 0) || 1.0 - l2 / l1 < 0.6)
+      continue;
+    const double alpha = 0.5 * std::atan2(2.0 * sxy, sxx - syy) * 180.0 / kPi;
+    const double d = wrap(alpha - rotation_deg, 60.0);
+    const double from_row = std::min(d, 60.0 - d); // [0, 30]
+    const double l = wrap(alpha - load_deg, 180.0);
+    const double from_load = std::min(l, 180.0 - l); // [0, 90]
+    ++bins[std::min<std::size_t>(5, std::size_t(from_row / 5.0))];
+    row_sum += from_row;
+    load_sum += from_load;
+    ++c.segments;
+  }
+  c.offset_mean = offset / double(pts.size()) / R;
+  if (c.segments > 0) {
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      c.row_histogram[b] = double(bins[b]) / double(c.segments);
+    c.row_fraction = c.row_histogram[0];
+    c.row_angle_mean = row_sum / double(c.segments);
+    c.load_angle_mean = load_sum / double(c.segments);
+  }
+  return c;
+}
 
 double elastic_strength_estimate(const bridge::LatticeMaterial& m, StrengthTest test,
                                  LoadOrientation orientation) {
@@ -238,6 +307,8 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
   r.particles = pass.particles;
   r.first_break_x = pass.first_break_x;
   r.first_break_y = pass.first_break_y;
+  if (o.test == StrengthTest::Brazilian)
+    r.crack = crack_path(pass.broken, g.cx, g.cy, 0.5 * g.diameter, g.axis, o.rotation_deg, m.r0);
   bool in_window = false;
   for (std::size_t k = 0; k <= pass.peak; ++k) {
     const CurvePoint& c = r.curve[k];

@@ -5,6 +5,7 @@
 // (doc/calibration_strength.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -40,6 +41,28 @@ struct CurvePoint {
   std::uint64_t broken = 0;
 };
 
+// Where the specimen cracked, from its broken bonds (their midpoints in the initial, t = 0
+// configuration, every bond broken up to the stop). The local crack direction at a broken
+// bond is the principal axis of the broken-bond midpoints within 3 r0 of it (at least 4,
+// elongation 1 - lambda_2 / lambda_1 >= 0.6; blobs and isolated breaks give none). Its angle
+// to the nearest lattice row, folded into [0, 30] degrees (hex symmetry), is histogrammed in
+// 5-degree bins: a crack that runs along the rows has every segment in the first bin, a crack
+// that ignores the lattice is flat (1/6 per bin, mean 15 degrees).
+struct CrackPath {
+  std::size_t broken = 0;                // broken bonds
+  std::size_t segments = 0;              // of them, with a local crack direction
+  std::array<double, 6> row_histogram{}; // fraction of segments per 5-degree bin from a row
+  double row_fraction = 0;               // row_histogram[0]: within 5 degrees of a row [-]
+  double row_angle_mean = 0;             // mean angle of a segment from its nearest row [deg]
+  double load_angle_mean = 0;            // mean angle of a segment from the load axis [deg]
+  double offset_mean = 0; // mean distance of the broken bonds from the loaded diameter / R [-]
+};
+
+// The measure above for broken-bond midpoints (x, y) [m]: a disc of radius R centred at
+// (cx, cy) loaded along `axis` (0 x, 1 y), lattice rows at rotation_deg + k 60 degrees.
+CrackPath crack_path(const std::vector<std::array<double, 2>>& midpoints, double cx, double cy,
+                     double R, int axis, double rotation_deg, double r0);
+
 struct StrengthResult {
   StrengthTest test = StrengthTest::Brazilian;
   LoadOrientation orientation = LoadOrientation::Across;
@@ -54,6 +77,7 @@ struct StrengthResult {
   double transits_to_peak = 0;                 // peak_time / t_w
   double first_break_stress = 0;               // stress on the step the first bond broke [Pa]
   double first_break_x = 0, first_break_y = 0; // its bond's midpoint from the specimen centre [r0]
+  CrackPath crack; // the disc's broken bonds (the bar: empty)
   double estimate = 0;                         // elastic estimate of the strength [Pa]
   double speed = 0;                            // relative end speed after the ramp [m/s]
   double stress_per_force = 0;                 // stress = stress_per_force * F [1/m^2]

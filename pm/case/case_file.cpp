@@ -218,6 +218,16 @@ void read_site_jitter(TomlReader& h, CaseFile& cf) {
     cf.model.site_jitter.seed = cf.model.strength_disorder.seed;
     cf.locations["heterogeneity.site_jitter"] = h.location_of("site_jitter");
   }
+  // site_jitter_phases: only these phases move (e.g. not a rigid platen's).
+  if (h.has("site_jitter_phases")) {
+    std::vector<std::string> names = h.strings("site_jitter_phases", 0);
+    for (const std::string& name : names) {
+      const auto& ph = cf.model.phases;
+      if (std::none_of(ph.begin(), ph.end(), [&](const PhaseSpec& p) { return p.name == name; }))
+        h.fail("site_jitter_phases", "names of [[phase]]s ('" + name + "' is none)");
+    }
+    cf.model.site_jitter.phases = std::move(names);
+  }
 }
 
 // [damping] (optional): local non-viscous damping, alpha in [0, 1).

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "bridge/bond_properties.hpp"
 #include "bridge/calibration.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/case/toml_reader.hpp"
@@ -116,6 +117,121 @@ TEST(StrengthSpecimen, WeibullDisorderGivesEachBondItsOwnBreakLength) {
   const double s_c = m.bond.critical_stretch;
   EXPECT_NEAR(cv_length, 0.2805 * s_c / (1 + s_c), 0.15 * 0.2805 * s_c / (1 + s_c));
   EXPECT_EQ(break2(), b); // the seed fixes the disorder
+}
+
+// Site jitter of the disc (0.2 r0) with and without a turned lattice: only the disc's sites
+// move (each by <= 0.2 r0, the platens' sites are bitwise the regular lattice's), no disc
+// site starts within the contact activation distance of a platen site, every force is zero
+// at t = 0 (rest length = initial length, no contact), and the seed fixes the sites bitwise.
+TEST(StrengthSpecimen, JitteredDiscIsStressFreeAndClearOfThePlatens) {
+  const bridge::LatticeMaterial m = rock();
+  const std::uint8_t platen = 1; // the case's second phase
+  for (double rotation : {0.0, 17.0})
+    for (LoadOrientation o : {LoadOrientation::Across, LoadOrientation::Along}) {
+      SpecimenOptions so = options(StrengthTest::Brazilian, o, 24);
+      so.speed = 1e-3;
+      so.ramp_time = 1e-6;
+      so.end_time = 1e-5;
+      so.rotation_deg = rotation;
+      const std::string where = to_string(o) + " rotation " + std::to_string(rotation);
+      const pm::RunPlan regular =
+          pm::make_run_plan(pm::read_case_text(strength_case_toml(m, so), "disc.toml"));
+      so.site_jitter = 0.2;
+      so.seed = 11;
+      SpecimenGeometry g;
+      const std::string text = strength_case_toml(m, so, &g);
+      EXPECT_NEAR(g.activation, 0.8 * m.r0, 1e-15);
+      const pm::RunPlan a = pm::make_run_plan(pm::read_case_text(text, "disc.toml"));
+      const pm::RunPlan b = pm::make_run_plan(pm::read_case_text(text, "disc.toml"));
+      const pm::Particles& p = a.simulation->state().particles;
+      const pm::Particles& p0 = regular.simulation->state().particles;
+      ASSERT_EQ(p.size(), p0.size()) << where;
+      EXPECT_EQ(p.x, b.simulation->state().particles.x) << where; // the seed, bitwise
+      double max_move = 0, min_gap = 1e300, max_force = 0;
+      std::size_t moved = 0;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const double d = std::hypot(p.x[0][i] - p0.x[0][i], p.x[1][i] - p0.x[1][i]);
+        if (p.phase[i] == platen) {
+          EXPECT_EQ(d, 0.0) << where << ": platen site " << i << " moved";
+        } else {
+          max_move = std::max(max_move, d);
+          moved += d > 0;
+        }
+        max_force = std::max(max_force, std::hypot(p.f[0][i], p.f[1][i]));
+        if (p.phase[i] == platen)
+          for (std::size_t j = 0; j < p.size(); ++j)
+            if (p.phase[j] != platen)
+              min_gap = std::min(min_gap, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
+      }
+      EXPECT_LE(max_move, 0.2 * m.r0 * (1 + 1e-12)) << where;
+      EXPECT_GT(max_move, 0.15 * m.r0) << where; // the disc uniform: some site near the bound
+      EXPECT_GT(moved, p.size() / 2) << where;
+      EXPECT_GE(min_gap, g.activation) << where;
+      EXPECT_LT(min_gap, 0.95 * m.r0) << where; // jitter did bring sites closer than r0
+      // Stress-free: a bond's force at failure is ~ k r0 s_c; at t = 0 rounding only.
+      const double k = bridge::resolve_shells(m)[0].law.stiffness(m.r0);
+      EXPECT_LT(max_force, 1e-9 * k * m.r0 * m.bond.critical_stretch) << where;
+      EXPECT_EQ(a.simulation->energy().contact, 0.0) << where;
+      so.seed = 12;
+      const pm::RunPlan c =
+          pm::make_run_plan(pm::read_case_text(strength_case_toml(m, so), "disc.toml"));
+      EXPECT_NE(p.x, c.simulation->state().particles.x) << where;
+    }
+}
+
+// The crack-path measure on broken sets whose answer is known: straight lines of midpoints
+// (r0 / 2 apart, as along a row) at given angles, and 72 short lines in 72 directions.
+TEST(StrengthTest, CrackPathMeasureOnKnownBrokenSets) {
+  const double r0 = 0.002, R = 12 * r0, cx = 0.1, cy = 0.2;
+  auto line = [&](double deg, double x0, double y0, int n) {
+    std::vector<std::array<double, 2>> pts;
+    const double c = std::cos(deg * kPi / 180), s = std::sin(deg * kPi / 180);
+    for (int k = 0; k < n; ++k)
+      pts.push_back({x0 + (k - n / 2) * 0.5 * r0 * c, y0 + (k - n / 2) * 0.5 * r0 * s});
+    return pts;
+  };
+  // Along a row, 3 r0 above the centre, loaded along x: every segment on a row and on the load
+  // axis, the offset 3 r0 / R.
+  CrackPath a = crack_path(line(0, cx, cy + 3 * r0, 41), cx, cy, R, 0, 0, r0);
+  EXPECT_EQ(a.broken, 41u);
+  EXPECT_EQ(a.segments, 41u);
+  EXPECT_DOUBLE_EQ(a.row_fraction, 1.0);
+  EXPECT_NEAR(a.row_angle_mean, 0, 1e-9);
+  EXPECT_NEAR(a.load_angle_mean, 0, 1e-9);
+  EXPECT_NEAR(a.offset_mean, 3 * r0 / R, 1e-12);
+  // 17 degrees from the rows, or on the rows of a lattice turned by 17 (or by 77: hex).
+  CrackPath b = crack_path(line(17, cx, cy, 41), cx, cy, R, 1, 0, r0);
+  EXPECT_NEAR(b.row_angle_mean, 17, 1e-9);
+  EXPECT_DOUBLE_EQ(b.row_histogram[3], 1.0);
+  EXPECT_NEAR(b.load_angle_mean, 73, 1e-9);
+  EXPECT_NEAR(crack_path(line(17, cx, cy, 41), cx, cy, R, 1, 17, r0).row_angle_mean, 0, 1e-9);
+  EXPECT_NEAR(crack_path(line(17, cx, cy, 41), cx, cy, R, 1, 77, r0).row_angle_mean, 0, 1e-9);
+  // The ideal Brazilian split: on the loaded diameter (load along y), 30 degrees from the
+  // rows of the regular lattice, offset 0.
+  CrackPath v = crack_path(line(90, cx, cy, 41), cx, cy, R, 1, 0, r0);
+  EXPECT_NEAR(v.row_angle_mean, 30, 1e-9);
+  EXPECT_DOUBLE_EQ(v.row_histogram[5], 1.0);
+  EXPECT_NEAR(v.load_angle_mean, 0, 1e-9);
+  EXPECT_NEAR(v.offset_mean, 0, 1e-12);
+  // Directions that ignore the lattice: 72 lines at 1.25 + 2.5 k degrees, 20 r0 apart, give
+  // the flat histogram (1/6 per 5-degree bin) and the mean 15 degrees.
+  std::vector<std::array<double, 2>> iso;
+  for (int k = 0; k < 72; ++k) {
+    const auto l = line(1.25 + 2.5 * k, cx + 20 * r0 * k, cy, 13);
+    iso.insert(iso.end(), l.begin(), l.end());
+  }
+  CrackPath f = crack_path(iso, cx, cy, R, 1, 0, r0);
+  EXPECT_EQ(f.segments, iso.size());
+  for (double h : f.row_histogram)
+    EXPECT_NEAR(h, 1.0 / 6.0, 1e-12);
+  EXPECT_NEAR(f.row_angle_mean, 15, 1e-9);
+  // A compact blob (a 5 x 5 square of points r0 / 2 apart) has no direction.
+  std::vector<std::array<double, 2>> blob;
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      blob.push_back({cx + i * 0.5 * r0, cy + j * 0.5 * r0});
+  EXPECT_EQ(crack_path(blob, cx, cy, R, 1, 0, r0).segments, 0u);
+  EXPECT_EQ(crack_path({}, cx, cy, R, 1, 0, r0).broken, 0u);
 }
 
 // The disc loaded across the rows splits at the centre stress of the maximum-strain estimate
@@ -271,4 +387,32 @@ TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
   }
   toml::table wrong = pm::parse_toml_text("test = \"shear\"\n", "spec.toml");
   EXPECT_THROW(strength_spec_from_toml(wrong, "spec.toml"), pm::CaseError);
+
+  // The heterogeneity and orientation-study keys.
+  toml::table h = pm::parse_toml_text("mode = \"orientation\"\nsite_jitter = 0.1\n"
+                                      "rotation = 20\nnormal_spread = 0.2\nseeds = [3, 5]\n"
+                                      "critical_stretch = 6e-4\n",
+                                      "spec.toml");
+  const StrengthSpec hs = strength_spec_from_toml(h, "spec.toml");
+  EXPECT_EQ(hs.mode, StrengthSpec::Mode::Orientation);
+  EXPECT_DOUBLE_EQ(hs.site_jitter, 0.1);
+  EXPECT_DOUBLE_EQ(hs.rotation, 20);
+  EXPECT_DOUBLE_EQ(*hs.normal_spread, 0.2);
+  EXPECT_EQ(hs.seeds, (std::vector<std::uint64_t>{3, 5}));
+  EXPECT_DOUBLE_EQ(*hs.critical_stretch, 6e-4);
+  auto fails_at = [](const std::string& text, const std::string& where, const std::string& key) {
+    toml::table tt = pm::parse_toml_text(text, "spec.toml");
+    try {
+      strength_spec_from_toml(tt, "spec.toml");
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const pm::CaseError& e) {
+      EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  fails_at("weibull_modulus = 4\nnormal_spread = 0.1\n", "spec.toml:2", "normal_spread");
+  fails_at("test = \"tension\"\nrotation = 10\n", "spec.toml:2", "rotation");
+  fails_at("site_jitter = 0.3\n", "spec.toml:1", "site_jitter");
+  fails_at("mode = \"calibrate\"\nseeds = [1, 2]\n", "spec.toml:2", "seeds");
+  fails_at("mode = \"orientation\"\nseeds = [1.5]\n", "spec.toml:2", "seeds");
 }
