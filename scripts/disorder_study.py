@@ -2,10 +2,12 @@
 """Orientation dependence of the Brazilian disc strength, and the crack paths, under disorder.
 
 Usage: disorder_study.py [--pmfrag EXE] [--out DIR] [--seeds N] [--threads N] [--only NAME ...]
-                         [--size R0] [--list]
+                         [--size R0] [--activation A] [--list]
 
 For each condition below (regular lattice; Weibull break-stretch disorder; site jitter of a
-few amplitudes; both; a lattice-rotation sweep, 0-30 degrees in hex symmetry) it writes a
+few amplitudes; both; a lattice-rotation sweep, 0-30 degrees in hex symmetry), all with the
+same platen contact (activation 0.6 r0; one regular run with the default r0 for reference), it
+writes a
 calibration spec with a `[strength] mode = "orientation"` table and runs
 `pmfrag calibrate SPEC --out DIR/NAME --threads N`: the disc loaded across and along the rows,
 one bond (critical stretch fixed, not recalibrated) for every seed. It then reads each
@@ -38,13 +40,14 @@ STRETCH = 6.281e-4  # the bond calibrated on the regular disc across (9.96 MPa)
 
 # name: ([strength] keys, seeded?)  - a regular lattice is deterministic: one seed is enough.
 CONDITIONS = [
+    ("regular_contact_1.0", {"contact_activation": 1.0}, False),
     ("regular", {}, False),
     ("weibull4", {"weibull_modulus": 4}, True),
     ("jitter0.05", {"site_jitter": 0.05}, True),
     ("jitter0.1", {"site_jitter": 0.1}, True),
-    ("jitter0.2", {"site_jitter": 0.2}, True),
     ("weibull4_jitter0.1", {"weibull_modulus": 4, "site_jitter": 0.1}, True),
-    ("weibull4_jitter0.2", {"weibull_modulus": 4, "site_jitter": 0.2}, True),
+    ("regular_contact_0.6", {"contact_activation": 0.6}, False),
+    ("jitter0.2_contact_0.6", {"site_jitter": 0.2, "contact_activation": 0.6}, True),
     ("rot10", {"rotation": 10}, False),
     ("rot20", {"rotation": 20}, False),
     ("rot30", {"rotation": 30}, False),
@@ -78,6 +81,11 @@ critical_stretch = {stretch}
 seeds = [{seeds}]
 {keys}
 """
+# One platen contact for the conditions compared (activation 0.8 r0, the shortest bond at jitter
+# 0.1 r0: contacts act across broken bonds, doc/calibration_strength.md); jitter 0.2 needs 0.6
+# and is compared with the regular disc at 0.6; the default r0 once for reference.
+MIN_BROKEN = 20  # a test whose force fell with fewer broken bonds did not split: the disc
+                 # slipped out between the frictionless platens; left out of the means
 
 
 def mean(v):
@@ -94,6 +102,7 @@ def std(v):  # sample standard deviation, 0 for one value
 def run_condition(args, name, keys, seeded):
     out = os.path.join(args.out, name)
     seeds = list(range(1, args.seeds + 1)) if seeded else [1]
+    keys = {"contact_activation": args.activation, **keys}  # the condition's own wins
     spec = os.path.join(args.out, name + ".toml")
     with open(spec, "w") as f:
         f.write(SPEC.format(name=name, size=args.size, stretch=STRETCH,
@@ -110,9 +119,19 @@ def run_condition(args, name, keys, seeded):
 
 
 def summarise(name, keys, rows):
+    slipped = [r for r in rows if int(r["broken"]) < MIN_BROKEN]
+    for r in slipped:
+        print(f"  {name} seed {r['seed']} {r['orientation']}: force fell with {r['broken']} "
+              "broken bonds (no split), left out", flush=True)
+    # Seeds with both orientations split.
+    bad = {r["seed"] for r in slipped}
+    rows = [r for r in rows if r["seed"] not in bad]
+    if not rows:
+        return None
     by = {o: [r for r in rows if r["orientation"] == o] for o in ("across", "along")}
-    s = {"condition": name, "seeds": len(by["across"])}
-    s.update({k: keys.get(k, 0) for k in ("weibull_modulus", "site_jitter", "rotation")})
+    s = {"condition": name, "seeds": len(by["across"]), "left_out": len(bad)}
+    s.update({k: float(rows[0][k]) for k in ("weibull_modulus", "site_jitter", "rotation",
+                                             "contact_activation")})
     val = {o: [float(r["strength"]) / 1e6 for r in by[o]] for o in by}
     for o in by:
         v = val[o]
@@ -144,7 +163,7 @@ def write_outputs(args, summaries):
         w.writeheader()
         w.writerows(summaries)
     lines = [
-        "| condition | seeds | across [MPa] mean (std; min-max) | along [MPa] mean (std; min-max)"
+        "| condition | seeds (left out) | across [MPa] mean (std; min-max) | along [MPa] mean (std; min-max)"
         " | along / across | (along - across) / spread | row fraction across / along"
         " | offset / R across / along |",
         "|---|---|---|---|---|---|---|---|"]
@@ -158,7 +177,7 @@ def write_outputs(args, summaries):
                  f"{s['ratio']:.3f} +- {s['ratio_se']:.3f}")
         dos = "-" if s["seeds"] == 1 else f"{s['diff_over_spread']:.2f}"
         lines.append(
-            f"| {s['condition']} | {s['seeds']} | {cell('across')} | {cell('along')} | {ratio} | "
+            f"| {s['condition']} | {s['seeds']} ({s['left_out']}) | {cell('across')} | {cell('along')} | {ratio} | "
             f"{dos} | {s['across_row_fraction']:.2f} / {s['along_row_fraction']:.2f} | "
             f"{s['across_offset_mean']:.2f} / {s['along_offset_mean']:.2f} |")
     text = "\n".join(lines) + "\n"
@@ -174,6 +193,8 @@ def main():
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--size", type=float, default=36)
+    ap.add_argument("--activation", type=float, default=0.8,
+                    help="platen contact activation / r0 (<= 1 - 2 x the largest jitter)")
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--list", action="store_true", help="list the conditions and stop")
     args = ap.parse_args()
@@ -186,7 +207,9 @@ def main():
     for name, keys, seeded in CONDITIONS:
         if args.only and name not in args.only:
             continue
-        summaries.append(summarise(name, keys, run_condition(args, name, keys, seeded)))
+        s = summarise(name, keys, run_condition(args, name, keys, seeded))
+        if s:
+            summaries.append(s)
     if not summaries:
         sys.exit("no condition selected (--list shows them)")
     write_outputs(args, summaries)

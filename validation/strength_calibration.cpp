@@ -63,6 +63,7 @@ SpecimenOptions specimen(const StrengthSpec& spec, StrengthTest t, LoadOrientati
   so.normal_spread = spec.normal_spread;
   so.site_jitter = spec.site_jitter;
   so.rotation_deg = spec.rotation;
+  so.contact_activation = spec.contact_activation;
   so.seed = spec.seed;
   so.name = to_string(t) + "_" + to_string(o);
   return so;
@@ -75,7 +76,7 @@ void write_results_csv(const std::string& path, const StrengthSpec& spec,
   std::ofstream out(path);
   out.precision(10);
   out << "test,orientation,seed,weibull_modulus,normal_spread,site_jitter,rotation,"
-         "critical_stretch,strength,peak_force,max_reaction_mismatch,transits_to_peak,"
+         "contact_activation,critical_stretch,strength,peak_force,max_reaction_mismatch,transits_to_peak,"
          "first_break_x,first_break_y,broken,segments,row_fraction,row_angle_mean,"
          "load_angle_mean,offset_mean,row_bin_0_5,row_bin_5_10,row_bin_10_15,row_bin_15_20,"
          "row_bin_20_25,row_bin_25_30,particles,wall_seconds\n";
@@ -84,7 +85,8 @@ void write_results_csv(const std::string& path, const StrengthSpec& spec,
     const CrackPath& c = r.crack;
     out << to_string(r.test) << "," << to_string(r.orientation) << "," << seeds[k] << ","
         << spec.weibull_modulus.value_or(0) << "," << spec.normal_spread.value_or(0) << ","
-        << spec.site_jitter << "," << spec.rotation << "," << stretch << "," << r.strength << ","
+        << spec.site_jitter << "," << spec.rotation << "," << spec.contact_activation << ","
+        << stretch << "," << r.strength << ","
         << r.peak_force << "," << r.max_reaction_mismatch << "," << r.transits_to_peak << ","
         << r.first_break_x << "," << r.first_break_y << "," << c.broken << "," << c.segments
         << "," << c.row_fraction << "," << c.row_angle_mean << "," << c.load_angle_mean << ","
@@ -107,6 +109,8 @@ std::string heterogeneity_text(const StrengthSpec& spec) {
     t += "site jitter " + num(spec.site_jitter, 4) + " r0 (disc sites only), ";
   if (spec.rotation != 0)
     t += "lattice turned " + num(spec.rotation, 4) + " degrees, ";
+  if (spec.contact_activation != 1)
+    t += "platen contact from " + num(spec.contact_activation, 4) + " r0, ";
   return t.empty() ? "regular lattice, one strength" : t.substr(0, t.size() - 2);
 }
 
@@ -153,6 +157,17 @@ StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0,
       cal.results.push_back(
           run_strength_test(cal.material, so, spec.loading, files ? out_dir : "", threads));
       seed_of.push_back(seed);
+      if (!out_dir.empty()) { // the broken bonds of every seed, for the crack pictures
+        const std::string name = so.name + "_broken.csv";
+        std::ofstream out(std::filesystem::path(out_dir) / name);
+        out.precision(10);
+        out << "x,y\n";
+        for (const auto& b : cal.results.back().broken)
+          out << b[0] << "," << b[1] << "\n";
+        if (!out)
+          throw pm::OutputError("cannot write " + (std::filesystem::path(out_dir) / name).string());
+        record.files.push_back(name);
+      }
       (o == LoadOrientation::Across ? across : along).push_back(cal.results.back().strength);
     }
   for (std::size_t k = 0; k < across.size(); ++k)

@@ -44,6 +44,12 @@ StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file
     r.fail("normal_spread", "weibull_modulus or normal_spread, not both");
   s.site_jitter = r.number_or("site_jitter", 0.0, pm::in_range(0, 0.25));
   s.rotation = r.number_or("rotation", 0.0, pm::in_range(-360, 360));
+  const bool activation_given = r.has("contact_activation"); // number_or writes the default
+  s.contact_activation = r.number_or("contact_activation", 1.0, pm::in_range(0.3, 1));
+  if (s.test == StrengthTest::Brazilian && s.contact_activation > 1 - 2 * s.site_jitter + 1e-12)
+    r.fail(activation_given ? "contact_activation" : "site_jitter",
+           "contact_activation <= 1 - 2 site_jitter (the shortest bond, in r0: contacts act "
+           "across broken bonds)");
   if (s.rotation != 0 && s.test != StrengthTest::Brazilian)
     r.fail("rotation", "a rotation with test = \"brazilian\" only");
   if (auto seed = r.optional_integer("seed", 0, std::numeric_limits<std::int64_t>::max()))

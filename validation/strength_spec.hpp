@@ -41,6 +41,7 @@ struct StrengthSpec {
   std::optional<double> normal_spread; // or a normal spread of that factor (not both)
   double site_jitter = 0;              // site jitter of the specimen's sites [r0], 0..0.25
   double rotation = 0;                 // the lattice turned by this angle [degrees] (disc)
+  double contact_activation = 1;       // disc: platen contact activation / r0, <= 1 - 2 jitter
   std::uint64_t seed = 1;
 };
 

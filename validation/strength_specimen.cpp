@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "bridge/forward_report.hpp"
+#include "pm/case/case_file.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace validation {
 namespace {
@@ -60,6 +63,16 @@ std::string ramp(double v, const SpecimenOptions& o) {
          "], value = [0.0, " + num(v) + ", " + num(v) + "] }";
 }
 
+// A platen with a gap d to close first: a triangular speed pulse over the approach time tau,
+// peak 2 d / tau, moves it by d and stops it as the first pair reaches the activation
+// distance (it touches nothing meanwhile); then v(t) of `ramp`, shifted by tau (v = 0: held).
+std::string approach_then_ramp(double v, double d, double direction, const SpecimenOptions& o) {
+  const double tau = o.approach_time, vp = direction * 2.0 * d / tau;
+  return "{ t = [0.0, " + num(0.5 * tau) + ", " + num(tau) + ", " + num(tau + o.ramp_time) +
+         ", " + num(std::max(o.end_time, tau + o.ramp_time) * 2) + "], value = [0.0, " + num(vp) +
+         ", 0.0, " + num(v) + ", " + num(v) + "] }";
+}
+
 } // namespace
 
 std::string to_string(StrengthTest t) {
@@ -90,6 +103,15 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   if (o.rotation_deg != 0 && o.test != StrengthTest::Brazilian)
     throw std::invalid_argument("strength specimen: a lattice rotation is for the Brazilian disc "
                                 "only (the bar's width is counted in lattice rows)");
+  if (!(o.contact_activation >= 0.3 && o.contact_activation <= 1.0))
+    throw std::invalid_argument("strength specimen: contact activation in [0.3, 1] r0 expected");
+  if (o.test == StrengthTest::Brazilian && o.contact_activation > 1.0 - 2.0 * o.site_jitter + 1e-12)
+    throw std::invalid_argument(
+        "strength specimen: with site jitter a the contact activation must be <= 1 - 2 a (r0), "
+        "the shortest bond (contacts act across broken bonds)");
+  const bool approach = o.approach_top > 0 || o.approach_bottom > 0;
+  if (approach && !(o.approach_time > 0))
+    throw std::invalid_argument("strength specimen: an approach needs an approach time > 0");
   if (!(std::abs(o.rotation_deg) <= 360))
     throw std::invalid_argument("strength specimen: rotation in [-360, 360] degrees expected");
 
@@ -118,7 +140,7 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       t << "site_jitter = " << o.site_jitter << "\nsite_jitter_phases = [\"" << rock << "\"]\n";
     t << "\n";
   }
-  geo.activation = m.r0 * (1.0 - o.site_jitter);
+  geo.activation = o.contact_activation * m.r0;
 
   std::string specimen_shape, top_region, bottom_region, vtop, vbottom;
   const double v = o.speed; // the top end moves, the bottom end is held
@@ -131,6 +153,12 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     const int np = o.platen_rows;
     int ic = 0, jc = 0;
     std::string top_rect, bottom_rect;
+    // With site jitter, the disc's sites within T = (1 + jitter + 0.01) r0 of a platen's
+    // region stay where the lattice put them (phase <rock>_face, the same bond): the loaded
+    // flats are machined flat (a rough face would meet the platen at a few sites and crush
+    // there), and every jittered site is more than T - jitter r0 > r0 from every platen site.
+    const double T = (1.0 + o.site_jitter + 0.01) * m.r0;
+    std::string face_bottom, face_top;
     if (across) {
       // Platen rows j = 0..np-1 below the disc's lowest row, np rows above its highest: the
       // platens' nearest sites are lattice neighbours (r0) of the disc's end facets.
@@ -142,8 +170,11 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
         ++jc;
       const double W = 2.0 * ic * m.r0;
       const int bottom_top_row = jc - rows - 1;
-      bottom_rect = rect(0, 0, W, g.y(bottom_top_row) + 0.5 * g.h);
-      top_rect = rect(0, g.y(jc + rows) + 0.5 * g.h, W, g.y(jc + rows + np) + 0.5 * g.h);
+      const double yb = g.y(bottom_top_row) + 0.5 * g.h, yt = g.y(jc + rows) + 0.5 * g.h;
+      bottom_rect = rect(0, 0, W, yb);
+      top_rect = rect(0, yt, W, g.y(jc + rows + np) + 0.5 * g.h);
+      face_bottom = rect(0, yb, W, yb + T);
+      face_top = rect(0, yt - T, W, yt);
     } else {
       // Platen sites at x <= cx - x_half - r0/4 and x >= cx + x_half + r0/4: the platen's face
       // is the lattice's own zig-zag face, so every row at the flat has a platen site one r0
@@ -154,9 +185,11 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       ic = int(std::ceil((x_half + 0.25 * m.r0 + (np - 0.5) * m.r0) / m.r0)) + 1;
       const double cx = ic * m.r0;
       const double H = 2.0 * jc * g.h;
-      bottom_rect = rect(0, 0, cx - x_half - 0.25 * m.r0, H);
-      top_rect =
-          rect(cx + x_half + 0.25 * m.r0, 0, cx + x_half + 0.25 * m.r0 + (np - 0.25) * m.r0, H);
+      const double xb = cx - x_half - 0.25 * m.r0, xt = cx + x_half + 0.25 * m.r0;
+      bottom_rect = rect(0, 0, xb, H);
+      top_rect = rect(xt, 0, xt + (np - 0.25) * m.r0, H);
+      face_bottom = rect(xb, 0, xb + T, H);
+      face_top = rect(xt - T, 0, xt, H);
     }
     const double cx = g.x(ic, jc), cy = g.y(jc);
     geo.cx = cx;
@@ -172,6 +205,20 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
                              "] }";
     specimen_shape =
         "{ type = \"union\", of = [" + disc + ", " + bottom_rect + ", " + top_rect + "] }";
+    const bool face = o.site_jitter > 0;
+    const std::string rock_face = rock + "_face";
+    if (face) {
+      // The flats' unjittered layer: the rock's own bond to itself and to the rock.
+      t << "[[phase]]\nname = \"" << rock_face << "\"\ndensity = " << m.density << "\n\n";
+      for (const auto& [a, b] : {std::pair{rock, rock_face}, std::pair{rock_face, rock_face}}) {
+        bridge::LatticeMaterial mf = m;
+        mf.bond.name = a + "_" + b;
+        mf.bond.phase_a = a;
+        mf.bond.phase_b = b;
+        bridge::write_bond_toml(mf, t);
+        t << "\n";
+      }
+    }
     t << "[[phase]]\nname = \"platen\"\ndensity = " << m.density << "\n\n";
     // Rigid platens (every particle prescribed): their own bonds never break and carry no
     // load; they touch the disc only through the contact law.
@@ -179,13 +226,18 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
       << "\nq = " << m.bond.nearest.q
       << "\nk = " << bridge::resolve_shells(m)[0].law.stiffness(m.r0) << "\nbreak = \"never\"\n\n";
     t << "[[contact_pair]]\nphases = [\"platen\", \"" << rock << "\"]\n\n";
+    if (face)
+      t << "[[contact_pair]]\nphases = [\"platen\", \"" << rock_face << "\"]\n\n";
     // Contact from the lattice spacing on: a platen site one r0 from a disc site starts to
     // push as soon as the gap closes (k_c = the bond's k, the default); broken disc bonds
-    // also resist closing. With site jitter from r0 (1 - jitter) (geo.activation).
+    // also resist closing.
     t << "[contacts]\nmode = \"dynamic\"\nactivation = " << geo.activation
       << "\nstiffness = " << o.contact_stiffness * bridge::resolve_shells(m)[0].law.stiffness(m.r0)
       << "\n\n";
     t << "[specimen]\nphase = \"" << rock << "\"\nshape = " << specimen_shape << "\n\n";
+    if (face) // before the platens', so a site in both is the platen's
+      for (const std::string& f : {face_bottom, face_top})
+        t << "[[specimen.inclusion]]\nphase = \"" << rock_face << "\"\nshape = " << f << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << bottom_rect << "\n\n";
     t << "[[specimen.inclusion]]\nphase = \"platen\"\nshape = " << top_rect << "\n\n";
     top_region = top_rect;
@@ -193,9 +245,10 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     // Compression: the top (right) platen moves down (left), the bottom one is held; both
     // rigid (every component prescribed).
     const std::string zero = "0.0";
-    vtop = across ? "vx = " + zero + "\nvy = " + ramp(-v, o)
-                  : "vx = " + ramp(-v, o) + "\nvy = " + zero;
-    vbottom = "vx = 0.0\nvy = 0.0";
+    const std::string drive = approach ? approach_then_ramp(-v, o.approach_top, -1, o) : ramp(-v, o);
+    const std::string hold = approach ? approach_then_ramp(0, o.approach_bottom, 1, o) : zero;
+    vtop = across ? "vx = " + zero + "\nvy = " + drive : "vx = " + drive + "\nvy = " + zero;
+    vbottom = across ? "vx = " + zero + "\nvy = " + hold : "vx = " + hold + "\nvy = " + zero;
   } else {
     const double W = o.size_r0 * m.r0;
     const int ng = o.grip_rows;
@@ -243,6 +296,44 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
   if (geometry)
     *geometry = geo;
   return t.str();
+}
+
+std::pair<double, double> strength_approach(const bridge::LatticeMaterial& m,
+                                            const SpecimenOptions& options) {
+  SpecimenOptions o = options;
+  o.approach_top = o.approach_bottom = 0;
+  o.speed = 1; // any loading: only the sites are used
+  o.ramp_time = 0.5;
+  o.end_time = 1;
+  SpecimenGeometry geo;
+  const pm::RunPlan plan =
+      pm::make_run_plan(pm::read_case_text(strength_case_toml(m, o, &geo), o.name + ".toml"));
+  const pm::Model& model = plan.simulation->model();
+  const pm::Particles& p = plan.simulation->state().particles;
+  const auto platen = std::find(model.phase_names.begin(), model.phase_names.end(), "platen") -
+                      model.phase_names.begin();
+  const int a = geo.axis, b = 1 - a;
+  const double ra2 = geo.activation * geo.activation;
+  // Travel of a group moving along `direction` (-1: down the axis, +1: up) to first contact.
+  auto travel = [&](const std::string& group, double direction) {
+    double d = std::numeric_limits<double>::infinity();
+    for (const pm::Group& gr : model.groups)
+      if (gr.name == group)
+        for (std::uint32_t i : gr.particles)
+          for (std::size_t j = 0; j < p.size(); ++j) {
+            if (p.phase[j] == platen)
+              continue;
+            const double along = direction * (p.x[a][j] - p.x[a][i]);
+            const double across = p.x[b][j] - p.x[b][i];
+            if (along > 0 && across * across < ra2)
+              d = std::min(d, along - std::sqrt(ra2 - across * across));
+          }
+    return d;
+  };
+  const std::pair<double, double> d = {travel("top", -1), travel("bottom", 1)};
+  if (!(d.first >= 0 && d.second >= 0 && std::isfinite(d.first) && std::isfinite(d.second)))
+    throw std::logic_error("strength specimen: a platen does not face the disc");
+  return d;
 }
 
 } // namespace validation

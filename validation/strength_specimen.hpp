@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "bridge/lattice_material.hpp"
 
@@ -40,12 +41,21 @@ struct SpecimenOptions {
   double speed = 0;     // relative end speed [m/s]
   double ramp_time = 0; // [s]
   double end_time = 0;  // [s]
+  // Disc: the platen contact's activation distance over r0 (1: the lattice spacing, the
+  // platen's first row acts on the flat like the next lattice row). Contacts act across
+  // broken bonds too, so with site jitter a it must be <= 1 - 2 a (the shortest bond): a bond
+  // that breaks, stretched, then never starts inside it. Below 1 both platens first close
+  // their gaps (approach_top / approach_bottom [m], from strength_approach) by a speed pulse
+  // over approach_time [s] that ends at rest as the first platen-disc pair reaches the
+  // activation distance, so neither strikes the disc; the ramp starts after it.
+  double contact_activation = 1.0;
+  double approach_time = 0, approach_top = 0, approach_bottom = 0;
   std::string name = "strength";
   std::vector<double> frame_times; // [s]; empty: the case's default frames
   // Heterogeneity, all from `seed` ([heterogeneity] of the case, so the run file records it):
   // strength disorder of the break stretch, Weibull modulus m or normal spread s (at most
   // one; unset: none), and site jitter of the specimen's own sites (fraction of r0, 0: off;
-  // the rigid platens keep their flat faces).
+  // the rigid platens and the disc's loaded flats keep their flat faces).
   std::optional<double> weibull_modulus;
   std::optional<double> normal_spread;
   double site_jitter = 0;
@@ -64,9 +74,9 @@ struct SpecimenGeometry {
   double diameter = 0;    // disc: 2 R of the shape [m]
   double width = 0;       // bar: nominal width [m]
   double cx = 0, cy = 0;  // disc centre [m]
-  // Platen contact activation distance [m]: r0, or r0 (1 - site_jitter) with jitter, so no
-  // jittered disc site starts inside a platen's contact range (every platen site is a lattice
-  // site >= r0 from every disc site before the jitter, which moves a disc site <= jitter r0).
+  // Contact activation distance [m], contact_activation r0. No disc site starts inside it:
+  // with site jitter a the sites within (1 + a + 0.01) r0 of a platen's region are not
+  // jittered (phase <rock>_face), so every platen site is >= r0 from every disc site.
   double activation = 0;
 };
 
@@ -75,5 +85,12 @@ struct SpecimenGeometry {
 // probes on both). Throws std::invalid_argument on bad options.
 std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenOptions& o,
                                SpecimenGeometry* geometry = nullptr);
+
+// The disc's platen travels along the load axis until the first of its sites comes within the
+// activation distance r_a of a disc site: min over pairs of da - sqrt(r_a^2 - dp^2) (da, dp:
+// the pair's separation along and across the load, |dp| < r_a), from the built case
+// (approach_* of `o` ignored). Returns {top, bottom} [m].
+std::pair<double, double> strength_approach(const bridge::LatticeMaterial& m,
+                                            const SpecimenOptions& o);
 
 } // namespace validation

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "bridge/bond_properties.hpp"
 #include "bridge/cauchy_born.hpp"
@@ -92,6 +93,8 @@ Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o, const 
   }
   const double gap0 = mean_along(sim.state().particles, top.particles, a) -
                       mean_along(sim.state().particles, bottom.particles, a);
+  // The platens' travel to the first contact (contact activation below r0).
+  const double approach = o.approach_top + o.approach_bottom;
   const std::vector<double> x0 = sim.state().particles.x[0], y0 = sim.state().particles.x[1];
   double fmax = 0;
   while (sim.state().time < o.end_time) {
@@ -100,7 +103,7 @@ Pass run_pass(const bridge::LatticeMaterial& m, const SpecimenOptions& o, const 
     CurvePoint c;
     c.time = sim.state().time;
     const double gap = mean_along(p, top.particles, a) - mean_along(p, bottom.particles, a);
-    c.displacement = sign * (gap0 - gap);
+    c.displacement = sign * (gap0 - gap) - approach; // from the flats' first contact
     c.top = sign * pm::probe_force(top, p)[a];
     c.bottom = -sign * pm::probe_force(bottom, p)[a];
     c.stress = r.per_force * 0.5 * (c.top + c.bottom);
@@ -254,6 +257,7 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
   SpecimenGeometry g;
   o.speed = 1;
   o.end_time = 1;
+  o.approach_time = o.approach_top = o.approach_bottom = 0;
   strength_case_toml(m, o, &g);
   const Eigen::Vector3d n = g.axis == 1 ? Eigen::Vector3d(0, 1, 0) : Eigen::Vector3d(1, 0, 0);
   const double cL =
@@ -271,18 +275,24 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
   if (t_ramp >= t_fail)
     throw std::invalid_argument("strength loading: the ramp must be shorter than the loading");
   double speed = delta / (t_fail - 0.5 * t_ramp);
+  // With a contact activation below r0 both platens first close their gaps to the disc, in
+  // two transit times (they touch nothing meanwhile); the loading proper starts then.
+  if (o.test == StrengthTest::Brazilian && o.contact_activation < 1.0) {
+    std::tie(o.approach_top, o.approach_bottom) = strength_approach(m, o);
+    o.approach_time = 2.0 * r.transit_time;
+  }
   Pass pass;
   for (int attempt = 0;; ++attempt) {
     o.speed = speed;
     o.ramp_time = t_ramp;
-    o.end_time = L.time_limit * t_fail;
+    o.end_time = o.approach_time + L.time_limit * t_fail;
     o.frame_times.clear();
     r.case_toml = strength_case_toml(m, o);
     pm::CaseFile cf = pm::read_case_text(r.case_toml, o.name + ".toml");
     pm::RunPlan plan = pm::make_run_plan(cf);
     pass = run_pass(m, o, g, L, plan);
     r.runs = attempt + 1;
-    const double tp = pass.curve.empty() ? 0 : pass.curve[pass.peak].time;
+    const double tp = pass.curve.empty() ? 0 : pass.curve[pass.peak].time - o.approach_time;
     if (attempt >= L.retries || tp >= 0.5 * L.transit_times * r.transit_time)
       break;
     // Too fast: slow the ends so the observed peak displacement comes after transit_times.
@@ -300,7 +310,7 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
   r.peak_time = pk.time;
   r.peak_displacement = pk.displacement;
   r.reaction_ratio_at_peak = pk.top / pk.bottom;
-  r.transits_to_peak = pk.time / r.transit_time;
+  r.transits_to_peak = (pk.time - o.approach_time) / r.transit_time;
   r.stress_per_force = pass.per_force;
   r.stop_time = pass.stop_time;
   r.steps = pass.steps;
@@ -309,6 +319,7 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
   r.first_break_y = pass.first_break_y;
   if (o.test == StrengthTest::Brazilian)
     r.crack = crack_path(pass.broken, g.cx, g.cy, 0.5 * g.diameter, g.axis, o.rotation_deg, m.r0);
+  r.broken = std::move(pass.broken);
   bool in_window = false;
   for (std::size_t k = 0; k <= pass.peak; ++k) {
     const CurvePoint& c = r.curve[k];
@@ -332,6 +343,14 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
     o.end_time = r.stop_time;
     o.frame_times = {0.0, r.peak_time, r.stop_time};
     r.case_toml = strength_case_toml(m, o);
+    {
+      // The case itself, so `pmfrag run NAME.toml` retraces the test.
+      const std::string path = (std::filesystem::path(out_dir) / (o.name + ".toml")).string();
+      std::ofstream out(path);
+      out << r.case_toml;
+      if (!out)
+        throw pm::OutputError("cannot write " + path);
+    }
     pm::CaseFile cf = pm::read_case_text(r.case_toml, o.name + ".toml");
     pm::RunPlan plan = pm::make_run_plan(cf);
     pm::RunOptions ro;

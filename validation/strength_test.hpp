@@ -34,7 +34,7 @@ struct LoadingOptions {
 
 struct CurvePoint {
   double time = 0;         // [s]
-  double displacement = 0; // approach (disc) or separation (bar) of the two ends [m]
+  double displacement = 0; // approach (disc; from first contact) or separation (bar) [m]
   double top = 0;          // reaction on the high end along the load axis [N] (> 0 loading)
   double bottom = 0;       // reaction on the low end [N]
   double stress = 0;       // the test's stress from the mean of the two [Pa]
@@ -74,10 +74,11 @@ struct StrengthResult {
   double max_reaction_mismatch = 0;  // max |F_top/F_bottom - 1| over the compared window
   bool quasi_static = false;
   double transit_time = 0;                     // t_w [s]
-  double transits_to_peak = 0;                 // peak_time / t_w
+  double transits_to_peak = 0;                 // (peak_time - approach time) / t_w
   double first_break_stress = 0;               // stress on the step the first bond broke [Pa]
   double first_break_x = 0, first_break_y = 0; // its bond's midpoint from the specimen centre [r0]
   CrackPath crack; // the disc's broken bonds (the bar: empty)
+  std::vector<std::array<double, 2>> broken; // midpoints at t = 0 of the broken bonds [m]
   double estimate = 0;                         // elastic estimate of the strength [Pa]
   double speed = 0;                            // relative end speed after the ramp [m/s]
   double stress_per_force = 0;                 // stress = stress_per_force * F [1/m^2]

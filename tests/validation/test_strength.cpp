@@ -120,12 +120,13 @@ TEST(StrengthSpecimen, WeibullDisorderGivesEachBondItsOwnBreakLength) {
 }
 
 // Site jitter of the disc (0.2 r0) with and without a turned lattice: only the disc's sites
-// move (each by <= 0.2 r0, the platens' sites are bitwise the regular lattice's), no disc
-// site starts within the contact activation distance of a platen site, every force is zero
-// at t = 0 (rest length = initial length, no contact), and the seed fixes the sites bitwise.
+// move, each by <= 0.2 r0, except a layer (1.21 r0 deep) at the loaded flats, which with the
+// platens' sites stays bitwise the regular lattice's; no jittered site comes closer than
+// 1.01 r0 to a platen site, every bond is longer than the contact activation distance
+// (0.6 r0), every force is zero at t = 0 (rest length = initial length, no contact), and
+// the seed fixes the sites bitwise.
 TEST(StrengthSpecimen, JitteredDiscIsStressFreeAndClearOfThePlatens) {
   const bridge::LatticeMaterial m = rock();
-  const std::uint8_t platen = 1; // the case's second phase
   for (double rotation : {0.0, 17.0})
     for (LoadOrientation o : {LoadOrientation::Across, LoadOrientation::Along}) {
       SpecimenOptions so = options(StrengthTest::Brazilian, o, 24);
@@ -138,40 +139,62 @@ TEST(StrengthSpecimen, JitteredDiscIsStressFreeAndClearOfThePlatens) {
           pm::make_run_plan(pm::read_case_text(strength_case_toml(m, so), "disc.toml"));
       so.site_jitter = 0.2;
       so.seed = 11;
+      EXPECT_THROW(strength_case_toml(m, so), std::invalid_argument); // activation r0 > 0.6 r0
+      so.contact_activation = 0.6;
       SpecimenGeometry g;
       const std::string text = strength_case_toml(m, so, &g);
-      EXPECT_NEAR(g.activation, 0.8 * m.r0, 1e-15);
+      EXPECT_NEAR(g.activation, 0.6 * m.r0, 1e-15);
       const pm::RunPlan a = pm::make_run_plan(pm::read_case_text(text, "disc.toml"));
       const pm::RunPlan b = pm::make_run_plan(pm::read_case_text(text, "disc.toml"));
       const pm::Particles& p = a.simulation->state().particles;
       const pm::Particles& p0 = regular.simulation->state().particles;
+      const std::vector<std::string>& names = a.simulation->model().phase_names;
+      ASSERT_EQ(names.size(), 3u);
+      EXPECT_EQ(names[1], m.bond.phase_a + "_face");
+      ASSERT_EQ(names[2], "platen");
       ASSERT_EQ(p.size(), p0.size()) << where;
       EXPECT_EQ(p.x, b.simulation->state().particles.x) << where; // the seed, bitwise
       double max_move = 0, min_gap = 1e300, max_force = 0;
-      std::size_t moved = 0;
+      std::size_t moved = 0, face = 0;
       for (std::size_t i = 0; i < p.size(); ++i) {
         const double d = std::hypot(p.x[0][i] - p0.x[0][i], p.x[1][i] - p0.x[1][i]);
-        if (p.phase[i] == platen) {
-          EXPECT_EQ(d, 0.0) << where << ": platen site " << i << " moved";
+        if (p.phase[i] != 0) {
+          EXPECT_EQ(d, 0.0) << where << ": " << names[p.phase[i]] << " site " << i << " moved";
+          face += p.phase[i] == 1;
         } else {
           max_move = std::max(max_move, d);
           moved += d > 0;
         }
         max_force = std::max(max_force, std::hypot(p.f[0][i], p.f[1][i]));
-        if (p.phase[i] == platen)
+        if (p.phase[i] == 2)
           for (std::size_t j = 0; j < p.size(); ++j)
-            if (p.phase[j] != platen)
+            if (p.phase[j] == 0)
               min_gap = std::min(min_gap, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
       }
       EXPECT_LE(max_move, 0.2 * m.r0 * (1 + 1e-12)) << where;
-      EXPECT_GT(max_move, 0.15 * m.r0) << where; // the disc uniform: some site near the bound
+      EXPECT_GT(max_move, 0.15 * m.r0) << where; // uniform in the disc: some site near 0.2 r0
       EXPECT_GT(moved, p.size() / 2) << where;
-      EXPECT_GE(min_gap, g.activation) << where;
-      EXPECT_LT(min_gap, 0.95 * m.r0) << where; // jitter did bring sites closer than r0
+      EXPECT_GE(face, 6u) << where; // a layer of sites at each flat
+      EXPECT_GT(min_gap, 1.01 * m.r0 - 1e-9) << where;
       // Stress-free: a bond's force at failure is ~ k r0 s_c; at t = 0 rounding only.
       const double k = bridge::resolve_shells(m)[0].law.stiffness(m.r0);
       EXPECT_LT(max_force, 1e-9 * k * m.r0 * m.bond.critical_stretch) << where;
       EXPECT_EQ(a.simulation->energy().contact, 0.0) << where;
+      // Every bond starts longer than the activation distance: a bond that breaks (stretched)
+      // does not turn into a loaded contact.
+      const pm::BondSlots& sl = a.simulation->state().slots;
+      double shortest = 1e300;
+      for (std::size_t i = 0; i < p.size(); ++i)
+        for (int kk = 0; kk < sl.stride; ++kk) {
+          const std::size_t at = sl.slot(i, kk);
+          if (sl.bond_class[at] != 0) {
+            const std::uint32_t j = sl.neighbour[at];
+            shortest =
+                std::min(shortest, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
+          }
+        }
+      EXPECT_GT(shortest, g.activation) << where;
+      EXPECT_LT(shortest, 0.8 * m.r0) << where; // and the jitter does shorten some
       so.seed = 12;
       const pm::RunPlan c =
           pm::make_run_plan(pm::read_case_text(strength_case_toml(m, so), "disc.toml"));
@@ -390,12 +413,14 @@ TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
 
   // The heterogeneity and orientation-study keys.
   toml::table h = pm::parse_toml_text("mode = \"orientation\"\nsite_jitter = 0.1\n"
+                                      "contact_activation = 0.8\n"
                                       "rotation = 20\nnormal_spread = 0.2\nseeds = [3, 5]\n"
                                       "critical_stretch = 6e-4\n",
                                       "spec.toml");
   const StrengthSpec hs = strength_spec_from_toml(h, "spec.toml");
   EXPECT_EQ(hs.mode, StrengthSpec::Mode::Orientation);
   EXPECT_DOUBLE_EQ(hs.site_jitter, 0.1);
+  EXPECT_DOUBLE_EQ(hs.contact_activation, 0.8);
   EXPECT_DOUBLE_EQ(hs.rotation, 20);
   EXPECT_DOUBLE_EQ(*hs.normal_spread, 0.2);
   EXPECT_EQ(hs.seeds, (std::vector<std::uint64_t>{3, 5}));
@@ -413,6 +438,8 @@ TEST(StrengthSpec, ParsesAndRejectsUnknownKeysWithTheirLine) {
   fails_at("weibull_modulus = 4\nnormal_spread = 0.1\n", "spec.toml:2", "normal_spread");
   fails_at("test = \"tension\"\nrotation = 10\n", "spec.toml:2", "rotation");
   fails_at("site_jitter = 0.3\n", "spec.toml:1", "site_jitter");
+  fails_at("site_jitter = 0.1\n", "spec.toml:1", "1 - 2 site_jitter"); // activation r0 > 0.8 r0
+  fails_at("site_jitter = 0.1\ncontact_activation = 0.9\n", "spec.toml:2", "contact_activation");
   fails_at("mode = \"calibrate\"\nseeds = [1, 2]\n", "spec.toml:2", "seeds");
   fails_at("mode = \"orientation\"\nseeds = [1.5]\n", "spec.toml:2", "seeds");
 }
