@@ -15,7 +15,8 @@ DIR/NAME/strength_orientation.csv (one row per test: strength, crack-path measur
 writes DIR/disorder_study.csv and DIR/disorder_study.md: per condition and orientation the
 mean strength, its sample standard deviation and min-max over the seeds; the along / across
 ratio of the means with its standard error (independent specimens), the per-seed ratio's
-mean and std, Welch's t of along - across; and the crack-path means (fraction of crack
+mean and std, Welch's t of along - across, the largest reaction mismatch (the driver's
+quasi-static measure, criterion 0.02); and the crack-path means (fraction of crack
 segments within 5 degrees of a lattice row, mean angle from a row and from the load axis,
 mean offset of the broken bonds from the loaded diameter in R).
 
@@ -137,9 +138,10 @@ def summarise(name, keys, rows):
         v = val[o]
         s[o + "_mean"], s[o + "_std"] = mean(v), std(v)
         s[o + "_min"], s[o + "_max"] = min(v), max(v)
-        for k in ("row_fraction", "row_angle_mean", "load_angle_mean", "offset_mean",
-                  "max_reaction_mismatch"):
+        for k in ("row_fraction", "row_angle_mean", "load_angle_mean", "offset_mean"):
             s[o + "_" + k] = mean([float(r[k]) for r in by[o]])
+        # Quasi-static criterion of the driver: |F_top / F_bottom - 1| <= 0.02 up to the peak.
+        s[o + "_max_mismatch"] = max(float(r["max_reaction_mismatch"]) for r in by[o])
     n = len(val["across"])
     R = s["along_mean"] / s["across_mean"]
     s["ratio"] = R
@@ -165,8 +167,8 @@ def write_outputs(args, summaries):
     lines = [
         "| condition | seeds (left out) | across [MPa] mean (std; min-max) | along [MPa] mean (std; min-max)"
         " | along / across | (along - across) / spread | row fraction across / along"
-        " | offset / R across / along |",
-        "|---|---|---|---|---|---|---|---|"]
+        " | offset / R across / along | max mismatch across / along |",
+        "|---|---|---|---|---|---|---|---|---|"]
     for s in summaries:
         def cell(o):
             if s["seeds"] == 1:
@@ -179,7 +181,8 @@ def write_outputs(args, summaries):
         lines.append(
             f"| {s['condition']} | {s['seeds']} ({s['left_out']}) | {cell('across')} | {cell('along')} | {ratio} | "
             f"{dos} | {s['across_row_fraction']:.2f} / {s['along_row_fraction']:.2f} | "
-            f"{s['across_offset_mean']:.2f} / {s['along_offset_mean']:.2f} |")
+            f"{s['across_offset_mean']:.2f} / {s['along_offset_mean']:.2f} | "
+            f"{s['across_max_mismatch']:.3f} / {s['along_max_mismatch']:.3f} |")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(args.out, "disorder_study.md"), "w") as f:
         f.write(text)
@@ -197,6 +200,8 @@ def main():
                     help="platen contact activation / r0 (<= 1 - 2 x the largest jitter)")
     ap.add_argument("--only", nargs="*", default=None)
     ap.add_argument("--list", action="store_true", help="list the conditions and stop")
+    ap.add_argument("--summarise-only", action="store_true",
+                    help="no runs: summarise the CSVs already in DIR")
     args = ap.parse_args()
     if args.list:
         for name, keys, seeded in CONDITIONS:
@@ -207,7 +212,12 @@ def main():
     for name, keys, seeded in CONDITIONS:
         if args.only and name not in args.only:
             continue
-        s = summarise(name, keys, run_condition(args, name, keys, seeded))
+        if args.summarise_only:
+            with open(os.path.join(args.out, name, "strength_orientation.csv")) as f:
+                rows = list(csv.DictReader(f))
+        else:
+            rows = run_condition(args, name, keys, seeded)
+        s = summarise(name, keys, rows)
         if s:
             summaries.append(s)
     if not summaries:

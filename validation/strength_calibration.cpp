@@ -76,7 +76,8 @@ void write_results_csv(const std::string& path, const StrengthSpec& spec,
   std::ofstream out(path);
   out.precision(10);
   out << "test,orientation,seed,weibull_modulus,normal_spread,site_jitter,rotation,"
-         "contact_activation,critical_stretch,strength,peak_force,max_reaction_mismatch,transits_to_peak,"
+         "contact_activation,critical_stretch,strength,peak_force,max_reaction_mismatch,transits_"
+         "to_peak,"
          "first_break_x,first_break_y,broken,segments,row_fraction,row_angle_mean,"
          "load_angle_mean,offset_mean,row_bin_0_5,row_bin_5_10,row_bin_10_15,row_bin_15_20,"
          "row_bin_20_25,row_bin_25_30,particles,wall_seconds\n";
@@ -86,11 +87,10 @@ void write_results_csv(const std::string& path, const StrengthSpec& spec,
     out << to_string(r.test) << "," << to_string(r.orientation) << "," << seeds[k] << ","
         << spec.weibull_modulus.value_or(0) << "," << spec.normal_spread.value_or(0) << ","
         << spec.site_jitter << "," << spec.rotation << "," << spec.contact_activation << ","
-        << stretch << "," << r.strength << ","
-        << r.peak_force << "," << r.max_reaction_mismatch << "," << r.transits_to_peak << ","
-        << r.first_break_x << "," << r.first_break_y << "," << c.broken << "," << c.segments
-        << "," << c.row_fraction << "," << c.row_angle_mean << "," << c.load_angle_mean << ","
-        << c.offset_mean;
+        << stretch << "," << r.strength << "," << r.peak_force << "," << r.max_reaction_mismatch
+        << "," << r.transits_to_peak << "," << r.first_break_x << "," << r.first_break_y << ","
+        << c.broken << "," << c.segments << "," << c.row_fraction << "," << c.row_angle_mean << ","
+        << c.load_angle_mean << "," << c.offset_mean;
     for (double h : c.row_histogram)
       out << "," << h;
     out << "," << r.particles << "," << r.wall_seconds << "\n";
@@ -132,9 +132,9 @@ double std_of(const std::vector<double>& v) { // sample standard deviation (0 fo
 
 // Orientation mode: one bond, the chosen test across and along for every seed; the record
 // states the means, spreads and the along / across ratio with its standard error.
-StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0,
-                                        const StrengthSpec& spec, const std::string& out_dir,
-                                        ReportRecord& record, int threads) {
+StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0, const StrengthSpec& spec,
+                                        const std::string& out_dir, ReportRecord& record,
+                                        int threads) {
   StrengthCalibration cal;
   const auto t0 = std::chrono::steady_clock::now();
   cal.target = spec.target ? *spec.target : bridge::tensile_strength(m0).tensile_strength;
@@ -175,8 +175,8 @@ StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0,
   const double ma = mean_of(across), ml = mean_of(along), n = double(across.size());
   const double R = ml / ma;
   // Standard error of the ratio of the two means (independent specimens).
-  const double sR = R * std::hypot(std_of(along) / std::sqrt(n) / ml,
-                                   std_of(across) / std::sqrt(n) / ma);
+  const double sR =
+      R * std::hypot(std_of(along) / std::sqrt(n) / ml, std_of(across) / std::sqrt(n) / ma);
   cal.orientation_spread_brazilian = spec.test == StrengthTest::Brazilian ? R : 0;
   cal.orientation_spread_tension = spec.test == StrengthTest::Tension ? R : 0;
   if (!out_dir.empty()) {
@@ -192,18 +192,18 @@ StrengthCalibration measure_orientation(const bridge::LatticeMaterial& m0,
   for (std::size_t k = 0; k < cal.results.size(); ++k) {
     const StrengthResult& r = cal.results[k];
     const CrackPath& c = r.crack;
-    record.checks.push_back(relative_check(
-        label(r.test, r.orientation) + " seed " + std::to_string(seed_of[k]) +
-            ": max |F_top / F_bottom - 1| up to the peak",
-        r.max_reaction_mismatch, 0.0, "-", spec.loading.quasi_static_tolerance,
-        "quasi-static criterion (absolute); peak after " + num(r.transits_to_peak, 3) +
-            " wave transit times"));
+    record.checks.push_back(
+        relative_check(label(r.test, r.orientation) + " seed " + std::to_string(seed_of[k]) +
+                           ": max |F_top / F_bottom - 1| up to the peak",
+                       r.max_reaction_mismatch, 0.0, "-", spec.loading.quasi_static_tolerance,
+                       "quasi-static criterion (absolute); peak after " +
+                           num(r.transits_to_peak, 3) + " wave transit times"));
     record.notes.push_back(label(r.test, r.orientation) + " seed " + std::to_string(seed_of[k]) +
                            ": strength " + mpa(r.strength) + "; " + std::to_string(c.broken) +
-                           " broken bonds, " + std::to_string(c.segments) +
-                           " crack segments, " + num(100 * c.row_fraction, 3) +
-                           " % within 5 degrees of a row, mean " + num(c.row_angle_mean, 3) +
-                           " degrees from a row and " + num(c.load_angle_mean, 3) +
+                           " broken bonds, " + std::to_string(c.segments) + " crack segments, " +
+                           num(100 * c.row_fraction, 3) + " % within 5 degrees of a row, mean " +
+                           num(c.row_angle_mean, 3) + " degrees from a row and " +
+                           num(c.load_angle_mean, 3) +
                            " from the load axis, mean offset from the loaded diameter " +
                            num(c.offset_mean, 3) + " R");
     if (!r.run_file.empty()) {

@@ -66,7 +66,8 @@ StrengthSpec strength_spec_from_toml(toml::table& table, const std::string& file
     }
   }
   if (s.mode == StrengthSpec::Mode::Calibrate && (s.critical_stretch || !s.seeds.empty()))
-    r.fail(s.critical_stretch ? "critical_stretch" : "seeds", "mode = \"orientation\" (the "
+    r.fail(s.critical_stretch ? "critical_stretch" : "seeds",
+           "mode = \"orientation\" (the "
            "calibration finds the stretch itself, for `seed`)");
   r.finish();
   return s;

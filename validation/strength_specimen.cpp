@@ -68,8 +68,8 @@ std::string ramp(double v, const SpecimenOptions& o) {
 // distance (it touches nothing meanwhile); then v(t) of `ramp`, shifted by tau (v = 0: held).
 std::string approach_then_ramp(double v, double d, double direction, const SpecimenOptions& o) {
   const double tau = o.approach_time, vp = direction * 2.0 * d / tau;
-  return "{ t = [0.0, " + num(0.5 * tau) + ", " + num(tau) + ", " + num(tau + o.ramp_time) +
-         ", " + num(std::max(o.end_time, tau + o.ramp_time) * 2) + "], value = [0.0, " + num(vp) +
+  return "{ t = [0.0, " + num(0.5 * tau) + ", " + num(tau) + ", " + num(tau + o.ramp_time) + ", " +
+         num(std::max(o.end_time, tau + o.ramp_time) * 2) + "], value = [0.0, " + num(vp) +
          ", 0.0, " + num(v) + ", " + num(v) + "] }";
 }
 
@@ -245,7 +245,8 @@ std::string strength_case_toml(const bridge::LatticeMaterial& m, const SpecimenO
     // Compression: the top (right) platen moves down (left), the bottom one is held; both
     // rigid (every component prescribed).
     const std::string zero = "0.0";
-    const std::string drive = approach ? approach_then_ramp(-v, o.approach_top, -1, o) : ramp(-v, o);
+    const std::string drive =
+        approach ? approach_then_ramp(-v, o.approach_top, -1, o) : ramp(-v, o);
     const std::string hold = approach ? approach_then_ramp(0, o.approach_bottom, 1, o) : zero;
     vtop = across ? "vx = " + zero + "\nvy = " + drive : "vx = " + drive + "\nvy = " + zero;
     vbottom = across ? "vx = " + zero + "\nvy = " + hold : "vx = " + hold + "\nvy = " + zero;

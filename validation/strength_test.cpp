@@ -162,8 +162,8 @@ double wrap(double a, double period) {
 
 } // namespace
 
-CrackPath crack_path(const std::vector<std::array<double, 2>>& pts, double cx, double cy,
-                     double R, int axis, double rotation_deg, double r0) {
+CrackPath crack_path(const std::vector<std::array<double, 2>>& pts, double cx, double cy, double R,
+                     int axis, double rotation_deg, double r0) {
   CrackPath c;
   c.broken = pts.size();
   if (pts.empty())

@@ -77,8 +77,8 @@ struct StrengthResult {
   double transits_to_peak = 0;                 // (peak_time - approach time) / t_w
   double first_break_stress = 0;               // stress on the step the first bond broke [Pa]
   double first_break_x = 0, first_break_y = 0; // its bond's midpoint from the specimen centre [r0]
-  CrackPath crack; // the disc's broken bonds (the bar: empty)
-  std::vector<std::array<double, 2>> broken; // midpoints at t = 0 of the broken bonds [m]
+  CrackPath crack;                             // the disc's broken bonds (the bar: empty)
+  std::vector<std::array<double, 2>> broken;   // midpoints at t = 0 of the broken bonds [m]
   double estimate = 0;                         // elastic estimate of the strength [Pa]
   double speed = 0;                            // relative end speed after the ramp [m/s]
   double stress_per_force = 0;                 // stress = stress_per_force * F [1/m^2]

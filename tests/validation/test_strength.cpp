@@ -189,8 +189,7 @@ TEST(StrengthSpecimen, JitteredDiscIsStressFreeAndClearOfThePlatens) {
           const std::size_t at = sl.slot(i, kk);
           if (sl.bond_class[at] != 0) {
             const std::uint32_t j = sl.neighbour[at];
-            shortest =
-                std::min(shortest, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
+            shortest = std::min(shortest, std::hypot(p.x[0][i] - p.x[0][j], p.x[1][i] - p.x[1][j]));
           }
         }
       EXPECT_GT(shortest, g.activation) << where;
