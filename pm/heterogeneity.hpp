@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model.hpp"
@@ -39,6 +40,9 @@ struct StrengthDisorder {
 // keeps its flat face); the draws are still made for every particle, so a moved particle's
 // displacement does not depend on which phases are selected.
 struct SiteJitter {
+  // (A constructor, so `{fraction, seed}` still initialises it without the phase list.)
+  SiteJitter(double f = 0, std::uint64_t s = 0, std::vector<std::string> ph = {})
+      : fraction(f), seed(s), phases(std::move(ph)) {}
   double fraction = 0; // of r0, in [0, 0.25]; 0 = off
   std::uint64_t seed = 0;
   std::vector<std::string> phases; // empty: every phase

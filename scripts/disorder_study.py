@@ -6,9 +6,9 @@ Usage: disorder_study.py [--pmfrag EXE] [--out DIR] [--seeds N] [--threads N] [-
 
 For each condition below (regular lattice; Weibull break-stretch disorder; site jitter of a
 few amplitudes; both; a lattice-rotation sweep, 0-30 degrees in hex symmetry), all with the
-same platen contact (activation 0.6 r0; one regular run with the default r0 for reference), it
-writes a
-calibration spec with a `[strength] mode = "orientation"` table and runs
+same platen contact (activation 0.8 r0; jitter 0.2 needs 0.6 and has its own regular
+reference; one regular run with the default r0), it writes a calibration spec with a
+`[strength] mode = "orientation"` table and runs
 `pmfrag calibrate SPEC --out DIR/NAME --threads N`: the disc loaded across and along the rows,
 one bond (critical stretch fixed, not recalibrated) for every seed. It then reads each
 DIR/NAME/strength_orientation.csv (one row per test: strength, crack-path measures) and
@@ -24,7 +24,8 @@ The material is the rock of doc/calibration_strength.md (E = 30 GPa, sigma_t = 1
 (p, q) = (7, 14), r0 = t = 2 mm, rho = 2650) with the bond calibrated there on the regular
 disc across the rows (critical stretch 6.281e-4, 9.96 MPa); disc D = 36 r0 as in the ore
 spec (cases/calibration/ore.toml). Every run is seeded; the seed and the disorder are in each
-run's case text and in the CSV rows. About 1-2 minutes of one core per condition.
+run's case text and in the CSV rows. About 10-30 s of one core per condition (3.5 minutes
+for all 13 with 4 seeds on a loaded 2-core machine). --summarise-only re-reads DIR.
 """
 import argparse
 import csv

@@ -295,6 +295,34 @@ TEST(StrengthTest, FastLoadingFailsTheQuasiStaticCriterion) {
   EXPECT_GT(r.max_reaction_mismatch, 0.02);
 }
 
+// A jittered disc (0.1 r0, contact from 0.8 r0): both platens close their gaps and stop at
+// rest, so nothing touches the disc before the loading starts (every reaction zero while the
+// platens are more than 0.01 r0 from contact) and the test stays quasi-static (2 %); the
+// disc splits within 10 % of the regular one (the jitter weakens it a little: 9.3 against
+// 9.96 MPa at 36 r0), with a crack of more than 20 broken bonds.
+TEST(StrengthTest, JitteredDiscSplitsQuasiStaticallyAfterTheApproach) {
+  const bridge::LatticeMaterial m = rock();
+  SpecimenOptions so = options(StrengthTest::Brazilian, LoadOrientation::Across, 24);
+  so.contact_activation = 0.8;
+  const StrengthResult regular = run_strength_test(m, so, LoadingOptions(), "");
+  so.site_jitter = 0.1;
+  so.seed = 3;
+  const StrengthResult r = run_strength_test(m, so, LoadingOptions(), "");
+  print(regular);
+  print(r);
+  double before = 0;
+  for (const CurvePoint& c : r.curve)
+    if (c.displacement < -0.01 * m.r0)
+      before = std::max({before, std::abs(c.top), std::abs(c.bottom)});
+  EXPECT_LT(before, 1e-9 * r.peak_force);
+  EXPECT_LT(r.curve.front().displacement, -0.1 * m.r0); // it did start away from contact
+  EXPECT_TRUE(r.quasi_static) << r.max_reaction_mismatch;
+  EXPECT_NEAR(r.strength / regular.strength, 1.0, 0.10);
+  EXPECT_GT(r.crack.broken, 20u);
+  EXPECT_NE(r.case_toml.find("site_jitter = 0.1"), std::string::npos);
+  EXPECT_NE(r.case_toml.find("seed = 3"), std::string::npos);
+}
+
 // Direct tension: across the rows the bar is stronger than along them (linear theory: the
 // bonds along the load stretch by the strain eps when pulled along x, by 2/3 eps when pulled
 // along y, so 1.5); the measured ratio is > 1, the strengths below the bridge's ideal-lattice
