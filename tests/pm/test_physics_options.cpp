@@ -234,6 +234,27 @@ TEST(CaseSiteJitter, ReadWithTheTableSeedAndRangeChecked) {
                     "site_jitter");
 }
 
+// site_jitter_phases: only the listed phases move; a name that is no [[phase]] is an error
+// with its line.
+TEST(CaseSiteJitter, PhaseListReadAndChecked) {
+  const std::string run = "[output]";
+  const pm::CaseFile cf = pm::read_case_text(
+      small_case(run, "[heterogeneity]\nseed = 4\nsite_jitter = 0.1\nsite_jitter_phases = "
+                      "[\"rock\"]\n\n" +
+                          run),
+      "x.toml");
+  EXPECT_EQ(cf.model.site_jitter.phases, std::vector<std::string>{"rock"});
+  // Listing the only phase moves every site, bitwise as without the list.
+  pm::ModelSpec spec = jittered(hex_spec(20 * r0, 12 * r0), 0.1, 4);
+  const pm::BuiltModel all = pm::build_model(spec);
+  spec.site_jitter.phases = {spec.phases[0].name};
+  EXPECT_TRUE(same_bits(pm::build_model(spec).state.particles.x[0], all.state.particles.x[0]));
+  expect_case_error(small_case(run, "[heterogeneity]\nseed = 4\nsite_jitter = 0.1\n"
+                                    "site_jitter_phases = [\"granite\"]\n\n" +
+                                        run),
+                    "site_jitter_phases");
+}
+
 TEST(SiteJitter, StressFreeAtTimeZero) {
   for (const bool bcc : {false, true}) {
     const pm::ModelSpec spec =
