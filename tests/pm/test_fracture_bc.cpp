@@ -1,7 +1,13 @@
-// Bond breaking at its threshold, and each boundary condition doing what it says.
+// Bond breaking at its threshold and on a scrambled lattice, and each boundary condition doing
+// what it says.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
+
+#include "pm/bond_forces.hpp"
+#include "pm/fracture.hpp"
 
 #include "test_support.hpp"
 
@@ -164,3 +170,87 @@ TEST(Energy, LedgerBalancesUnderPrescribedPullingWithFracture) {
 }
 
 } // namespace
+
+namespace {
+
+// Every intact bond longer than its break length, from i's side (i < j), in (i, slot) order:
+// the set and order break_overstretched_bonds must produce, by a plain scan of the slots.
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+reference_breaks(const pm::BondSlots& slots, const pm::BondClassTable& t, const pm::Particles& p) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int k = 0; k < slots.stride; ++k) {
+      const std::size_t s = slots.slot(i, k);
+      const int c = slots.bond_class[s];
+      const std::uint32_t j = slots.neighbour[s];
+      if (c == 0 || j < i)
+        continue;
+      double r2 = 0;
+      for (int d = 0; d < p.dim; ++d)
+        r2 += (p.x[d][i] - p.x[d][j]) * (p.x[d][i] - p.x[d][j]);
+      if (r2 > (slots.break2.empty() ? t.break2[c] : slots.break2[s]))
+        out.emplace_back(std::uint32_t(i), std::uint32_t(k));
+    }
+  return out;
+}
+
+} // namespace
+
+TEST(Fracture, EveryOverstretchedBondOfAScrambledLatticeBreaksOnceInParticleSlotOrder) {
+  // A hex and a BCC lattice with some bonds already broken, sites scrambled by up to 4 % of
+  // r0 (so about a third of the bonds are beyond a 1 % critical stretch), with and without
+  // per-bond break lengths (Weibull disorder): the breaks are exactly the plain scan's, in its
+  // order; each bond's both slots are cleared; nothing within its length is touched.
+  for (int lattice = 0; lattice < 2; ++lattice)
+    for (bool disorder : {false, true}) {
+      pm::ModelSpec spec = lattice == 0 ? hex_spec(40 * r0, 30 * r0) : bcc_spec(9 * r0);
+      spec.bond_types[0].rule = pm::BreakRule::CriticalStretch;
+      spec.bond_types[0].critical_stretch = 0.01;
+      if (disorder) {
+        spec.strength_disorder.kind = pm::StrengthDisorder::Kind::Weibull;
+        spec.strength_disorder.weibull_modulus = 3;
+        spec.strength_disorder.seed = 7;
+      }
+      pm::Simulation sim = make_sim(spec);
+      pm::State& s = sim.mutable_state();
+      const pm::BondClassTable& t = sim.model().classes;
+      ASSERT_EQ(!s.slots.break2.empty(), disorder);
+      std::mt19937_64 rng(11);
+      std::uniform_real_distribution<double> u(-0.04 * r0, 0.04 * r0);
+      for (int d = 0; d < s.particles.dim; ++d)
+        for (double& x : s.particles.x[d])
+          x += u(rng);
+      for (std::size_t i = 0; i < s.particles.size(); i += 5) // some bonds broken already
+        for (int k = 0; k < s.slots.stride; k += 2)
+          if (s.slots.bond_class[s.slots.slot(i, k)] != 0) {
+            const std::uint32_t j = s.slots.neighbour[s.slots.slot(i, k)];
+            const std::size_t ps = s.slots.partner_slot(i, j); // j's slot of the bond
+            s.slots.bond_class[s.slots.slot(i, k)] = 0;
+            s.slots.bond_class[ps] = 0;
+          }
+      const auto expected = reference_breaks(s.slots, t, s.particles);
+      ASSERT_GT(expected.size(), 100u);
+      const int intact_before = [&] {
+        int n = 0;
+        for (std::uint8_t c : s.slots.bond_class)
+          n += c != 0;
+        return n;
+      }();
+      std::vector<std::uint8_t> all_blocks((s.particles.size() + pm::kBlock - 1) / pm::kBlock, 1);
+      std::vector<pm::BreakEvent> events;
+      pm::break_overstretched_bonds(s.slots, t, s.particles, all_blocks, 0.0, 1, events);
+      ASSERT_EQ(events.size(), expected.size());
+      for (std::size_t e = 0; e < events.size(); ++e) {
+        EXPECT_EQ(events[e].i, expected[e].first);
+        EXPECT_EQ(events[e].slot, expected[e].second);
+        EXPECT_EQ(s.slots.bond_class[s.slots.slot(events[e].i, int(events[e].slot))], 0);
+        EXPECT_EQ(s.slots.partner_slot(events[e].i, events[e].j), std::size_t(-1))
+            << "the partner's slot still holds the bond";
+      }
+      int intact_after = 0;
+      for (std::uint8_t c : s.slots.bond_class)
+        intact_after += c != 0;
+      EXPECT_EQ(intact_before - intact_after, 2 * int(events.size()));
+      EXPECT_TRUE(reference_breaks(s.slots, t, s.particles).empty());
+    }
+}
