@@ -50,37 +50,51 @@ double Contacts::add_forces(Particles& p, const BondSlots& slots, double dt) {
   const double ra2 = settings_.law.activation * settings_.law.activation;
   const std::size_t np = list_.size();
   const int D = p.dim;
-  // Detect active pairs in parallel (flag per pair), apply them serially in list order.
-  std::vector<std::uint8_t> active(np, 0);
+  // Each pair's F(r)/r and e = x_i - x_j are computed in parallel (flag and values per pair);
+  // the forces fr e are then added serially in list order, so every particle's sum has a fixed
+  // order: the result does not depend on the thread count. (fr and e are kept apart so that
+  // the serial sum is the expression f += fr * e it has always been, with the same rounding.)
+  active_flag_.resize(np);
+  pair_fr_.resize(np);
+  for (int d = 0; d < D; ++d)
+    pair_force_[d].resize(np);
+  std::uint8_t* const active = active_flag_.data();
+  double* const frp = pair_fr_.data();
+  double* const ep[3] = {pair_force_[0].data(), pair_force_[1].data(),
+                         D == 3 ? pair_force_[2].data() : nullptr};
+  const ContactLaw law = settings_.law;
 #pragma omp parallel for schedule(static) if (np >= kMinParallelItems)
   for (std::size_t k = 0; k < np; ++k) {
-    const std::uint32_t i = pair_i[k], j = pair_j[k];
-    double r2 = 0;
-    for (int d = 0; d < D; ++d) {
-      const double e = p.x[d][i] - p.x[d][j];
-      r2 += e * e;
-    }
-    active[k] = r2 < ra2 && (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
-  }
-  for (std::size_t k = 0; k < np; ++k) {
-    if (!active[k])
-      continue;
     const std::uint32_t i = pair_i[k], j = pair_j[k];
     double e[3] = {0, 0, 0}, r2 = 0;
     for (int d = 0; d < D; ++d) {
       e[d] = p.x[d][i] - p.x[d][j];
       r2 += e[d] * e[d];
     }
-    const double r = std::sqrt(r2);
-    if (r == 0.0)
-      continue; // coincident: no direction; cannot happen with finite k_c and dt
-    const double fr = settings_.law.force(r) / r;
-    for (int d = 0; d < D; ++d) {
-      p.f[d][i] += fr * e[d];
-      p.f[d][j] -= fr * e[d];
+    // Coincident particles (r = 0) have no direction; cannot happen with finite k_c and dt.
+    const bool on = r2 < ra2 && r2 > 0.0 &&
+                    (pair_slot[k] == kNoBondSlot || slots.bond_class[pair_slot[k]] == 0);
+    active[k] = on;
+    if (on) {
+      const double r = std::sqrt(r2);
+      frp[k] = law.force(r) / r;
+      for (int d = 0; d < D; ++d)
+        ep[d][k] = e[d];
     }
-    ++active_;
   }
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!active[k])
+      continue;
+    const std::uint32_t i = pair_i[k], j = pair_j[k];
+    const double fr = frp[k];
+    for (int d = 0; d < D; ++d) {
+      p.f[d][i] += fr * ep[d][k];
+      p.f[d][j] -= fr * ep[d][k];
+    }
+    ++count;
+  }
+  active_ = count;
   return 0.0;
 }
 

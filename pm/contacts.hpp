@@ -74,11 +74,14 @@ private:
   ContactPairList list_;
   std::size_t active_ = 0;
   // Friction only: k_t, the history aligned with the list, the list's (i, j) it is aligned
-  // with (kept to carry xi over a rebuild), and per-step scratch.
+  // with (kept to carry xi over a rebuild), and the slip energies of the step.
   double k_t_ = 0;
   std::vector<double> shear_[3];
   std::vector<std::uint32_t> shear_i_, shear_j_;
-  std::vector<double> pair_force_[3], slip_energy_;
+  std::vector<double> slip_energy_;
+  // Per-step scratch, per listed pair (not state): its force on i (friction) or e = x_i - x_j
+  // and F(r)/r (frictionless), and whether it acts.
+  std::vector<double> pair_force_[3], pair_fr_;
   std::vector<std::uint8_t> active_flag_;
 
   double add_frictional_forces(Particles& p, const BondSlots& slots, double dt);
