@@ -139,21 +139,8 @@ TEST(Contacts, PaperModePreventsLatticeInterpenetrationThatNearestOnlyAllows) {
 // lattice, the two phases declared a contact-only pair: no bond joins them, so the platen is
 // stopped and thrown back by the contact law alone, and the energy is conserved.
 pm::ModelSpec platen_on_rock(pm::ContactMode mode) {
-  pm::ModelSpec s = hex_spec(20 * r0, 12 * r0);
-  s.phases.push_back({"steel", 7800});
-  s.specimen.inclusions = {{pm::make_box(2, {-r0, 8.5 * r0, 0}, {21 * r0, 13 * r0, 0}), "steel"}};
-  pm::BondTypeSpec steel = s.bond_types[0];
-  steel.name = "steel-steel";
-  steel.phase_a = steel.phase_b = "steel";
-  s.bond_types.push_back(steel);
-  s.contact_only_pairs = {{"steel", "rock"}};
-  s.groups = {{"platen", pm::make_box(2, {-r0, 8.5 * r0, 0}, {21 * r0, 13 * r0, 0})},
-              {"base", pm::make_box(2, {-r0, -0.1 * r0, 0}, {21 * r0, 0.1 * r0, 0})}};
+  pm::ModelSpec s = platen_on_base(20 * r0, 12 * r0, 8.5 * r0);
   s.initial_velocities = {{"platen", 2, {0, -50.0, 0}}};
-  pm::ConstraintSpec fixed; // the rock stands on a rigid base
-  fixed.name = fixed.group = "base";
-  fixed.mask = 3;
-  s.constraints = {fixed};
   s.contacts.mode = mode;
   s.contacts.law.activation = 0.5 * r0;
   s.contacts.law.stiffness = k;

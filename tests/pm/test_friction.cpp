@@ -14,6 +14,7 @@
 #include <omp.h>
 #include <sstream>
 
+#include "case_error_support.hpp"
 #include "pm/bond_forces.hpp" // kMinParallelItems
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
@@ -306,21 +307,8 @@ TEST(Friction, HistorySurvivesVerletListRebuilds) {
 // which stands on a fixed base: friction acts between the phases, local damping everywhere.
 // 60 x 24 r0 (~1700 particles, ~5000 listed pairs: the contact loop is split between threads).
 pm::ModelSpec oblique_platen(double mu, double alpha) {
-  pm::ModelSpec s = hex_spec(60 * r0, 24 * r0);
-  s.phases.push_back({"steel", 7800});
-  s.specimen.inclusions = {{pm::make_box(2, {-r0, 18.5 * r0, 0}, {61 * r0, 25 * r0, 0}), "steel"}};
-  pm::BondTypeSpec steel = s.bond_types[0];
-  steel.name = "steel-steel";
-  steel.phase_a = steel.phase_b = "steel";
-  s.bond_types.push_back(steel);
-  s.contact_only_pairs = {{"steel", "rock"}};
-  s.groups = {{"platen", pm::make_box(2, {-r0, 18.5 * r0, 0}, {61 * r0, 25 * r0, 0})},
-              {"base", pm::make_box(2, {-r0, -0.1 * r0, 0}, {61 * r0, 0.1 * r0, 0})}};
+  pm::ModelSpec s = platen_on_base(60 * r0, 24 * r0, 18.5 * r0);
   s.initial_velocities = {{"platen", 3, {30.0, -20.0, 0}}};
-  pm::ConstraintSpec fixed;
-  fixed.name = fixed.group = "base";
-  fixed.mask = 3;
-  s.constraints = {fixed};
   s.contacts.mode = pm::ContactMode::Dynamic;
   s.contacts.law.activation = 0.9 * r0; // the listed pairs (within 1.2 r0) include the lattice's
   s.contacts.law.stiffness = k;
@@ -455,25 +443,6 @@ std::string with_contacts(const std::string& keys) {
   EXPECT_NE(at, std::string::npos);
   text.insert(at, "[contacts]\nmode = \"dynamic\"\n" + keys + "\n");
   return text;
-}
-
-// A CaseError whose message names the key and the line it sits on.
-void expect_case_error(const std::string& text, const std::string& key) {
-  std::istringstream lines(text);
-  std::string line;
-  int at = -1;
-  for (int n = 1; std::getline(lines, line); ++n)
-    if (line.rfind(key + " =", 0) == 0)
-      at = n;
-  ASSERT_GT(at, 0) << key;
-  try {
-    pm::read_case_text(text, "x.toml");
-    ADD_FAILURE() << "no error for " << key;
-  } catch (const pm::CaseError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("x.toml:" + std::to_string(at) + ":"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(key), std::string::npos) << msg;
-  }
 }
 
 TEST(CaseFriction, ReadDefaultedAndRangeChecked) {

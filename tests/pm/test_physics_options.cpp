@@ -11,6 +11,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "case_error_support.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
@@ -33,25 +34,6 @@ std::string small_case(const std::string& from, const std::string& to) {
   EXPECT_NE(at, std::string::npos) << from;
   text.replace(at, from.size(), to);
   return text;
-}
-
-// A CaseError whose message names the key and the line it sits on (line 1-based in text).
-void expect_case_error(const std::string& text, const std::string& key) {
-  std::istringstream lines(text);
-  std::string line;
-  int at = -1;
-  for (int n = 1; std::getline(lines, line); ++n)
-    if (line.rfind(key + " =", 0) == 0)
-      at = n;
-  ASSERT_GT(at, 0) << key;
-  try {
-    pm::read_case_text(text, "x.toml");
-    ADD_FAILURE() << "no error for " << key;
-  } catch (const pm::CaseError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("x.toml:" + std::to_string(at) + ":"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(key), std::string::npos) << msg;
-  }
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {

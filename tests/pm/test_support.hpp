@@ -81,4 +81,26 @@ inline void random_velocities(pm::State& s, double v_rms, unsigned seed) {
   }
 }
 
+// A rock specimen w x h with a steel platen covering it from y = platen_bottom up, in one
+// lattice, the two phases a contact-only pair (no bond joins them), the platen a group
+// "platen" and the bottom row a fixed group "base". Contacts and loading are the caller's.
+inline pm::ModelSpec platen_on_base(double w, double h, double platen_bottom) {
+  pm::ModelSpec s = hex_spec(w, h);
+  s.phases.push_back({"steel", 7800});
+  const pm::RegionPtr platen = pm::make_box(2, {-r0, platen_bottom, 0}, {w + r0, h + r0, 0});
+  s.specimen.inclusions = {{platen, "steel"}};
+  pm::BondTypeSpec steel = s.bond_types[0];
+  steel.name = "steel-steel";
+  steel.phase_a = steel.phase_b = "steel";
+  s.bond_types.push_back(steel);
+  s.contact_only_pairs = {{"steel", "rock"}};
+  s.groups = {{"platen", platen},
+              {"base", pm::make_box(2, {-r0, -0.1 * r0, 0}, {w + r0, 0.1 * r0, 0})}};
+  pm::ConstraintSpec fixed; // the rock stands on a rigid base
+  fixed.name = fixed.group = "base";
+  fixed.mask = 3;
+  s.constraints = {fixed};
+  return s;
+}
+
 } // namespace pmtest
