@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "bridge/case_targets.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/fracture.hpp"
@@ -43,21 +44,9 @@
 
 namespace {
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-std::string loadavg() {
-  std::ifstream in("/proc/loadavg");
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
+using bench::loadavg;
+using bench::median;
+using bench::now;
 
 struct Scenario {
   std::string name;

@@ -27,15 +27,16 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
 
 namespace {
 
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+using bench::loadavg;
+using bench::median;
+using bench::now;
 
 // CPU seconds of the whole process (all threads): on a loaded machine the time we were
 // actually running, which the wall clock is not.
@@ -43,18 +44,6 @@ double cpu_now() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-std::string loadavg() {
-  std::ifstream in("/proc/loadavg");
-  std::string line;
-  std::getline(in, line);
-  return line;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
 std::string read_text(const std::string& path) {
