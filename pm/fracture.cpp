@@ -57,10 +57,11 @@ double break_overstretched_bonds(BondSlots& slots, const BondClassTable& t, cons
   const std::size_t n = p.size();
   const int S = slots.stride;
   double released = 0.0;
-  std::vector<std::uint8_t> hit(kBlock * std::size_t(S));
+  std::vector<std::uint8_t> hit; // sized at the first flagged block: most steps have none
   for (std::size_t blk = 0; blk < over_break.size(); ++blk) {
     if (!over_break[blk])
       continue;
+    hit.resize(kBlock * std::size_t(S));
     const std::size_t i0 = blk * kBlock, m = std::min(kBlock, n - i0);
     if (mark_overstretched(slots, t, p, blk, m, hit) == 0)
       continue;
