@@ -165,12 +165,15 @@ pm::RunPlan restart_plan(RunArgs& a) {
 }
 
 int cmd_run(const std::vector<std::string>& args) {
+  // SIGINT/SIGTERM: finish the step, write, exit 7. Installed first, so a signal while the
+  // model is built (before any file exists) is a clean stop too, not death by the signal.
+  pm::install_stop_handlers();
   RunArgs a = parse_run_args(args);
   pm::set_thread_count(a.threads);
   pm::RunPlan plan = a.restart.empty() ? pm::make_run_plan(bridge::read_resolved_case(a.case_path))
                                        : restart_plan(a);
   pm::print_plan(plan, std::cerr);
-  pm::install_stop_handlers(); // SIGINT/SIGTERM: finish the step, write, exit 7
+  pm::throw_if_stopped_before_start();
   pm::run(plan, a.options, std::cerr);
   return pm::kExitOk;
 }

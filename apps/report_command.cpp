@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "pm/errors.hpp"
+#include "pm/output/run_reader.hpp"
 #include "pm/run/option_values.hpp"
 
 #ifndef PMFRAG_REPORT_DIR
@@ -75,10 +76,29 @@ void check_directory(const std::string& dir) {
                               "nor a run file NAME.h5 (written by pmfrag run) to report");
 }
 
+// Every run file of a plain run directory is read whole before rendering, so a damaged one
+// is refused (exit 4, naming the dataset) instead of half-drawn by the renderer. Checkpoints
+// and other HDF5 files are left to the renderer, which skips them.
+void verify_run_files(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / "summary.json", ec))
+    return;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() != ".h5")
+      continue;
+    const std::string path = e.path().string();
+    const std::string tag = pm::hdf5_format_tag(path);
+    if (tag == "pmfrag-run")
+      pm::verify_run_file(path);
+  }
+}
+
 } // namespace
 
 int run_report_command(const std::vector<std::string>& args) {
-  check_directory(directory_argument(args));
+  const std::string target = directory_argument(args);
+  check_directory(target);
+  verify_run_files(target);
   const std::string dir = renderer_dir();
   const std::string py = interpreter();
   std::vector<std::string> argv_s = {py, "-m", "pmfrag_report"};

@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "pm/errors.hpp"
+#include "pm/regular_file.hpp"
 #include <stdexcept>
 
 namespace pm {
@@ -91,13 +94,13 @@ constexpr std::uintmax_t kMaxTimeTableBytes = 64u << 20;
 
 TimeFunction read_time_table_csv(const std::string& path) {
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status))
+  if (!std::filesystem::exists(path, ec))
     throw std::runtime_error(path + ": cannot open time table (no such file)");
-  if (!std::filesystem::is_regular_file(status))
-    throw std::runtime_error(
-        path + ": a time table must be a regular file (this is a " +
-        (std::filesystem::is_directory(status) ? "directory" : "device, FIFO or socket") + ")");
+  try {
+    require_regular_file(path, "a time table");
+  } catch (const Error& e) {
+    throw std::runtime_error(e.what()); // the caller names the csv key (a case error)
+  }
   const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   if (ec || bytes > kMaxTimeTableBytes)
     throw std::runtime_error(path + ": time table larger than 64 MB (" + std::to_string(bytes) +

@@ -5,10 +5,12 @@
 
 #include "pm/case/toml_reader.hpp"
 #include "pm/errors.hpp"
+#include "pm/regular_file.hpp"
 
 namespace validation {
 
 bool is_calibration_spec(const std::string& path) {
+  pm::require_regular_file(path, "a calibration spec or case file");
   if (!std::ifstream(path))
     throw pm::OutputError("cannot read " + path);
   toml::table root = pm::parse_toml_file(path);
@@ -48,6 +50,7 @@ std::vector<std::pair<int, int>> read_pq(pm::TomlReader& t, const std::string& k
 CalibrationSpec read_calibration_spec(const std::string& path) {
   CalibrationSpec s;
   s.path = path;
+  pm::require_regular_file(path, "a calibration spec");
   {
     std::ifstream in(path);
     std::ostringstream ss;

@@ -272,6 +272,14 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
         cf.name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
       run.fail("name", "expected a plain file name (no '/', not empty, not '.' or '..'), got '" +
                            cf.name + "'");
+    // Its longest file, a restart's NAME_from_stepK_series.csv (K up to 20 digits), must fit
+    // the 255-byte file-name limit of Linux file systems.
+    if (cf.name.size() > kMaxRunNameBytes)
+      run.fail("name", "a run name of at most " + std::to_string(kMaxRunNameBytes) +
+                           " bytes (it names the run's files, e.g. NAME.checkpoint.h5, and a "
+                           "file name has at most 255 bytes); this one has " +
+                           std::to_string(cf.name.size()) +
+                           (run.has("name") ? "" : " (taken from the case file's name)"));
     cf.end_time = run.number("end_time", positive());
     cf.locations["run.end_time"] = run.location_of("end_time");
     run.finish();

@@ -29,6 +29,10 @@ struct OutputSpec {
   bool breaks = true;                   // write break events
 };
 
+// run.name names the run's files (NAME.h5, NAME.checkpoint.h5.tmp, a restart's
+// NAME_from_stepK_series.csv): at most this many bytes, so each stays within 255.
+constexpr std::size_t kMaxRunNameBytes = 200;
+
 struct CaseFile {
   std::string path;
   std::string name;

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 
+#include "pm/errors.hpp"
+#include "pm/regular_file.hpp"
+
 namespace pm {
 
 TomlReader::TomlReader(toml::table& table, std::string file, std::string where)
@@ -351,6 +354,7 @@ namespace {
 } // namespace
 
 toml::table parse_toml_file(const std::string& path) {
+  require_regular_file(path, "a TOML file");
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {

@@ -6,6 +6,7 @@
 
 #include "hdf5_support.hpp"
 #include "pm/errors.hpp"
+#include "pm/regular_file.hpp"
 
 namespace pm {
 namespace {
@@ -135,6 +136,7 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
 
 void write_checkpoint(const std::string& path, const CheckpointData& data) {
   const std::string tmp = path + ".tmp";
+  std::remove(tmp.c_str()); // a symlink planted there is removed, not written through
   try {
     write_all(tmp, path, data);
   } catch (const std::runtime_error& e) {
@@ -153,6 +155,7 @@ CheckpointData read_checkpoint(const std::string& path) {
   CheckpointData c;
   try {
     h5::QuietErrors quiet;
+    require_regular_file(path, "a checkpoint");
     if (H5Fis_hdf5(path.c_str()) <= 0)
       throw std::runtime_error(path + ": not an HDF5 file (a pmfrag checkpoint was expected)");
     Handle file(h5::check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,

@@ -45,6 +45,57 @@ herr_t collect_error(unsigned /*n*/, const H5E_error2_t* err, void* client) {
   return 0;
 }
 
+// The dataset's full path in the file (for messages: "/frames/000003/positions").
+std::string object_path(hid_t object, const std::string& fallback) {
+  char name[512];
+  const ssize_t len = H5Iget_name(object, name, sizeof name);
+  return len > 0 && std::size_t(len) < sizeof name ? std::string(name, std::size_t(len)) : fallback;
+}
+
+// A chunk whose filter mask skips the checksum would be read unchecked: refuse it. (The mask
+// lives in the chunk index, which HDF5's 1.8 format does not checksum.)
+void check_chunk_masks(hid_t dset, const DatasetInfo& info, const std::string& file,
+                       const std::string& path) {
+  Handle dcpl(check_id(H5Dget_create_plist(dset), file, "cannot read the layout of " + path),
+              H5Pclose);
+  const int rank = int(info.dims.size());
+  if (rank == 0 || H5Pget_layout(dcpl.get()) != H5D_CHUNKED)
+    return;
+  std::vector<hsize_t> chunk(std::size_t(rank), 0), offset(std::size_t(rank), 0);
+  if (H5Pget_chunk(dcpl.get(), rank, chunk.data()) != rank)
+    fail(file, "dataset " + path + " has an unreadable chunk layout");
+  for (hsize_t c : chunk)
+    if (c == 0)
+      throw OutputError(file + ": dataset " + path + " has a zero chunk size");
+  while (true) {
+    unsigned mask = 0;
+    haddr_t address = HADDR_UNDEF;
+    hsize_t size = 0;
+    check(H5Dget_chunk_info_by_coord(dset, offset.data(), &mask, &address, &size), file,
+          "cannot read the chunk index of " + path + " (the file is damaged)");
+    if (mask != 0)
+      throw OutputError(file + ": dataset " + path +
+                        " is damaged: a chunk is marked as stored without its checksum");
+    int d = rank - 1; // next chunk, last axis fastest
+    while (d >= 0 && (offset[std::size_t(d)] += chunk[std::size_t(d)]) >= info.dims[std::size_t(d)])
+      offset[std::size_t(d--)] = 0;
+    if (d < 0)
+      return;
+  }
+}
+
+// H5Dread of the whole dataset; a checksum mismatch is reported as damage, naming the dataset.
+void read_all(hid_t dset, hid_t memory_type, void* buffer, const DatasetInfo& info,
+              const std::string& file, const std::string& name) {
+  const std::string path = object_path(dset, name);
+  if (info.checksummed)
+    check_chunk_masks(dset, info, file, path);
+  if (H5Dread(dset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0)
+    fail(file, info.checksummed ? "dataset " + path +
+                                      " is damaged: its data does not match its Fletcher32 checksum"
+                                : "cannot read dataset " + path);
+}
+
 // Upper bound on the bytes a dataset may decode to: its storage cannot exceed the file, and
 // a filtered (compressed) dataset expands by at most deflate's ~1032:1.
 std::size_t plausible_bytes(hid_t object, int filters) {
@@ -118,6 +169,13 @@ Handle open_scalar_attribute(hid_t object, const std::string& name, H5T_class_t 
 
 } // namespace
 
+std::uint64_t fnv1a64(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const char c : bytes)
+    h = (h ^ std::uint8_t(c)) * 1099511628211ull;
+  return h;
+}
+
 std::string take_error_stack() {
   std::string text;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, collect_error, &text);
@@ -154,13 +212,30 @@ void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t
                                      : H5Screate_simple(int(dims.size()), dims.data(), nullptr),
                         file, "cannot create the dataspace of " + name),
                H5Sclose);
+  std::size_t n = 1;
+  for (hsize_t d : dims)
+    n *= std::size_t(d);
+  // Every non-empty array carries HDF5's Fletcher32 checksum, which needs a chunked layout:
+  // one chunk for the whole array up to kChecksumChunkBytes, then chunks of whole rows. A
+  // damaged chunk then fails to read instead of reading as wrong numbers.
+  Handle checked;
+  if (!dims.empty() && n > 0) {
+    checked = Handle(check_id(dcpl == H5P_DEFAULT ? H5Pcreate(H5P_DATASET_CREATE) : H5Pcopy(dcpl),
+                              file, "cannot create a property list"),
+                     H5Pclose);
+    std::vector<hsize_t> chunk = dims;
+    const std::size_t row_bytes =
+        n / std::size_t(dims[0]) * std::max<std::size_t>(H5Tget_size(file_type), 1);
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(dims[0], kChecksumChunkBytes / row_bytes));
+    check(H5Pset_chunk(checked.get(), int(chunk.size()), chunk.data()), file,
+          "cannot set the chunking of " + name);
+    check(H5Pset_fletcher32(checked.get()), file, "cannot set the checksum of " + name);
+    dcpl = checked.get();
+  }
   Handle dset(check_id(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl,
                                   H5P_DEFAULT),
                        file, "cannot create dataset " + name),
               H5Dclose);
-  std::size_t n = 1;
-  for (hsize_t d : dims)
-    n *= std::size_t(d);
   if (n > 0)
     check(H5Dwrite(dset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), file,
           "cannot write dataset " + name);
@@ -173,6 +248,14 @@ void write_string(hid_t parent, const std::string& name, const std::string& valu
   std::vector<char> buffer(std::max<std::size_t>(value.size(), 1), '\0');
   std::memcpy(buffer.data(), value.data(), value.size());
   write_dataset(parent, name, type.get(), type.get(), {}, buffer.data(), file);
+  // A scalar cannot be chunked, so it carries no Fletcher32: its hash goes into an attribute
+  // (in the object header, which HDF5's 1.8 format checksums itself).
+  Handle dset(
+      check_id(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), file, "cannot reopen dataset " + name),
+      H5Dclose);
+  const std::uint64_t hash = fnv1a64(value);
+  write_scalar_attribute(dset.get(), kStringHashAttribute, H5T_STD_U64LE, H5T_NATIVE_UINT64, &hash,
+                         file);
 }
 
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& values,
@@ -219,6 +302,7 @@ Handle create_extendible(hid_t parent, const std::string& name, hid_t file_type,
   Handle dcpl(check_id(H5Pcreate(H5P_DATASET_CREATE), file, "cannot create a property list"),
               H5Pclose);
   check(H5Pset_chunk(dcpl.get(), rank, chunk), file, "cannot set the chunking of " + name);
+  check(H5Pset_fletcher32(dcpl.get()), file, "cannot set the checksum of " + name);
   return Handle(check_id(H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT,
                                     dcpl.get(), H5P_DEFAULT),
                          file, "cannot create dataset " + name),
@@ -316,7 +400,17 @@ DatasetInfo inspect(hid_t dataset, const std::string& file, const std::string& o
   info.variable_string = info.type_class == H5T_STRING && H5Tis_variable_str(type.get()) > 0;
   Handle dcpl(check_id(H5Dget_create_plist(dataset), file, "cannot read the layout of " + object),
               H5Pclose);
-  info.filters = H5Pget_nfilters(dcpl.get());
+  const int filters = H5Pget_nfilters(dcpl.get());
+  for (int k = 0; k < filters; ++k) {
+    unsigned flags = 0;
+    std::size_t nvalues = 0;
+    const H5Z_filter_t id =
+        H5Pget_filter2(dcpl.get(), unsigned(k), &flags, &nvalues, nullptr, 0, nullptr, nullptr);
+    if (id == H5Z_FILTER_FLETCHER32)
+      info.checksummed = true;
+    else
+      ++info.filters; // may expand (compression): see plausible_bytes
+  }
   return info;
 }
 
@@ -341,8 +435,7 @@ std::vector<T> read_numeric(hid_t parent, const std::string& name, std::size_t r
   dims = info.dims;
   std::vector<T> values(info.elements());
   if (!values.empty())
-    check(H5Dread(dset.get(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), file,
-          "cannot read dataset " + name);
+    read_all(dset.get(), native_type<T>(), values.data(), info, file, name);
   return values;
 }
 
@@ -383,8 +476,15 @@ std::vector<char> read_fixed_strings(hid_t parent, const std::string& name, std:
   if (!buffer.empty()) {
     Handle type(check_id(H5Dget_type(dset.get()), file, "cannot read the type of " + name),
                 H5Tclose);
-    check(H5Dread(dset.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()), file,
-          "cannot read dataset " + name);
+    read_all(dset.get(), type.get(), buffer.data(), info, file, name);
+  }
+  if (rank == 0 && H5Aexists(dset.get(), kStringHashAttribute) > 0) {
+    const std::string path = object_path(dset.get(), name);
+    const std::uint64_t stored =
+        read_uint64_attribute(dset.get(), kStringHashAttribute, file, path);
+    if (stored != fnv1a64(strip_padding(buffer.data(), buffer.size())))
+      throw OutputError(file + ": dataset " + path +
+                        " is damaged: its text does not match its stored hash");
   }
   return buffer;
 }

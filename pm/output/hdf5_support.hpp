@@ -64,6 +64,13 @@ private:
   void* previous_data_ = nullptr;
 };
 
+// Integrity (doc/output.md, "Checksums"): every non-empty array dataset is chunked with
+// HDF5's Fletcher32 filter (a chunk holds at most this many bytes); a scalar string dataset
+// carries the FNV-1a 64 hash of its text in this attribute. Readers verify both.
+constexpr std::size_t kChecksumChunkBytes = std::size_t(64) << 20;
+constexpr const char* kStringHashAttribute = "fnv1a64";
+std::uint64_t fnv1a64(const std::string& bytes);
+
 // The messages on HDF5's current error stack, outermost first, then clears the stack.
 std::string take_error_stack();
 
@@ -105,7 +112,8 @@ struct DatasetInfo {
   H5T_class_t type_class = H5T_NO_CLASS;
   std::size_t type_size = 0;
   bool variable_string = false;
-  int filters = 0;
+  bool checksummed = false; // Fletcher32 on its chunks
+  int filters = 0;          // other filters (compression)
   std::size_t elements() const;
 };
 

@@ -49,6 +49,12 @@ inline std::string path_stem(const std::string& h5_path) {
 inline std::string xdmf_path(const std::string& h5_path) {
   return path_stem(h5_path) + ".xmf";
 }
+// /meta attribute (uint8 1) written when the writer closed the run normally.
+inline constexpr const char* complete_attribute = "complete";
+// Held (flock) by the writer while the run writes: a second run into the same output is refused.
+inline std::string lock_path(const std::string& h5_path) {
+  return h5_path + ".lock";
+}
 inline std::string csv_path(const std::string& h5_path) {
   return path_stem(h5_path) + "_series.csv";
 }

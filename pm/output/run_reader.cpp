@@ -2,6 +2,7 @@
 #include "run_reader.hpp"
 
 #include "pm/errors.hpp"
+#include "pm/regular_file.hpp"
 
 #include <algorithm>
 #include <stdexcept>
@@ -78,6 +79,7 @@ void check_below(const std::vector<T>& values, std::size_t limit, const std::str
 
 RunReader::RunReader(const std::string& path) : path_(path), h5_(std::make_unique<Hdf5State>()) {
   h5::QuietErrors quiet;
+  require_regular_file(path_, "a run file");
   const htri_t is_hdf5 = H5Fis_hdf5(path_.c_str());
   if (is_hdf5 < 0)
     h5::fail(path_, "cannot open the run file");
@@ -138,6 +140,9 @@ void RunReader::list_frames() {
                 "frame number " + std::to_string(indexed[k].first) + " appears twice");
   frames_.clear();
   dropped_incomplete_frame_ = false;
+  // Written by RunWriter::close(): a closed run has no interrupted flush to excuse.
+  h5::Handle meta = h5::open_group(h5_->file.get(), run_layout::meta, path_);
+  const bool complete = H5Aexists(meta.get(), run_layout::complete_attribute) > 0;
   for (std::size_t k = 0; k < indexed.size(); ++k) {
     const std::string& name = indexed[k].second;
     const std::string object = std::string(run_layout::frames) + "/" + name;
@@ -162,8 +167,8 @@ void RunReader::list_frames() {
       }
       frames_.push_back(fi);
     } catch (const OutputError&) {
-      if (k + 1 != indexed.size())
-        throw; // an earlier frame was flushed complete: this file is damaged
+      if (k + 1 != indexed.size() || complete)
+        throw; // flushed complete (an earlier frame, or a closed run): this file is damaged
       dropped_incomplete_frame_ = true; // the tail of an interrupted flush: not a frame yet
     }
   }
@@ -381,6 +386,35 @@ std::vector<std::size_t> RunReader::dataset_shape(const std::string& dataset_pat
   h5::Handle dset = h5::open_dataset(h5_->file.get(), dataset_path, path_);
   const h5::DatasetInfo info = h5::inspect(dset.get(), path_, dataset_path);
   return std::vector<std::size_t>(info.dims.begin(), info.dims.end());
+}
+
+void verify_run_file(const std::string& path) {
+  const RunReader r(path);
+  (void)r.meta();
+  (void)r.lattice();
+  for (std::size_t k = 0; k < r.frames().size(); ++k)
+    (void)r.frame(k);
+  (void)r.break_events();
+  (void)r.series();
+  if (r.dropped_incomplete_frame())
+    throw OutputError(path + ": the newest frame does not open (the run was killed while it "
+                             "flushed, or the file is damaged)");
+}
+
+std::string hdf5_format_tag(const std::string& path) {
+  h5::QuietErrors quiet;
+  require_regular_file(path, "an HDF5 file");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    h5::fail(path, "not a readable HDF5 file");
+  h5::Handle file(h5::check_id(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path,
+                               "cannot open the file"),
+                  H5Fclose);
+  if (H5Lexists(file.get(), "meta", H5P_DEFAULT) <= 0)
+    return "";
+  h5::Handle meta = h5::open_group(file.get(), "meta", path);
+  if (H5Aexists(meta.get(), "format") <= 0)
+    return "";
+  return h5::read_string_attribute(meta.get(), "format", path, "/meta");
 }
 
 } // namespace pm

@@ -109,4 +109,13 @@ private:
   void list_frames();
 };
 
+// Reads everything a run file holds (strings, lattice, every frame, break events, series), so
+// every checksum is verified; throws pm::OutputError naming the damaged dataset. For readers
+// outside C++ (the report's h5py) that would otherwise meet the damage in the middle.
+void verify_run_file(const std::string& path);
+
+// The /meta format tag of an HDF5 file ("pmfrag-run", "pmfrag-checkpoint", ...), or "" for an
+// HDF5 file without one; throws pm::OutputError when the file cannot be opened at all.
+std::string hdf5_format_tag(const std::string& path);
+
 } // namespace pm

@@ -14,6 +14,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <stdexcept>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -67,6 +68,58 @@ bool exists(const std::string& path) {
   return std::filesystem::exists(path, ec);
 }
 
+// One writer per output: an exclusive flock on `<run>.h5.lock`, which also records who holds
+// it. The lock goes with the process (a killed run leaves the file, never a stale lock). After
+// locking, the name must still be the locked file: a writer that finishes unlinks it, and a
+// lock on an unlinked file would admit a second writer.
+int take_run_lock(const std::string& run_path, const std::string& case_path) {
+  const std::string lock = run_layout::lock_path(run_path);
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd < 0)
+      throw OutputError(lock + ": cannot create the run's lock file (" + std::strerror(errno) +
+                        ")");
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      char holder[512] = {};
+      const ssize_t got = ::pread(fd, holder, sizeof holder - 1, 0);
+      ::close(fd);
+      std::string who = got > 0 ? std::string(holder, std::size_t(got)) : "";
+      while (!who.empty() && (who.back() == '\n' || who.back() == '\0'))
+        who.pop_back();
+      if (err == EWOULDBLOCK)
+        throw OutputError(run_path + ": another run is writing this output (" +
+                          (who.empty() ? std::string("lock ") + lock : who) +
+                          "); wait for it to end, or give another --out or run.name");
+      throw OutputError(lock + ": cannot lock the run's lock file (" + std::strerror(err) + ")");
+    }
+    struct stat held {
+    }, named{};
+    if (::fstat(fd, &held) == 0 && ::lstat(lock.c_str(), &named) == 0 &&
+        held.st_dev == named.st_dev && held.st_ino == named.st_ino) {
+      const std::string who = "pmfrag pid " + std::to_string(::getpid()) + ", started " +
+                              utc_now_iso8601() + ", case " + case_path + "\n";
+      if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, who.data(), who.size(), 0) < 0) {
+        ::close(fd);
+        throw OutputError(lock + ": cannot write the run's lock file (" + std::strerror(errno) +
+                          ")");
+      }
+      return fd;
+    }
+    ::close(fd); // the holder removed it as we opened it: take the new one
+  }
+  throw OutputError(lock + ": cannot take the run's lock (it keeps being replaced)");
+}
+
+// --overwrite replaces the run's files themselves: a symlink at one of their names is
+// removed, never followed (the file it points to, perhaps outside --out, stays untouched).
+void remove_symlink(const std::string& path) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode) && ::unlink(path.c_str()) != 0)
+    throw OutputError(path + ": cannot remove the symlink in the way of the run file (" +
+                      std::strerror(errno) + ")");
+}
+
 } // namespace
 
 struct RunWriter::Hdf5State {
@@ -83,11 +136,15 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
   series_columns_ = meta.series_columns.size();
   if (dim_ != 2 && dim_ != 3)
     throw std::invalid_argument(path + ": particles must be 2-D or 3-D");
-  if (!meta.overwrite)
-    for (const std::string& existing : {path_, xdmf_path_, csv_path_})
-      if (exists(existing))
-        throw OutputError(existing + ": refusing to overwrite an existing run file (set "
-                                     "RunMetadata::overwrite to replace it)");
+  lock_.fd = take_run_lock(path_, meta.case_path);
+  lock_.path = run_layout::lock_path(path_);
+  for (const std::string& existing : {path_, xdmf_path_, csv_path_}) {
+    if (meta.overwrite)
+      remove_symlink(existing);
+    else if (exists(existing))
+      throw OutputError(existing + ": refusing to overwrite an existing run file (set "
+                                   "RunMetadata::overwrite to replace it)");
+  }
 
   // Kill safety rests on two file settings: (1) no free-space reuse, so space the last
   // flushed metadata points to is never overwritten by later raw data; (2) no metadata
@@ -100,6 +157,11 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
             "cannot set the file space strategy");
   h5::Handle fapl(h5::check_id(H5Pcreate(H5P_FILE_ACCESS), path_, "cannot create a property list"),
                   H5Pclose);
+  // The 1.8 format (as checkpoints): object headers v2, whose checksums cover the attributes,
+  // the dataspaces and the filter pipelines; raw data carries Fletcher32 (hdf5_support.hpp).
+  // (The 1.10 bound only admits the file-space settings above; the superblock stays v2.)
+  h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V110), path_,
+            "cannot set the run file's format bounds");
   H5AC_cache_config_t cache{};
   cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
   h5::check(H5Pget_mdc_config(fapl.get(), &cache), path_, "cannot read the metadata cache config");
@@ -110,12 +172,13 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
   h5::check(H5Pset_mdc_config(fapl.get(), &cache), path_, "cannot set the metadata cache config");
 
   h5_ = std::make_unique<Hdf5State>();
-  h5_->file = h5::Handle(
-      h5::check_id(H5Fcreate(path_.c_str(), meta.overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL,
-                             fcpl.get(), fapl.get()),
-                   path_, "cannot create the run file"),
-      H5Fclose);
   try {
+    // Inside the try: a create that fails half-way (a full disk) leaves no stub behind.
+    h5_->file = h5::Handle(
+        h5::check_id(H5Fcreate(path_.c_str(), meta.overwrite ? H5F_ACC_TRUNC : H5F_ACC_EXCL,
+                               fcpl.get(), fapl.get()),
+                     path_, "cannot create the run file"),
+        H5Fclose);
     write_meta(meta);
     write_lattice(sim);
     h5_->frames = h5::create_group(h5_->file.get(), run_layout::frames, path_);
@@ -170,6 +233,14 @@ RunWriter::~RunWriter() {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pmfrag: error closing run file: %s\n", e.what());
   }
+}
+
+void RunWriter::RunLock::release() noexcept {
+  if (fd < 0)
+    return;
+  ::unlink(path.c_str()); // while still held (see take_run_lock)
+  ::close(fd);
+  fd = -1;
 }
 
 void RunWriter::require_open(const char* operation) const {
@@ -578,6 +649,10 @@ void RunWriter::write_xdmf() const {
 void RunWriter::close() {
   if (!h5_)
     return;
+  struct ReleaseLast { // the lock outlives the files' closing (declared before them)
+    RunLock& lock;
+    ~ReleaseLast() { lock.release(); }
+  } release_lock_last{lock_};
   h5::QuietErrors quiet;
   std::unique_ptr<Hdf5State> state = std::move(h5_); // closed even if flushing fails
   std::unique_ptr<std::FILE, CloseFile> csv = std::move(csv_);
@@ -605,6 +680,16 @@ void RunWriter::close() {
     state->series_values.abandon();
     state->frames.abandon();
     throw;
+  }
+  {
+    // Marks the run as closed normally: the reader then refuses (rather than drops as the
+    // tail of an interrupted flush) a newest frame that does not open.
+    h5::Handle meta(h5::check_id(H5Gopen2(state->file.get(), run_layout::meta, H5P_DEFAULT), path_,
+                                 "cannot open /meta"),
+                    H5Gclose);
+    const std::uint8_t one = 1;
+    h5::write_scalar_attribute(meta.get(), run_layout::complete_attribute, H5T_STD_U8LE,
+                               H5T_NATIVE_UINT8, &one, path_);
   }
   h5::check(H5Fflush(state->file.get(), H5F_SCOPE_GLOBAL), path_, "cannot flush the run file");
   trim_reserve(state->file.get(), path_);

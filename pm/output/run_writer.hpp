@@ -68,6 +68,17 @@ private:
   std::uint64_t last_bonds_checksum_ = 0;   // of the last frame's intact-bond list
   std::unique_ptr<Hdf5State> h5_;
   std::unique_ptr<std::FILE, CloseFile> csv_;
+  // run_layout::lock_path, flock()ed from construction to close(); unlinked and closed by
+  // release() (also when the constructor throws).
+  struct RunLock {
+    int fd = -1;
+    std::string path;
+    RunLock() = default;
+    RunLock(const RunLock&) = delete;
+    RunLock& operator=(const RunLock&) = delete;
+    ~RunLock() { release(); }
+    void release() noexcept;
+  } lock_;
   // Set when a write or flush failed (a full disk): nothing more is written, and close()
   // abandons the HDF5 file instead of closing it (a close would flush metadata that points
   // at data the disk did not take), so the file stays as of the last complete flush.

@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fcntl.h>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -115,7 +116,13 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   auto failure = [&](const std::string& what) {
     return std::runtime_error(path + ": " + what + " (" + std::strerror(errno) + ")");
   };
-  std::FILE* f = std::fopen(temp.c_str(), "w");
+  // A fresh temporary, never through a symlink planted at its name (rename then replaces a
+  // symlink at `path` itself, not the file it points to).
+  ::unlink(temp.c_str());
+  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  std::FILE* f = fd < 0 ? nullptr : ::fdopen(fd, "w");
+  if (fd >= 0 && !f)
+    ::close(fd);
   if (!f)
     throw failure("cannot create temporary file " + temp);
   const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();

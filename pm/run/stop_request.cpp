@@ -2,6 +2,9 @@
 
 #include <atomic>
 #include <csignal>
+#include <string>
+
+#include "pm/errors.hpp"
 
 namespace pm {
 namespace {
@@ -37,6 +40,12 @@ int stop_signal() {
 
 void request_stop() {
   g_requested.store(true);
+}
+
+void throw_if_stopped_before_start() {
+  if (stop_requested())
+    throw StoppedError("stopped on request (signal " + std::to_string(stop_signal()) +
+                       ") while the model was built, before the run began; nothing was written");
 }
 
 void clear_stop_request() {

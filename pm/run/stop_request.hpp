@@ -13,6 +13,9 @@ bool stop_requested();
 // The signal that asked for the stop (0 if none, or if request_stop() did).
 int stop_signal();
 void request_stop();
+// Throws pm::StoppedError (exit 7) if a stop was requested before the run began (nothing
+// was written yet, so there is nothing to continue from).
+void throw_if_stopped_before_start();
 void clear_stop_request();
 
 } // namespace pm

@@ -114,6 +114,10 @@ void advance(pm::Simulation& sim, std::uint64_t n) {
 std::uint64_t step(py::object self, std::uint64_t n, py::object callback, std::uint64_t every) {
   Plan& p = self.cast<Plan&>();
   pm::Simulation& sim = p.sim();
+  // Step numbers stay signed 64-bit integers (numpy int64, TOML): 2**63 steps is refused.
+  if (n > std::uint64_t(INT64_MAX) - sim.state().step)
+    throw pm::UsageError("step: n = " + std::to_string(n) +
+                         " would take the step number past 2**63 - 1");
   if (callback.is_none()) {
     py::gil_scoped_release release;
     advance(sim, n);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "pm/errors.hpp"
 
@@ -16,6 +17,27 @@ std::string type_name(py::handle v) {
 }
 
 using NodePtr = std::unique_ptr<toml::node>;
+
+// The dicts and lists being converted, outermost first: a container that contains itself is
+// refused, and so is nesting deeper than any case needs (recursion would overflow the stack).
+constexpr std::size_t kMaxNesting = 64;
+thread_local std::vector<PyObject*> g_open_containers;
+
+struct EnterContainer {
+  EnterContainer(py::handle v, const std::string& where) {
+    for (PyObject* open : g_open_containers)
+      if (open == v.ptr())
+        throw pm::CaseError(where + ": this " + type_name(v) +
+                            " contains itself; a case is a tree of dicts and lists");
+    if (g_open_containers.size() >= kMaxNesting)
+      throw pm::CaseError(where + ": nested more than " + std::to_string(kMaxNesting) +
+                          " dicts or lists deep; no case key is nested that deep");
+    g_open_containers.push_back(v.ptr());
+  }
+  ~EnterContainer() { g_open_containers.pop_back(); }
+  EnterContainer(const EnterContainer&) = delete;
+  EnterContainer& operator=(const EnterContainer&) = delete;
+};
 
 bool is_dict(py::handle v) {
   return PyDict_Check(v.ptr()) != 0;
@@ -53,6 +75,7 @@ NodePtr make_node(py::handle v, const std::string& where) {
   if (is_dict(v))
     return std::make_unique<toml::table>(dict_to_table(v, where));
   if (PyList_Check(v.ptr()) || PyTuple_Check(v.ptr())) {
+    const EnterContainer enter(v, where);
     auto a = std::make_unique<toml::array>();
     std::size_t k = 0;
     for (py::handle item : v)
@@ -72,6 +95,7 @@ void assign(toml::table& t, const std::string& key, py::handle v, const std::str
 }
 
 void merge(toml::table& t, py::handle dict, const std::string& where) {
+  const EnterContainer enter(dict, where);
   for (auto [k, v] : py::reinterpret_borrow<py::dict>(dict)) {
     const std::string key = key_of(k, where);
     const std::string at = where + "." + key;
@@ -236,6 +260,7 @@ py::object node_to_py(const toml::node& n) {
 toml::table dict_to_table(py::handle dict, const std::string& where) {
   if (!is_dict(dict))
     throw pm::CaseError(where + ": expected a dict, got " + type_name(dict));
+  const EnterContainer enter(dict, where.empty() ? "case" : where);
   toml::table t;
   for (auto [k, v] : py::reinterpret_borrow<py::dict>(dict)) {
     const std::string key = key_of(k, where);
