@@ -25,6 +25,9 @@ target_compile_definitions(test_error_paths PRIVATE PMFRAG_EXE="$<TARGET_FILE:pm
 add_dependencies(test_error_paths pmfrag)
 pmfrag_add_test(test_fuzz_regressions SOURCES pm/test_fuzz_regressions.cpp LIBS pmfrag::pm)
 # Runs the binary as a child with a file size limit (a full disk without root).
+pmfrag_add_test(test_integrity SOURCES pm/test_integrity.cpp LIBS pmfrag::pm)
+target_compile_definitions(test_integrity PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
+add_dependencies(test_integrity pmfrag)
 pmfrag_add_test(test_disk_full SOURCES pm/test_disk_full.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_disk_full PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_disk_full pmfrag)

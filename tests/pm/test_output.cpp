@@ -854,9 +854,16 @@ TEST_F(MalformedRunFile, CellDatasetsAreValidated) {
       "intact_bonds");
   {
     // A newest frame missing a dataset is what a kill inside a flush can leave: the reader
-    // leaves it out instead of refusing the file (an earlier frame would be refused).
-    const std::string path = edited(
-        "no_intact.h5", [&](hid_t f) { H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT); });
+    // leaves it out instead of refusing the file (an earlier frame would be refused). A killed
+    // run never wrote /meta's "complete" mark; in a run that was closed, it is damage.
+    expect_rejected(
+        edited("no_intact_closed.h5",
+               [&](hid_t f) { H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT); }),
+        "intact_bonds");
+    const std::string path = edited("no_intact.h5", [&](hid_t f) {
+      H5Ldelete(f, "/frames/000000/intact_bonds", H5P_DEFAULT);
+      H5Adelete_by_name(f, "/meta", "complete", H5P_DEFAULT);
+    });
     const std::size_t frames_before = pm::RunReader(good_).frames().size();
     pm::RunReader reader(path);
     EXPECT_TRUE(reader.dropped_incomplete_frame());
