@@ -263,6 +263,8 @@ int dispatch(std::vector<std::string> args) {
     throw pm::UsageError("no command given");
   const std::string cmd = args[0];
   args.erase(args.begin());
+  if (cmd != "run")
+    pm::release_stop_signals(); // only run stops cleanly; the others end by the signal
   if (cmd == "--help" || cmd == "-h" || cmd == "help") {
     std::cout << kUsage;
     return pm::kExitOk;
@@ -302,6 +304,7 @@ int dispatch(std::vector<std::string> args) {
 } // namespace
 
 int main(int argc, char** argv) {
+  pm::defer_stop_signals();            // until the command installs its handlers (run) or not
   pm::apply_default_wait_policy(argv); // may re-execute this program once (threads.hpp)
   try {
     return dispatch(std::vector<std::string>(argv + 1, argv + argc));

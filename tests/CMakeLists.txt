@@ -104,7 +104,7 @@ endif()
 # The Python module (python/, doc/python.md): unittest suites run by the interpreter the module
 # is built for, against the package directory in the build tree.
 if(PMFRAG_BUILD_PYTHON)
-  foreach(_suite test_pmfrag test_sweep_example test_cases)
+  foreach(_suite test_pmfrag test_sweep_example test_cases test_hostile_input)
     add_test(NAME python.${_suite}
              COMMAND ${PMFRAG_PYTHON_EXECUTABLE} -m unittest -v ${_suite}
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -21,6 +21,24 @@ extern "C" void on_stop_signal(int sig) {
 
 } // namespace
 
+namespace {
+void set_stop_mask(int how) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigprocmask(how, &set, nullptr);
+}
+} // namespace
+
+void defer_stop_signals() {
+  set_stop_mask(SIG_BLOCK);
+}
+
+void release_stop_signals() {
+  set_stop_mask(SIG_UNBLOCK);
+}
+
 void install_stop_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
@@ -28,6 +46,7 @@ void install_stop_handlers() {
   sa.sa_flags = SA_RESETHAND; // the second signal takes the default action: stop at once
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  release_stop_signals();
 }
 
 bool stop_requested() {

@@ -5,8 +5,15 @@
 
 namespace pm {
 
-// Installs the one-shot handlers for SIGINT and SIGTERM (idempotent). The command line calls
-// it; a library user (Python) may leave its own handlers in place and call request_stop().
+// Blocks SIGINT and SIGTERM: the first thing the command line does, so a signal that arrives
+// while the program starts (the wait-policy re-exec keeps the mask and the pending signal)
+// waits for install_stop_handlers() or release_stop_signals() instead of killing the process.
+void defer_stop_signals();
+// Unblocks them with their default action (commands that do not stop cleanly).
+void release_stop_signals();
+// Installs the one-shot handlers for SIGINT and SIGTERM (idempotent), then unblocks them (a
+// deferred signal is handled at once). The command line calls it; a library user (Python)
+// may leave its own handlers in place and call request_stop().
 void install_stop_handlers();
 // True once a stop was requested (by a signal or request_stop()).
 bool stop_requested();

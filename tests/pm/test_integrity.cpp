@@ -48,9 +48,12 @@ bool has(const std::string& s, const std::string& part) {
 // Returns the wait status; *log_text gets the output.
 int spawn(const std::vector<std::string>& args, const fs::path& log, std::string* log_text,
           double timeout_s = 60, pid_t* started = nullptr, int signal_after_ms = -1,
-          int signal = SIGTERM) {
+          int signal = SIGTERM, bool from_reexec = false) {
   const pid_t pid = fork();
   if (pid == 0) {
+    unsetenv("OMP_WAIT_POLICY"); // so that pmfrag re-executes itself (pm/run/threads.cpp)
+    unsetenv("GOMP_SPINCOUNT");
+    unsetenv("PMFRAG_WAIT_POLICY_APPLIED");
     if (!std::freopen(log.c_str(), "w", stderr) || dup2(fileno(stderr), STDOUT_FILENO) < 0)
       _exit(90);
     std::vector<char*> argv = {const_cast<char*>(PMFRAG_EXE)};
@@ -62,6 +65,13 @@ int spawn(const std::vector<std::string>& args, const fs::path& log, std::string
   }
   if (started)
     *started = pid;
+  if (from_reexec) {
+    const fs::path environ = fs::path("/proc") / std::to_string(pid) / "environ";
+    const auto wait0 = std::chrono::steady_clock::now();
+    while (!has(read_text(environ), "PMFRAG_WAIT_POLICY_APPLIED") &&
+           std::chrono::steady_clock::now() - wait0 < std::chrono::seconds(30))
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
   const auto t0 = std::chrono::steady_clock::now();
   bool signalled = false;
   int status = 0;
@@ -479,18 +489,20 @@ TEST(Integrity, EveryPathReaderRefusesFifosAndDirectories) {
   }
 }
 
-// SIGTERM or SIGINT at any moment of a run, from the model build on: exit 7 (stopped) or 0
-// (finished), never death by the signal.
+// SIGTERM or SIGINT at any moment of a run from pmfrag's first instruction on (the clock
+// starts when the process has re-executed itself for the wait policy, which shows in its
+// environment): exit 7 (stopped) or 0 (finished), never death by the signal. Before that
+// only the dynamic loader has run (doc/robustness.md).
 TEST(Integrity, ASignalWhileTheModelIsBuiltIsACleanStop) {
   const std::string soak = std::string(PMFRAG_TEST_DATA_DIR) + "/cases/soak_impact.toml";
   const fs::path dir = kOut / "signal";
   int stopped = 0;
-  for (const int delay : {20, 60, 120, 250, 400, 600, 900}) {
+  for (const int delay : {0, 20, 60, 120, 250, 400, 600, 900}) {
     for (const int sig : {SIGTERM, SIGINT}) {
       fs::remove_all(dir);
       std::string log;
       const int status = spawn({"run", soak, "--out", dir.string(), "--no-progress"},
-                               kOut / "signal.log", &log, 60, nullptr, delay, sig);
+                               kOut / "signal.log", &log, 60, nullptr, delay, sig, true);
       const int code = exit_code(status);
       EXPECT_TRUE(code == 7 || code == 0)
           << "signal " << sig << " at " << delay << " ms: exit " << code << "\n"
