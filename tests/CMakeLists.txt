@@ -79,6 +79,16 @@ if(PMFRAG_SYSTEM_PYTHON)
     set_tests_properties(${_name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                          ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # Damaged checkpoints and run files through run --restart, fragments and report: refused
+  # with exit 4 or read identical, never silently different (doc/robustness.md; the full
+  # trial, 100 checkpoints and 200 run files, is the same script with its default counts).
+  add_test(NAME robustness.corruption_trial
+           COMMAND ${PMFRAG_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/corruption_trial.py
+                   $<TARGET_FILE:pmfrag> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/test_scratch/corruption_trial
+                   --checkpoints 8 --run-files 8 --report-every 4)
+  set_tests_properties(robustness.corruption_trial PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
   # The contract from the writer's side: summary.json written by validation::write_summary.
   if(PMFRAG_BUILD_FEM)
     add_executable(report_summary_sample report/write_summary_sample.cpp)

@@ -91,9 +91,10 @@ void read_all(hid_t dset, hid_t memory_type, void* buffer, const DatasetInfo& in
   if (info.checksummed)
     check_chunk_masks(dset, info, file, path);
   if (H5Dread(dset, memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer) < 0)
-    fail(file, info.checksummed ? "dataset " + path +
-                                      " is damaged: its data does not match its Fletcher32 checksum"
-                                : "cannot read dataset " + path);
+    fail(file, info.checksummed
+                   ? "dataset " + path +
+                         " is damaged: its data fails its Fletcher32 checksum or its chunk index"
+                   : "cannot read dataset " + path);
 }
 
 // Upper bound on the bytes a dataset may decode to: its storage cannot exceed the file, and
