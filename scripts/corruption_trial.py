@@ -33,15 +33,16 @@ def run(exe, args, log=None):
     return p.returncode, p.stdout.decode("utf-8", "replace")
 
 
-def digest(path, skip=("/meta/created",)):
+def digest(path, skip="/meta/created"):
     """Every dataset's bytes and every attribute, by name (raises on unreadable content)."""
     out = {}
     with h5py.File(path, "r") as f:
         def visit(name, obj):
             key = "/" + name
             for a, v in obj.attrs.items():
-                out[key + "@" + a] = np.asarray(v).tobytes()
-            if isinstance(obj, h5py.Dataset) and key not in skip:
+                if key != skip:  # its hash attribute changes with the time too
+                    out[key + "@" + a] = np.asarray(v).tobytes()
+            if isinstance(obj, h5py.Dataset) and key != skip:
                 out[key] = np.asarray(obj[()]).tobytes()
         f.visititems(visit)
         for a, v in f.attrs.items():
@@ -72,7 +73,7 @@ def main():
     clean = os.path.join(a.work, "clean")
     case = os.path.join(a.source, "fuzz", "seeds", "tiny_impact.toml")
     code, log = run(a.exe, ["run", case, "--out", clean, "--no-progress",
-                            "--checkpoint-every", "2e-6"])
+                            "--checkpoint-every", "3e-6"])  # one, at step 61 of 82
     if code != 0:
         sys.exit(f"the undamaged run failed ({code}):\n{log}")
     bad = 0

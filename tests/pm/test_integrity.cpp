@@ -267,7 +267,7 @@ const fs::path& clean_files() {
     fs::create_directories(d);
     std::string log;
     const int status = spawn({"run", kCase, "--out", d.string(), "--threads", "1", "--no-progress",
-                              "--checkpoint-every", "2e-6"},
+                              "--checkpoint-every", "3e-6"},
                              d / "log.txt", &log);
     EXPECT_EQ(exit_code(status), 0) << log;
     return d;
