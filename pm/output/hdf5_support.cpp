@@ -291,8 +291,16 @@ void write_string_attribute(hid_t object, const std::string& name, const std::st
   write_scalar_attribute(object, name, type.get(), type.get(), buffer.data(), file);
 }
 
+std::size_t extendible_chunk_rows(hid_t file_type, std::size_t columns) {
+  const std::size_t row =
+      std::max<std::size_t>(H5Tget_size(file_type), 1) * std::max<std::size_t>(columns, 1);
+  // >= kAlignFrom bytes (so the chunk is page aligned) and <= one page with the 4-byte sum.
+  return std::max<std::size_t>(1, (kPageBytes - 4) / row);
+}
+
 Handle create_extendible(hid_t parent, const std::string& name, hid_t file_type,
-                         std::size_t columns, std::size_t chunk_rows, const std::string& file) {
+                         std::size_t columns, const std::string& file) {
+  const std::size_t chunk_rows = extendible_chunk_rows(file_type, columns);
   const int rank = columns == 0 ? 1 : 2;
   const hsize_t dims[2] = {0, hsize_t(columns)};
   const hsize_t max_dims[2] = {H5S_UNLIMITED, hsize_t(columns)};

@@ -98,9 +98,16 @@ void write_scalar_attribute(hid_t object, const std::string& name, hid_t file_ty
 void write_string_attribute(hid_t object, const std::string& name, const std::string& value,
                             const std::string& file);
 
-// An empty dataset of shape (0) or (0, columns) that grows along its first axis.
+// An empty dataset of shape (0) or (0, columns) that grows along its first axis, in chunks of
+// at most kPageBytes with their checksum. Appending rewrites the last chunk in place; with
+// the file's page alignment (kAlignFrom) that is one page, which a kill cannot tear (the
+// kernel stops a write for a fatal signal only between pages), so a flushed chunk never
+// fails its checksum after a kill.
+constexpr std::size_t kPageBytes = 4096;
+constexpr std::size_t kAlignFrom = 1024; // objects of at least this size start on a page
+std::size_t extendible_chunk_rows(hid_t file_type, std::size_t columns);
 Handle create_extendible(hid_t parent, const std::string& name, hid_t file_type,
-                         std::size_t columns, std::size_t chunk_rows, const std::string& file);
+                         std::size_t columns, const std::string& file);
 // Appends `rows` rows (row-major, `columns` values each; columns 0 means a 1-D dataset).
 void append_rows(hid_t dataset, hid_t memory_type, std::size_t columns, std::size_t rows,
                  const void* data, const std::string& file, const std::string& object);

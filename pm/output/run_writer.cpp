@@ -162,6 +162,9 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
   // (The 1.10 bound only admits the file-space settings above; the superblock stays v2.)
   h5::check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V110), path_,
             "cannot set the run file's format bounds");
+  // Page-aligned chunks of the extendible datasets: see h5::create_extendible.
+  h5::check(H5Pset_alignment(fapl.get(), h5::kAlignFrom, h5::kPageBytes), path_,
+            "cannot set the run file's alignment");
   H5AC_cache_config_t cache{};
   cache.version = H5AC__CURR_CACHE_CONFIG_VERSION;
   h5::check(H5Pget_mdc_config(fapl.get(), &cache), path_, "cannot read the metadata cache config");
@@ -192,7 +195,7 @@ RunWriter::RunWriter(const std::string& path, const Simulation& sim, const RunMe
     h5::write_strings(h5_->file.get(), run_layout::series_columns, meta.series_columns, path_);
     if (series_columns_ > 0)
       h5_->series_values = h5::create_extendible(h5_->file.get(), run_layout::series_values,
-                                                 H5T_IEEE_F64LE, series_columns_, 256, path_);
+                                                 H5T_IEEE_F64LE, series_columns_, path_);
 
     csv_.reset(std::fopen(csv_path_.c_str(), meta.overwrite ? "w" : "wx"));
     if (!csv_)
@@ -278,7 +281,9 @@ hsize_t unallocated_chunk_bytes(hid_t dataset) {
   if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space.get(), dims, nullptr) < 0 ||
       H5Pget_chunk(dcpl.get(), rank, chunk) < 0 || chunk[0] == 0)
     return 1u << 20; // cannot tell: assume a chunk cache full of new chunks
-  const hsize_t chunk_bytes = chunk[0] * (rank == 2 ? chunk[1] : 1) * H5Tget_size(type.get());
+  // Each new chunk: its bytes and checksum, padded to the page it is aligned to.
+  const hsize_t raw = chunk[0] * (rank == 2 ? chunk[1] : 1) * H5Tget_size(type.get()) + 4;
+  const hsize_t chunk_bytes = (raw + h5::kPageBytes - 1) / h5::kPageBytes * h5::kPageBytes;
   const hsize_t needed = (dims[0] + chunk[0] - 1) / chunk[0] * chunk_bytes;
   const hsize_t allocated = H5Dget_storage_size(dataset);
   return needed > allocated ? needed - allocated : 0;
@@ -458,7 +463,7 @@ void RunWriter::create_extendible_sets() {
   for (int c = 0; c < kBreakColumns; ++c)
     h5_->breaks[std::size_t(c)] =
         h5::create_extendible(group.get(), break_column_names[std::size_t(c)],
-                              types[std::size_t(c)], c == kMidpoint ? 3 : 0, 1024, path_);
+                              types[std::size_t(c)], c == kMidpoint ? 3 : 0, path_);
 }
 
 void RunWriter::write_frame(const Simulation& sim) {
