@@ -1,6 +1,8 @@
 // The pmfrag command line: run or check a case file, or use the lattice <-> continuum bridge.
 // Every failure is a pm::Error caught once here (pm/errors.hpp); its exit code is the table
-// in kUsage, the same for every subcommand.
+// of `pmfrag --help` (kUsageNotes), the same for every subcommand. The usage of every
+// subcommand comes from one table, apps/command_table.hpp.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +14,7 @@
 #include <unistd.h>
 #include <vector>
 
+#include "apps/command_table.hpp"
 #include "apps/report_command.hpp"
 #include "bridge/bridge_cli.hpp"
 #include "bridge/case_targets.hpp"
@@ -32,52 +35,16 @@
 
 namespace {
 
-const char* kUsage = R"(pmfrag - particle modeling of dynamic fragmentation
+// `pmfrag --help`: the header, every block of the command table, then the notes below.
+const char* kUsageHeader = R"(pmfrag - particle modeling of dynamic fragmentation
 
 Usage:
-  pmfrag run CASE.toml [--out DIR] [--threads N] [--no-progress] [--overwrite]
-             [--checkpoint-every T] [--checkpoint-wall S]
-      Run a case file (TOML, SI units; keys in doc/case_file.md). Writes DIR/NAME.h5 with an
-      XDMF sidecar DIR/NAME.xmf (open in ParaView) and DIR/NAME_series.csv. The progress line
-      is shown when standard error is a terminal. Checkpoints go to DIR/NAME.checkpoint.h5
-      every T seconds of simulated time and/or every S seconds of wall time, and always on a
-      stop by SIGINT/SIGTERM.
-  pmfrag run --restart CHECKPOINT.h5 [--out DIR] [--threads N] [...]
-      Continue a run from a checkpoint, bitwise as if it had not stopped (any thread count).
-      Writes a linked run file DIR/NAME_from_stepK.h5 holding the frames, series rows and
-      break events after step K (DIR: the checkpoint's folder by default).
-  pmfrag check CASE.toml
-      Dry run: build the model, choose dt, report everything `run` would reject (with file and
-      line) and what the case resolves to (counts per phase, bond type and group, dt, bound,
-      margin, memory); then print the resolved case. Runs nothing, writes nothing.
-  pmfrag fragments RUN.h5 [--at T] [--rule two-edge|connected] [--debris-below N]
-                   [--phase NAME]... [--out DIR]
-      Fragments of a run at its last frame (or the last frame at or before T): counts,
-      masses, sizes, P50/P80, t10, specific energy, Rosin-Rammler and GGS fits; writes
-      DIR/NAME_fragments.csv and DIR/NAME_passing.csv (DIR: beside the run file).
-  pmfrag fem static|dynamic CASE.toml [--out DIR] [--refine N] [--degree 1|2] [...]
-      The deal.II linear-elastic reference solve of a case's specimen (doc/fem.md;
-      `pmfrag fem --help` lists the options): VTU/PVD for ParaView and an HDF5 record.
-  pmfrag calibrate SPEC_OR_CASE.toml [--out DIR] [--threads N]
-      Calibrate a bond to target properties and check it by virtual tests on pm-built
-      specimens (static uniaxial test vs the bridge and the deal.II continuum, size, (p, q)
-      and r0 sweeps), or test each phase of a case file (doc/calibration.md). Writes
-      DIR/calibration.h5, CSV tables, calibrated_bond.toml and summary.json.
-  pmfrag validate waves CASE.toml [--out DIR] [--threads N] [--mesh-size H] [...]
-      A pulse on one face of a hex2d rectangle run by the engine and the FEM reference: probe
-      histories, P/S arrivals against the analytic speeds, the PM-FEM L2 difference before
-      the first reflection, the lattice dispersion; CSVs and DIR/summary.json
-      (doc/validation.md; `pmfrag validate --help` lists the options).
-  pmfrag bridge forward|inverse|md-map|sweep ...
-      Lattice parameters <-> continuum properties and the four-condition calibration
-      (doc/bridge.md; `pmfrag bridge help` lists the options).
-  pmfrag report DIR [--out FILE_OR_DIR]
-      HTML report (DIR/report/report.html, one file + figures/, no network) and its Markdown
-      twin report.md of a workflow's directory (its summary.json: checks with the verdict,
-      figures, limits, result TOML, inputs, versions, files) or of a plain run directory
-      (snapshots by phase, damage and force with the bonds, probes, energy ledger, breaks;
-      3-D as mid-plane slices). --out DIR or --out FILE.html puts it elsewhere (doc/report.md).
-  pmfrag --help | --version
+)";
+
+const char* kUsageNotes =
+    R"(  pmfrag --help | pmfrag COMMAND --help   (-h, or pmfrag help [COMMAND])
+      This text, or the usage of one command with all its options (`pmfrag run --help`,
+      `pmfrag fem static -h`, `pmfrag bridge inverse --help`).
 
 Threads:
   --threads N (default: the number of cores) sets the OpenMP threads of the run. Unless you
@@ -94,6 +61,49 @@ Exit codes (every subcommand):
     stops at once)
   8 calibrate / validate: every output is written, but a check is outside its tolerance
 )";
+
+std::string top_level_usage() {
+  std::string text = kUsageHeader;
+  for (const pmfrag_app::CommandUsage& c : pmfrag_app::command_table())
+    text += c.block;
+  return text + kUsageNotes;
+}
+
+// `pmfrag WORDS --help`: the entry's block and, for fem, validate and bridge, the option
+// list kept beside their parsers.
+std::string command_usage(const pmfrag_app::CommandUsage& c) {
+  std::string text = pmfrag_app::block_owner(c).block;
+  const std::string family = c.words.substr(0, c.words.find(' '));
+  const std::string mode = c.words.size() > family.size() ? c.words.substr(family.size() + 1) : "";
+  if (family == "bridge")
+    text += "\n" + bridge::bridge_usage(mode);
+#if PMFRAG_WITH_FEM
+  if (family == "fem")
+    text += std::string("\n") + fem::kFemUsage;
+  if (family == "validate")
+    text += std::string("\n") + validation::kValidateUsage;
+#else
+  if (c.needs_fem)
+    text += "      (this pmfrag was built without the FEM reference: PMFRAG_BUILD_FEM=OFF)\n";
+#endif
+  return text + "\nExit codes: the table of `pmfrag --help`, the same for every command.\n";
+}
+
+std::size_t word_count(const pmfrag_app::CommandUsage& c) {
+  return std::size_t(std::count(c.words.begin(), c.words.end(), ' ')) + 1;
+}
+
+// A help request after the command's words: --help or -h anywhere, or `help` right after a
+// command with modes (`pmfrag bridge help`).
+bool asks_for_help(const pmfrag_app::CommandUsage& c, const std::vector<std::string>& args) {
+  const auto& t = pmfrag_app::command_table();
+  const std::size_t k = std::size_t(&c - t.data());
+  const bool has_modes = k + 1 < t.size() && t[k + 1].block.empty() && t[k].block.size() > 0;
+  for (std::size_t i = word_count(c); i < args.size(); ++i)
+    if (args[i] == "--help" || args[i] == "-h" || (has_modes && i == 1 && args[i] == "help"))
+      return true;
+  return false;
+}
 
 struct RunArgs {
   std::string case_path;
@@ -223,13 +233,20 @@ int cmd_fragments(const std::vector<std::string>& args) {
   }
   if (run_path.empty())
     throw pm::UsageError("no run file given");
+  const std::string expected = "fragments expects a run file NAME.h5 written by pmfrag run";
+  std::error_code ec;
+  if (std::filesystem::is_directory(run_path, ec))
+    throw pm::OutputError(run_path + ": is a directory; " + expected +
+                          " (one of the .h5 files in it)");
   pm::RunReader run = [&] {
     try {
       return pm::RunReader(run_path);
+    } catch (const pm::OutputError& e) {
+      throw pm::OutputError(std::string(e.what()) + " (" + expected + ")");
     } catch (const pm::Error&) {
       throw;
     } catch (const std::runtime_error& e) {
-      throw pm::OutputError(e.what());
+      throw pm::OutputError(std::string(e.what()) + " (" + expected + ")");
     }
   }();
   const pm::RunFragments f = pm::fragments_of_run(run, at, options, phases);
@@ -237,7 +254,6 @@ int cmd_fragments(const std::vector<std::string>& args) {
   const std::filesystem::path stem = std::filesystem::path(run_path).stem();
   const std::filesystem::path dir = out_dir.empty() ? std::filesystem::path(run_path).parent_path()
                                                     : std::filesystem::path(out_dir);
-  std::error_code ec;
   if (!dir.empty())
     std::filesystem::create_directories(dir, ec);
   const std::string frag_csv = (dir / (stem.string() + "_fragments.csv")).string();
@@ -258,12 +274,22 @@ int cmd_fragments(const std::vector<std::string>& args) {
 int dispatch(std::vector<std::string> args) {
   if (args.empty())
     throw pm::UsageError("no command given");
-  const std::string cmd = args[0];
-  args.erase(args.begin());
-  if (cmd == "--help" || cmd == "-h" || cmd == "help") {
-    std::cout << kUsage;
+  if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    const std::vector<std::string> words(args.begin() + 1, args.end());
+    const pmfrag_app::CommandUsage* c = pmfrag_app::command_of(words);
+    if (!words.empty() && (!c || word_count(*c) != words.size()))
+      throw pm::UsageError("no command '" + words[0] + (words.size() > 1 ? " ..." : "") +
+                           "' to show the help of");
+    std::cout << (c ? command_usage(*c) : top_level_usage());
     return pm::kExitOk;
   }
+  if (const pmfrag_app::CommandUsage* c = pmfrag_app::command_of(args);
+      c && asks_for_help(*c, args)) {
+    std::cout << command_usage(*c);
+    return pm::kExitOk;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
   if (cmd == "--version") {
     std::cout << pm::build_info() << "\n";
     return pm::kExitOk;
@@ -303,7 +329,11 @@ int main(int argc, char** argv) {
   try {
     return dispatch(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const pm::UsageError& e) {
-    std::cerr << "pmfrag: " << e.what() << "\n(see pmfrag --help)\n";
+    // The help that lists the options of the command given (the top-level one if none is).
+    const pmfrag_app::CommandUsage* c =
+        pmfrag_app::command_of(std::vector<std::string>(argv + 1, argv + argc));
+    const std::string words = c ? " " + c->words : "";
+    std::cerr << "pmfrag" << words << ": " << e.what() << " (see pmfrag" << words << " --help)\n";
     return e.exit_code();
   } catch (const pm::Error& e) {
     std::cerr << "\npmfrag: " << e.kind() << ": " << e.what() << "\n";

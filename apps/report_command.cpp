@@ -42,7 +42,7 @@ std::string interpreter() {
   return py;
 }
 
-// The DIR argument (the first argument that is neither an option nor --out's value).
+// The DIR or RUN.h5 argument (the first that is neither an option nor --out's value).
 std::string directory_argument(const std::vector<std::string>& args) {
   std::string dir;
   for (std::size_t k = 0; k < args.size(); ++k) {
@@ -50,22 +50,30 @@ std::string directory_argument(const std::vector<std::string>& args) {
     if (a == "--out") {
       pm::option_value(args, k);
     } else if (!a.empty() && a[0] == '-') {
-      throw pm::UsageError("unknown option '" + a + "' for report");
+      throw pm::UsageError("unknown option '" + a + "'");
     } else if (dir.empty()) {
       dir = a;
     } else {
-      throw pm::UsageError("more than one directory given ('" + dir + "' and '" + a + "')");
+      throw pm::UsageError("more than one directory or run file given ('" + dir + "' and '" + a +
+                           "')");
     }
   }
   if (dir.empty())
-    throw pm::UsageError("report needs a directory (a workflow's output or a run's --out)");
+    throw pm::UsageError("needs a directory (a workflow's output or a run's --out) or a run "
+                         "file NAME.h5");
   return dir;
 }
 
+// A folder to report, or one run file (the renderer checks that it is a pmfrag run file).
 void check_directory(const std::string& dir) {
   std::error_code ec;
+  if (fs::is_regular_file(dir, ec) && fs::path(dir).extension() == ".h5")
+    return;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw pm::OutputError(dir + ": neither a directory nor a run file NAME.h5 (written by pmfrag "
+                                "run) to report");
   if (!fs::is_directory(dir, ec))
-    throw pm::OutputError(dir + ": no such directory");
+    throw pm::OutputError(dir + ": no such directory or run file");
   if (fs::exists(fs::path(dir) / "summary.json", ec))
     return;
   for (const auto& e : fs::directory_iterator(dir, ec))

@@ -1,5 +1,6 @@
-// `pmfrag report DIR [--out FILE_OR_DIR]`: runs the Python renderer (report/pmfrag_report,
-// doc/report.md) with Debian's /usr/bin/python3 and returns its exit code.
+// `pmfrag report DIR_OR_RUN.h5 [--out FILE_OR_DIR]`: runs the Python renderer
+// (report/pmfrag_report, doc/report.md) with Debian's /usr/bin/python3 and returns its exit
+// code.
 #pragma once
 
 #include <string>

@@ -30,7 +30,7 @@ public:
     for (std::size_t i = first; i < args.size(); ++i) {
       const std::string& a = args[i];
       if (a.rfind("--", 0) != 0)
-        throw UsageError("unexpected argument '" + a + "'");
+        throw UsageError("unexpected argument '" + a + "' (options are --key VALUE)");
       std::string key = a.substr(2), value;
       const auto eq = key.find('=');
       if (eq != std::string::npos && key.substr(0, eq) != "break") {
@@ -42,7 +42,7 @@ public:
         value = args[++i];
       }
       if (!allowed.count(key))
-        throw UsageError("unknown option --" + key);
+        throw UsageError("unknown option '--" + key + "'");
       if (!values_.emplace(key, value).second)
         throw UsageError("option --" + key + " given twice");
     }
@@ -288,27 +288,36 @@ int sweep(const std::vector<std::string>& args, std::ostream& out) {
 
 } // namespace
 
-std::string bridge_usage() {
-  return "usage: pmfrag bridge <command> [options]   (SI units: m, kg/m^3, N/m, Pa)\n"
-         "  forward --lattice hex2d|bcc3d|bcc3d_nearest --r0 R0 --rho RHO (--k K | --G G)\n"
-         "          [--pq 7,14] [--t T (hex2d, default r0)] [--next-pq P,Q] [--next-k K2 | "
-         "--next-G G2]\n"
-         "          [--break peak|stretch=S|never] [--compression C (0.1)] [--safety S (0.5)]\n"
-         "          [--name rock-rock] [--phase rock]\n"
-         "  forward CASE.toml   (every bond type of a case file)\n"
-         "  inverse --lattice hex2d|bcc3d --E E --sigma-t S --rho RHO --r0 R0 [--pq 7,14 | --p P "
-         "(q = 2p)]\n"
-         "          [--t T] [--nu NU | --next-ratio K2/K1 (bcc3d, default nu = 1/4)] [--next-pq "
-         "P,Q]\n"
-         "  md-map  --lattice hex2d|bcc3d --epsilon EPS --sigma SIGMA --mass M --r0 R0 "
-         "[--next-ratio R]\n"
-         "          [--sigma-t S]\n"
-         "  sweep   --lattice hex2d [--out FILE.csv] [--k K] [--r0 R0] [--rho RHO]\n";
+std::string bridge_usage(const std::string& command) {
+  // One block per command; `pmfrag bridge COMMAND --help` prints its own.
+  static const std::pair<const char*, const char*> kCommands[] = {
+      {"forward",
+       "  pmfrag bridge forward --lattice hex2d|bcc3d|bcc3d_nearest --r0 R0 --rho RHO\n"
+       "          (--k K | --G G) [--pq 7,14] [--t T (hex2d, default r0)] [--next-pq P,Q]\n"
+       "          [--next-k K2 | --next-G G2] [--break peak|stretch=S|never]\n"
+       "          [--compression C (0.1)] [--safety S (0.5)] [--name rock-rock] [--phase rock]\n"
+       "  pmfrag bridge forward CASE.toml   (every bond type of a case file)\n"},
+      {"inverse",
+       "  pmfrag bridge inverse --lattice hex2d|bcc3d --E E --sigma-t S --rho RHO --r0 R0\n"
+       "          [--pq 7,14 | --p P (q = 2p)] [--t T] [--nu NU | --next-ratio K2/K1 (bcc3d,\n"
+       "          default nu = 1/4)] [--next-pq P,Q] [--name rock-rock] [--phase rock]\n"
+       "          [--compression C (0.1)] [--safety S (0.5)]\n"},
+      {"md-map",
+       "  pmfrag bridge md-map --lattice hex2d|bcc3d --epsilon EPS --sigma SIGMA --mass M\n"
+       "          --r0 R0 [--next-ratio R] [--sigma-t S]\n"},
+      {"sweep",
+       "  pmfrag bridge sweep --lattice hex2d [--out FILE.csv] [--k K] [--r0 R0] [--rho RHO]\n"},
+  };
+  std::string text = "options (SI units: m, kg/m^3, N/m, Pa; --key VALUE or --key=VALUE):\n";
+  for (const auto& [name, usage] : kCommands)
+    if (command.empty() || command == name)
+      text += usage;
+  return text;
 }
 
 int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
   if (args.empty())
-    throw UsageError("pmfrag bridge needs a command\n" + bridge_usage());
+    throw UsageError("needs a command: forward, inverse, md-map or sweep");
   const std::string& cmd = args[0];
   try {
     if (cmd == "forward")
@@ -323,7 +332,7 @@ int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, 
       out << bridge_usage();
       return 0;
     }
-    throw UsageError("pmfrag bridge: unknown command '" + cmd + "'\n" + bridge_usage());
+    throw UsageError("unknown command '" + cmd + "' (expected forward, inverse, md-map or sweep)");
   } catch (const pm::Error&) {
     throw;
   } catch (const std::invalid_argument& e) {

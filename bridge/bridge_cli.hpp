@@ -11,7 +11,8 @@ namespace bridge {
 // that cannot be met (message on err), 1 on any other failure.
 int run_bridge_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
-// The usage text.
-std::string bridge_usage();
+// The options of one command (forward, inverse, md-map, sweep), or of all when empty; the
+// text `pmfrag bridge [COMMAND] --help` shows after the bridge's block of the command table.
+std::string bridge_usage(const std::string& command = "");
 
 } // namespace bridge

@@ -46,10 +46,10 @@ struct Options {
 Options parse(const std::vector<std::string>& args) {
   Options o;
   if (args.empty())
-    throw pm::UsageError("fem: expected 'static' or 'dynamic'");
+    throw pm::UsageError("expected 'static' or 'dynamic'");
   o.mode = args[0];
   if (o.mode != "static" && o.mode != "dynamic")
-    throw pm::UsageError("fem: unknown mode '" + o.mode + "' (expected static or dynamic)");
+    throw pm::UsageError("unknown mode '" + o.mode + "' (expected static or dynamic)");
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
@@ -81,14 +81,14 @@ Options parse(const std::vector<std::string>& args) {
       else
         throw pm::UsageError("--plane: expected stress or strain, got '" + v + "'");
     } else if (!a.empty() && a[0] == '-')
-      throw pm::UsageError("fem: unknown option '" + a + "'");
+      throw pm::UsageError("unknown option '" + a + "'");
     else if (o.case_path.empty())
       o.case_path = a;
     else
-      throw pm::UsageError("fem: more than one case file given");
+      throw pm::UsageError("more than one case file given");
   }
   if (o.case_path.empty())
-    throw pm::UsageError("fem: no case file given");
+    throw pm::UsageError("no case file given");
   return o;
 }
 
@@ -255,9 +255,8 @@ int run_fem_command(const std::vector<std::string>& args, std::ostream& out, std
       return pm::kExitOk;
     }
     return run(parse(args), out, err);
-  } catch (const pm::UsageError& e) {
-    err << "pmfrag fem: " << e.what() << "\n" << kFemUsage;
-    return e.exit_code();
+  } catch (const pm::UsageError&) {
+    throw; // the caller points at `pmfrag fem --help`
   } catch (const pm::Error& e) {
     err << "pmfrag fem: " << e.kind() << ": " << e.what() << "\n";
     return e.exit_code();

@@ -9,8 +9,9 @@
 
 namespace fem {
 
-// args: the words after `fem`. Returns a pm::ExitCode (0 ok, 1 usage, 2 case, 3 unstable,
-// 4 output, 6 internal); messages go to err, the header and summary to out.
+// args: the words after `fem`. Returns a pm::ExitCode (0 ok, 2 case, 3 unstable, 4 output,
+// 6 internal); messages go to err, the header and summary to out. A bad command line throws
+// pm::UsageError (apps/pmfrag.cpp points at the help that lists the options).
 int run_fem_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
 
 extern const char* const kFemUsage;

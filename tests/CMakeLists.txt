@@ -18,7 +18,8 @@ pmfrag_add_test(test_shapes SOURCES pm/test_shapes.cpp LIBS pmfrag::pm)
 # Links HDF5 directly only to craft malformed files for the reader tests.
 pmfrag_add_test(test_output SOURCES pm/test_output.cpp LIBS pmfrag::pm hdf5::hdf5 PREFIX "output.")
 pmfrag_add_test(test_cli SOURCES pm/test_cli.cpp LIBS pmfrag::pm)
-target_compile_definitions(test_cli PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
+target_compile_definitions(test_cli PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>"
+                                            PMFRAG_TEST_WITH_FEM=$<BOOL:${PMFRAG_BUILD_FEM}>)
 add_dependencies(test_cli pmfrag)
 pmfrag_add_test(test_error_paths SOURCES pm/test_error_paths.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_error_paths PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")

@@ -23,16 +23,6 @@
 
 namespace validation {
 
-const char* const kCalibrateUsage =
-    R"(pmfrag calibrate SPEC_OR_CASE.toml [--out DIR] [--threads N]
-  SPEC (a [calibrate] table; keys in doc/calibration.md): calibrate the bond to the [target]
-  properties with the bridge, then check it by virtual tests on pm-built specimens: the
-  uniaxial elastic test against the bridge and the deal.II continuum, and the [sweep]s.
-  CASE (a pmfrag case file): the virtual elastic test on each phase's own bond type.
-  Writes DIR/calibration.h5, DIR/*.csv, DIR/calibrated_bond.toml (spec) and
-  DIR/summary.json for `pmfrag report` (DIR: ./calibration).
-)";
-
 namespace {
 
 const char* axis_name(int a) {
@@ -670,23 +660,20 @@ int run_calibrate_command(const std::vector<std::string>& args, std::ostream& ou
   for (std::size_t k = 0; k < args.size(); ++k) {
     const std::string& a = args[k];
     auto value = [&]() -> const std::string& { return pm::option_value(args, k); };
-    if (a == "--help" || a == "-h") {
-      out << kCalibrateUsage;
-      return 0;
-    } else if (a == "--out") {
+    if (a == "--out") {
       opt.out_dir = value();
     } else if (a == "--threads") {
       opt.threads = pm::option_thread_count(a, value());
     } else if (!a.empty() && a[0] == '-') {
-      throw pm::UsageError("calibrate: unknown option '" + a + "'\n" + kCalibrateUsage);
+      throw pm::UsageError("unknown option '" + a + "'");
     } else if (path.empty()) {
       path = a;
     } else {
-      throw pm::UsageError("calibrate takes one SPEC_OR_CASE.toml, got a second: '" + a + "'");
+      throw pm::UsageError("takes one SPEC_OR_CASE.toml, got a second: '" + a + "'");
     }
   }
   if (path.empty())
-    throw pm::UsageError(std::string("calibrate needs a spec or case file\n") + kCalibrateUsage);
+    throw pm::UsageError("needs a spec or case file");
   if (opt.threads > 0) {
     pm::set_thread_count(opt.threads);
     fem::set_thread_limit(unsigned(opt.threads));

@@ -30,10 +30,9 @@ ReportRecord run_case_calibration(const std::string& case_path, const CalibrateO
                                   std::ostream& log);
 
 // args: the words after `calibrate`. Returns 0 or throws pm::Error (UsageError for a bad
-// command line); apps/pmfrag.cpp catches.
+// command line); apps/pmfrag.cpp catches. Its usage is the calibrate entry of
+// apps/command_table.hpp.
 int run_calibrate_command(const std::vector<std::string>& args, std::ostream& out,
                           std::ostream& err);
-
-extern const char* const kCalibrateUsage;
 
 } // namespace validation

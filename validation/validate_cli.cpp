@@ -38,30 +38,30 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
     } else if (a == "--mesh-size") {
       opt.fem_mesh_size = pm::option_number(a, value());
       if (!(opt.fem_mesh_size > 0))
-        throw pm::UsageError("validate: --mesh-size must be positive");
+        throw pm::UsageError("--mesh-size must be positive");
     } else if (a == "--degree") {
       const double d = pm::option_number(a, value());
       if (d != 1 && d != 2)
-        throw pm::UsageError("validate: --degree must be 1 or 2");
+        throw pm::UsageError("--degree must be 1 or 2");
       opt.fem_degree = static_cast<unsigned>(d);
     } else if (a == "--fraction") {
       opt.fraction = pm::option_number(a, value());
       if (!(opt.fraction > 0 && opt.fraction < 1))
-        throw pm::UsageError("validate: --fraction must lie in (0, 1)");
+        throw pm::UsageError("--fraction must lie in (0, 1)");
     } else if (a == "--l2-tolerance") {
       opt.l2_tolerance = pm::option_number(a, value());
       if (!(opt.l2_tolerance > 0))
-        throw pm::UsageError("validate: --l2-tolerance must be positive");
+        throw pm::UsageError("--l2-tolerance must be positive");
     } else if (!a.empty() && a[0] == '-') {
-      throw pm::UsageError("validate: unknown option '" + a + "'");
+      throw pm::UsageError("unknown option '" + a + "'");
     } else if (case_path.empty()) {
       case_path = a;
     } else {
-      throw pm::UsageError("validate: more than one case file given");
+      throw pm::UsageError("more than one case file given");
     }
   }
   if (case_path.empty())
-    throw pm::UsageError("validate waves: no case file given");
+    throw pm::UsageError("no case file given");
   const pm::CaseFile cf = bridge::read_resolved_case(case_path);
   if (!out_given)
     opt.out_dir = cf.name + "_waves";
@@ -103,16 +103,17 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
 int run_validate_command(const std::vector<std::string>& args, std::ostream& out,
                          std::ostream& err) {
   try {
-    if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    if (args.empty())
+      throw pm::UsageError("needs a workflow (waves)");
+    if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       out << kValidateUsage;
-      return args.empty() ? pm::kExitUsage : pm::kExitOk;
+      return pm::kExitOk;
     }
     if (args[0] == "waves")
       return run_waves(args, out, err);
-    throw pm::UsageError("validate: unknown workflow '" + args[0] + "' (expected waves)");
-  } catch (const pm::UsageError& e) {
-    err << "pmfrag validate: " << e.what() << "\n" << kValidateUsage;
-    return e.exit_code();
+    throw pm::UsageError("unknown workflow '" + args[0] + "' (expected waves)");
+  } catch (const pm::UsageError&) {
+    throw; // the caller points at `pmfrag validate --help`
   } catch (const pm::Error& e) {
     err << "pmfrag validate: " << e.kind() << ": " << e.what() << "\n";
     return e.exit_code();

@@ -9,7 +9,8 @@
 namespace validation {
 
 // Returns a pm::ExitCode (0 ok, also when a check fails: the checks are in the output and
-// summary.json; 1 usage, 2 case/model, 3 unstable, 4 output, 6 internal).
+// summary.json; 2 case/model, 3 unstable, 4 output, 6 internal). A bad command line throws
+// pm::UsageError (apps/pmfrag.cpp points at the help that lists the options).
 int run_validate_command(const std::vector<std::string>& args, std::ostream& out,
                          std::ostream& err);
 

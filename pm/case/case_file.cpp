@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "pm/case/case_problems.hpp"
 #include "pm/case/shape_reader.hpp"
 #include "pm/case/toml_reader.hpp"
 
@@ -242,6 +243,49 @@ void read_damping(TomlReader& top, CaseFile& cf) {
   t->finish();
 }
 
+// [output] frame_times: increasing times within [0, run.end_time]. The message names the
+// first entry that is not, its index, and the ways out.
+void check_frame_times(const TomlReader& o, const std::vector<double>& t, const CaseFile& cf) {
+  auto num = [](double v) {
+    std::ostringstream s;
+    s.precision(10);
+    s << v;
+    return s.str();
+  };
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const std::string entry = "frame_times[" + std::to_string(k) + "] = " + num(t[k]) + " s";
+    if (t[k] < 0)
+      o.fail("frame_times", entry + " is negative: frame times run from 0 to run.end_time");
+    if (k > 0 && t[k] <= t[k - 1])
+      o.fail("frame_times", entry + " does not come after frame_times[" + std::to_string(k - 1) +
+                                "] = " + num(t[k - 1]) + " s: list the times in increasing order");
+    if (t[k] > cf.end_time) {
+      const auto beyond =
+          std::count_if(t.begin(), t.end(), [&](double v) { return v > cf.end_time; });
+      o.fail("frame_times",
+             entry + " is after run.end_time = " + num(cf.end_time) + " s (" +
+                 cf.location_of("run.end_time") + ")" +
+                 (beyond > 1 ? ", as are " + std::to_string(beyond - 1) + " more" : "") +
+                 ": drop " + (beyond > 1 ? "the " + std::to_string(beyond) + " entries" : "it") +
+                 " after end_time from frame_times, or delete frame_times to write a frame every "
+                 "frame_interval (default end_time / 10)");
+    }
+  }
+}
+
+// Reads each table of an array of tables (required: at least one) on its own, recording the
+// problems of each; false if the array itself is bad.
+template <class Read>
+bool each_table(CaseProblems& problems, TomlReader& top, const char* key, bool required,
+                Read&& read) {
+  std::vector<TomlReader> tables;
+  if (!problems.attempt([&] { tables = required ? top.table_array(key) : top.tables(key); }))
+    return false;
+  for (TomlReader& t : tables)
+    problems.attempt([&] { read(t); });
+  return true;
+}
+
 } // namespace
 
 std::string CaseFile::location_of(const std::string& subject) const {
@@ -262,9 +306,15 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   const std::string base_dir = std::filesystem::path(path).parent_path().string();
   CaseFile cf;
   cf.path = path;
+  // Every section, and every item of an array of tables, is read on its own: a bad key is
+  // recorded and reading goes on, so one pass names every independent problem. What needs
+  // a part that failed (the lattice's dimension, run.end_time, the names of phases and
+  // groups) is skipped rather than reported a second time.
+  CaseProblems problems;
 
   // [run]
-  {
+  bool end_time_ok = false;
+  problems.attempt([&] {
     TomlReader run = top.table("run");
     cf.name = run.string_or("name", std::filesystem::path(path).stem().string());
     // The run file is <out>/<name>.h5: a plain file name, never a path out of --out.
@@ -274,16 +324,19 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
                            cf.name + "'");
     cf.end_time = run.number("end_time", positive());
     cf.locations["run.end_time"] = run.location_of("end_time");
+    end_time_ok = true;
     run.finish();
-  }
+  });
   // [lattice]
   SpecimenSpec& sp = cf.model.specimen;
   int dim = 2;
-  {
+  bool dim_known = false;
+  problems.attempt([&] {
     TomlReader lat = top.table("lattice");
     const std::string kind = lat.string("kind", {"hex2d", "bcc3d", "bcc3d_nearest"});
     sp.lattice = lattice_kind_from_string(kind);
     dim = lattice_dim(sp.lattice);
+    dim_known = true;
     sp.r0 = lat.number("r0", positive());
     cf.locations["lattice"] = lat.location_of("kind");
     cf.locations["lattice.r0"] = lat.location_of("r0");
@@ -293,9 +346,9 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       lat.fail("thickness", "only a 2-D lattice has a plate thickness");
     read_lattice_rotation(lat, sp, cf);
     lat.finish();
-  }
+  });
   // [time_step]
-  {
+  problems.attempt([&] {
     auto ts = top.optional_table("time_step");
     TomlReader t =
         ts ? *ts
@@ -307,25 +360,38 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     cf.locations["time_step.dt"] = t.location_of("dt");
     cf.locations["time_step.safety"] = t.location_of("safety");
     t.finish();
-  }
+  });
   // [[phase]]
   std::map<std::string, int> phases;
-  for (TomlReader& ph : top.table_array("phase")) {
+  int unnamed = 0; // phase tables without a readable name: references cannot be checked
+  const bool phase_array = each_table(problems, top, "phase", true, [&](TomlReader& ph) {
     PhaseSpec p;
+    ++unnamed;
     p.name = ph.string("name");
+    --unnamed;
+    const bool fresh = phases.emplace(p.name, int(cf.model.phases.size())).second;
     p.density = ph.number("density", positive());
-    if (!phases.emplace(p.name, int(cf.model.phases.size())).second)
+    if (!fresh)
       ph.fail("name", "phase '" + p.name + "' is defined twice");
     cf.model.phases.push_back(p);
     ph.finish();
-  }
+  });
+  const bool phases_known = phase_array && unnamed == 0;
   auto check_phase = [&](TomlReader& t, const std::string& key, const std::string& name) {
-    if (!phases.count(name))
+    if (phases_known && !phases.count(name))
       t.fail(key, "unknown phase '" + name + "' (define it in a [[phase]] table)");
+  };
+  // Without the lattice's dimension, the sections that need it are skipped.
+  if (!dim_known)
+    for (const char* key :
+         {"bond", "contact_pair", "specimen", "group", "initial_velocity", "boundary", "probe"})
+      top.mark_used(key);
+  auto each_dim_table = [&](const char* key, bool required, auto&& read) {
+    return dim_known && each_table(problems, top, key, required, read);
   };
   // [[bond]]
   std::map<std::pair<std::string, std::string>, std::string> bond_of_pair;
-  for (TomlReader& b : top.table_array("bond")) {
+  each_dim_table("bond", true, [&](TomlReader& b) {
     BondTypeSpec bt = read_bond(b, dim);
     check_phase(b, "phases", bt.phase_a);
     check_phase(b, "phases", bt.phase_b);
@@ -341,9 +407,9 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       b.fail_here(
           "the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");
     cf.model.bond_types.push_back(bt);
-  }
+  });
   // [[contact_pair]]: phases that touch without a bond
-  for (TomlReader& c : top.tables("contact_pair")) {
+  each_dim_table("contact_pair", false, [&](TomlReader& c) {
     const auto pair = c.strings("phases", 2);
     check_phase(c, "phases", pair[0]);
     check_phase(c, "phases", pair[1]);
@@ -353,16 +419,20 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     cf.locations["contact_pair." + pair[0] + "-" + pair[1]] = c.location_of("phases");
     cf.model.contact_only_pairs.emplace_back(pair[0], pair[1]);
     c.finish();
-  }
-  // [specimen]
-  {
+  });
+  // [specimen]: its own keys, each inclusion and each void on their own
+  problems.attempt([&] {
+    if (!dim_known)
+      return;
     TomlReader s = top.table("specimen");
     cf.locations["specimen"] = s.location_of("shape");
-    sp.base_phase = s.string("phase");
-    check_phase(s, "phase", sp.base_phase);
-    TomlReader shape = s.table("shape");
-    sp.shape = read_shape(shape, dim);
-    for (TomlReader& inc : s.tables("inclusion")) {
+    bool whole = problems.attempt([&] {
+      sp.base_phase = s.string("phase");
+      check_phase(s, "phase", sp.base_phase);
+      TomlReader shape = s.table("shape");
+      sp.shape = read_shape(shape, dim);
+    });
+    whole &= each_table(problems, s, "inclusion", false, [&](TomlReader& inc) {
       cf.locations["specimen.inclusion." + std::to_string(sp.inclusions.size())] =
           inc.location_of("shape");
       PhaseRegionSpec pr;
@@ -372,20 +442,24 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       pr.region = read_shape(sh, dim);
       inc.finish();
       sp.inclusions.push_back(pr);
-    }
-    for (TomlReader& v : s.tables("void")) {
+    });
+    whole &= each_table(problems, s, "void", false, [&](TomlReader& v) {
       cf.locations["specimen.void." + std::to_string(sp.voids.size())] = v.location_of("shape");
       TomlReader sh = v.table("shape");
       sp.voids.push_back(read_shape(sh, dim));
       v.finish();
-    }
-    s.finish();
-  }
+    });
+    if (whole) // unknown keys: only once every key of the table was asked for
+      s.finish();
+  });
   // [[group]]
   std::map<std::string, int> groups;
-  for (TomlReader& g : top.tables("group")) {
+  int unnamed_groups = 0; // as for phases
+  const bool group_array = each_dim_table("group", false, [&](TomlReader& g) {
     GroupSpec gs;
+    ++unnamed_groups;
     gs.name = g.string("name");
+    --unnamed_groups;
     if (!groups.emplace(gs.name, 0).second)
       g.fail("name", "group '" + gs.name + "' is defined twice");
     cf.locations["group." + gs.name] = g.location_of("region");
@@ -393,13 +467,14 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     gs.region = read_shape(sh, dim);
     g.finish();
     cf.model.groups.push_back(gs);
-  }
+  });
+  const bool groups_known = group_array && unnamed_groups == 0;
   auto check_group = [&](TomlReader& t, const std::string& name) {
-    if (!groups.count(name))
+    if (groups_known && !groups.count(name))
       t.fail("group", "unknown group '" + name + "' (define it in a [[group]] table)");
   };
   // [[initial_velocity]]
-  for (TomlReader& iv : top.tables("initial_velocity")) {
+  each_dim_table("initial_velocity", false, [&](TomlReader& iv) {
     InitialVelocitySpec s;
     s.group = iv.string("group");
     check_group(iv, s.group);
@@ -416,24 +491,24 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       iv.fail_here("give at least one of vx, vy" + std::string(dim == 3 ? ", vz" : ""));
     iv.finish();
     cf.model.initial_velocities.push_back(s);
-  }
+  });
   // [[boundary]]
-  for (TomlReader& b : top.tables("boundary")) {
+  each_dim_table("boundary", false, [&](TomlReader& b) {
     if (const toml::node* type = b.raw().get("type");
         type && type->value_or(std::string()) == "force") {
       ForceLoadSpec f = read_force_load(b, dim, base_dir);
       check_group(b, f.group);
       cf.locations["boundary." + f.name] = b.location_of("group");
       cf.model.force_loads.push_back(f);
-      continue;
+      return;
     }
     ConstraintSpec c = read_boundary(b, dim, base_dir);
     check_group(b, c.group);
     cf.locations["boundary." + c.name] = b.location_of("group");
     cf.model.constraints.push_back(c);
-  }
+  });
   // [contacts]
-  {
+  problems.attempt([&] {
     ContactSettings& c = cf.model.contacts;
     if (auto ct = top.optional_table("contacts")) {
       const std::string mode = ct->string("mode", {"off", "paper", "dynamic"});
@@ -463,9 +538,12 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
       }
       ct->finish();
     }
-  }
+  });
   // [heterogeneity]
-  if (auto h = top.optional_table("heterogeneity")) {
+  problems.attempt([&] {
+    auto h = top.optional_table("heterogeneity");
+    if (!h)
+      return;
     StrengthDisorder& d = cf.model.strength_disorder;
     const std::string kind = h->string_or("strength", "none", {"none", "weibull", "normal"});
     d.kind = kind == "weibull"  ? StrengthDisorder::Kind::Weibull
@@ -479,10 +557,10 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     read_site_jitter(*h, cf);
     cf.locations["heterogeneity"] = h->location_of("strength");
     h->finish();
-  }
-  read_damping(top, cf);
+  });
+  problems.attempt([&] { read_damping(top, cf); });
   // [[probe]]
-  for (TomlReader& p : top.tables("probe")) {
+  each_dim_table("probe", false, [&](TomlReader& p) {
     ProbeSpec ps;
     ps.name = p.string("name");
     if (cf.locations.count("probe." + ps.name))
@@ -500,9 +578,13 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     }
     p.finish();
     cf.probes.push_back(ps);
-  }
-  // [output]
-  {
+  });
+  // [output]; its defaults and checks need run.end_time
+  if (!end_time_ok)
+    top.mark_used("output");
+  problems.attempt([&] {
+    if (!end_time_ok)
+      return;
     auto out = top.optional_table("output");
     TomlReader o =
         out ? *out
@@ -510,9 +592,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
                          path, "output");
     if (auto times = o.optional_numbers("frame_times", 0)) {
       cf.output.frame_times = *times;
-      for (std::size_t k = 0; k < times->size(); ++k)
-        if ((*times)[k] < 0 || (*times)[k] > cf.end_time || (k && (*times)[k] <= (*times)[k - 1]))
-          o.fail("frame_times", "expected increasing times within [0, run.end_time]");
+      check_frame_times(o, *times, cf);
     }
     cf.output.frame_interval = o.optional_number("frame_interval", positive());
     cf.locations["output.frame_interval"] = o.location_of("frame_interval");
@@ -525,9 +605,10 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     cf.output.series_interval = o.number_or("series_interval", cf.end_time / 1000, positive());
     cf.output.breaks = o.boolean_or("break_events", true);
     o.finish();
-  }
+  });
   top.mark_used("resolved"); // derived values pmfrag writes into stored cases; ignored here
-  top.finish();
+  problems.attempt([&] { top.finish(); });
+  problems.throw_if_any();
   root.erase("resolved");
 
   std::ostringstream resolved;

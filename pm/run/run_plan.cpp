@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "pm/case/case_problems.hpp"
 #include "pm/errors.hpp"
 #include "pm/lattice.hpp"
 
@@ -22,21 +23,12 @@ std::string fmt(double v, int precision = 6) {
 // Collects problems, each "location: message", and throws them together.
 struct Problems {
   const CaseFile& cf;
-  std::vector<std::string> lines;
+  CaseProblems lines;
   void add(const std::string& subject, const std::string& message) {
-    lines.push_back(cf.location_of(subject) + ": " + message);
+    lines.add(cf.location_of(subject) + ": " + message);
   }
   void add(const ModelError& e) { add(e.subject(), e.what()); }
-  void throw_if_any() const {
-    if (lines.empty())
-      return;
-    std::string all = lines[0];
-    for (std::size_t k = 1; k < lines.size(); ++k)
-      all += "\n" + lines[k];
-    if (lines.size() > 1)
-      all = std::to_string(lines.size()) + " problems:\n" + all;
-    throw CaseError(all);
-  }
+  void throw_if_any() const { lines.throw_if_any(); }
 };
 
 // Frame times: the explicit list, or k * interval for k = 0, 1, ... up to end_time.

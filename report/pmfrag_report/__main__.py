@@ -1,8 +1,9 @@
-"""python3 -m pmfrag_report DIR [--out FILE_OR_DIR]
+"""python3 -m pmfrag_report DIR_OR_RUN.h5 [--out FILE_OR_DIR]
 
 DIR holds summary.json (a workflow's record) or run files NAME.h5 (a plain run). Writes
 report.html and report.md with their PNGs in figures/ into DIR/report/ (default) or the
---out directory; an --out ending in .html names the HTML file (the Markdown twin gets the
+--out directory; given one run file DIR/NAME.h5, the report of that run alone goes to
+DIR/NAME_report/ (default); an --out ending in .html names the HTML file (the Markdown twin gets the
 .md name beside it, the figures go to STEM_figures/). Exit codes: 0 written, 1 bad command
 line, 4 DIR or its summary cannot be read (nothing written) or a file it names is missing
 or unreadable (report written, the problems listed in it), 6 internal error."""
@@ -15,6 +16,7 @@ import traceback
 from . import document, html_writer, markdown_writer
 from .errors import EXIT_INTERNAL, EXIT_IO, EXIT_OK, ReportError, UsageError
 from .plotting import Figures
+from .run_file import is_run_file
 from .summary import load_summary
 
 
@@ -46,8 +48,18 @@ def _write(path, text):
 
 def make_report(directory, out=None):
     """Renders the report; returns (html path, markdown path, document)."""
-    if not os.path.isdir(directory):
-        raise ReportError(f"{directory}: no such directory")
+    runs = None
+    if os.path.isfile(directory) and directory.endswith(".h5"):
+        if not is_run_file(directory):
+            raise ReportError(f"{directory}: not a pmfrag run file (expected a run file NAME.h5 "
+                              "written by pmfrag run, or a directory)")
+        runs = [os.path.basename(directory)]
+        stem = os.path.splitext(runs[0])[0]
+        directory = os.path.dirname(directory) or "."
+        if out is None:
+            out = os.path.join(directory, stem + "_report")
+    elif not os.path.isdir(directory):
+        raise ReportError(f"{directory}: no such directory or run file")
     html_path, md_path, fig_dir = output_paths(directory, out)
     report_dir = os.path.dirname(os.path.abspath(html_path))
     try:
@@ -55,13 +67,13 @@ def make_report(directory, out=None):
     except OSError as e:
         raise ReportError(f"cannot create {report_dir}: {e.strerror}") from None
     summary = os.path.join(directory, "summary.json")
-    if os.path.exists(summary):
+    if runs is None and os.path.exists(summary):
         rec = load_summary(summary)
         link = os.path.relpath(os.path.abspath(fig_dir), report_dir).replace(os.sep, "/")
         figs = Figures(fig_dir, link)
         doc = document.from_summary(rec, directory, report_dir, figs)
     else:
-        runs = document.run_files_of(directory)
+        runs = runs or document.run_files_of(directory)
         if not runs:
             raise ReportError(f"{directory}: neither a summary.json (a workflow's record) nor a "
                               "pmfrag run file NAME.h5 (a plain run directory)")
@@ -81,7 +93,7 @@ def main(argv=None):
     try:
         args = ap.parse_args(argv)
     except UsageError as e:
-        print(f"pmfrag report: {e}\n(see pmfrag --help)", file=sys.stderr)
+        print(f"pmfrag report: {e} (see pmfrag report --help)", file=sys.stderr)
         return e.exit_code
     start = time.monotonic()
     try:

@@ -117,7 +117,7 @@ TEST(BridgeCli, BadArgumentsExitWith1AndBadValuesWith2) {
   r = run({"forward", "--lattice", "hex2d", "--k", "1e8", "--r0", "0.002", "--rho", "1", "--bogus",
            "1"});
   EXPECT_EQ(r.code, 1); // usage error
-  EXPECT_TRUE(has(r.err, "unknown option --bogus"));
+  EXPECT_TRUE(has(r.err, "unknown option '--bogus'"));
   r = run({"forward", "no_such_case.toml"});
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(has(r.err, "no_such_case.toml"));

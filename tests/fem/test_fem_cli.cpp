@@ -22,10 +22,17 @@ struct Run {
   std::string out, err;
 };
 
+// A bad command line throws pm::UsageError (apps/pmfrag.cpp prints it with the pointer to
+// `pmfrag fem --help`); here it becomes its exit code, as in the binary.
 Run run(std::vector<std::string> args) {
   std::ostringstream out, err;
   Run r;
-  r.code = fem::run_fem_command(args, out, err);
+  try {
+    r.code = fem::run_fem_command(args, out, err);
+  } catch (const pm::UsageError& e) {
+    r.code = e.exit_code();
+    err << e.what() << "\n";
+  }
   r.out = out.str();
   r.err = err.str();
   return r;

@@ -106,7 +106,78 @@ TEST(CaseFile, BadValuesSayWhatWasExpected) {
   p = variant("q = 14", "q = 5", "q_below_p");
   expect_error(p, line_of(p, "q = 5"), "expected q > p");
   p = variant("frame_interval = 5.0e-6", "frame_times = [1e-5, 5e-6]", "frame_order");
-  expect_error(p, line_of(p, "frame_times"), "increasing times");
+  expect_error(p, line_of(p, "frame_times"),
+               "frame_times[1] = 5e-06 s does not come after frame_times[0] = 1e-05 s");
+}
+
+// run.end_time shortened below the last frame_times: the message names the first entry past
+// it, its index, the end time's own line, and the two ways out.
+TEST(CaseFile, FrameTimesPastTheEndTimeAreNamedWithTheFix) {
+  const auto p = variant("frame_interval = 5.0e-6", "frame_times = [0.0, 1e-5, 2.5e-5, 3e-5]",
+                         "frame_times_past_end");
+  expect_error(p, line_of(p, "frame_times"),
+               "frame_times[2] = 2.5e-05 s is after run.end_time = 2e-05 s");
+  try {
+    pm::read_case_file(p);
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p + ":" + std::to_string(line_of(p, "end_time")) + ":"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("as are 1 more"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("drop the 2 entries after end_time from frame_times"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("delete frame_times"), std::string::npos) << msg;
+  }
+}
+
+// Independent problems in different sections are all reported in one CaseError, each with
+// its line; what depends on a failed part is not reported again.
+TEST(CaseFile, IndependentProblemsAreCollected) {
+  std::string text = read_text(kGood);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("end_time = 2.0e-5", "end_time = 2.0e-5\nthreads = 4"); // [run]: unknown key
+  replace("density = 2700", "density = -1");                      // [[phase]]
+  replace("k = 8.66e7", "k = 8.66e7\nG = 1.0");                   // [[bond]]: k and G
+  replace("hi = [0.001, 0.021] }", "hi = [0.001] }");             // [[group]] left
+  replace("at = [0.03, 0.01]", "at = [0.03, 0.01, 0.0]");         // [[probe]] middle
+  replace("series_interval = 1.0e-6", "series_interval = 0");     // [output]
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "case_tests";
+  std::filesystem::create_directories(dir);
+  const std::string p = (dir / "six_problems.toml").string();
+  std::ofstream(p) << text;
+  try {
+    pm::read_case_file(p);
+    ADD_FAILURE() << "no error for " << p;
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("6 problems:\n", 0), 0u) << msg;
+    for (const char* needle : {"threads = 4", "density = -1", "[[bond]]", "hi = [0.001] }",
+                               "at = [0.03", "series_interval"})
+      EXPECT_NE(msg.find(p + ":" + std::to_string(line_of(p, needle)) + ":"), std::string::npos)
+          << needle << " (line " << line_of(p, needle) << "):\n"
+          << msg;
+    // The group 'left' was named before its region failed: its boundary and probe are fine.
+    EXPECT_EQ(msg.find("unknown group"), std::string::npos) << msg;
+  }
+
+  // A bad lattice kind: the sections that need the dimension are skipped, the others read.
+  const auto q = variant("kind = \"hex2d\"", "kind = \"square\"", "bad_kind_and_more");
+  std::string more = read_text(q);
+  more.replace(more.find("series_interval = 1.0e-6"), 24, "series_interval = -1");
+  std::ofstream(q) << more;
+  try {
+    pm::read_case_file(q);
+    ADD_FAILURE() << "no error for " << q;
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("2 problems:\n", 0), 0u) << msg;
+    EXPECT_NE(msg.find("got 'square'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("series_interval: expected a positive number"), std::string::npos) << msg;
+  }
 }
 
 TEST(CaseFile, ReferencesToUndefinedNamesAreRejected) {

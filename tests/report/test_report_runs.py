@@ -2,8 +2,8 @@
 """ctest "report.runs": `pmfrag run` on a tiny 2-D and 3-D case, then `pmfrag report` on each
 run directory; checks the report against the run file read independently with h5py (frames
 pictured, broken bonds of the last frame, break events, probes), that the HTML's links and
-the Markdown's images resolve to the same existing, non-blank PNGs, and the
-exit codes of bad input (missing DIR 4, nothing to report 4, bad summary.json 4, no DIR 1).
+the Markdown's images resolve to the same existing, non-blank PNGs, `pmfrag report RUN.h5`
+(that run alone), and the exit codes of bad input (missing DIR 4, nothing to report 4, bad summary.json 4, no DIR 1).
 
     test_report_runs.py PMFRAG_EXE CASES_DIR WORK_DIR
 """
@@ -91,6 +91,22 @@ def main():
     os.makedirs(work)
     d2, _, _ = check_run_report(pmfrag, os.path.join(cases, "report_2d.toml"), work)
     check_run_report(pmfrag, os.path.join(cases, "report_3d.toml"), work)
+
+    # a run file instead of its folder: the report of that run alone, in DIR/NAME_report/
+    run_file = os.path.join(d2, "report_2d.h5")
+    r, _ = run([pmfrag, "report", run_file])
+    single = os.path.join(d2, "report_2d_report", "report.html")
+    expect(r.returncode == 0 and os.path.exists(single),
+           f"report RUN.h5: exit {r.returncode} == 0, {single} written {r.stderr[-300:]}")
+    if os.path.exists(single):
+        with open(single) as f:
+            expect("report_2d" in f.read(), "report RUN.h5: the page is that run's")
+    not_run = os.path.join(work, "not_a_run.h5")
+    with open(not_run, "w") as f:
+        f.write("text\n")
+    r, _ = run([pmfrag, "report", not_run])
+    expect(r.returncode == 4 and "not a pmfrag run file" in r.stderr,
+           f"report of a non-run .h5: exit {r.returncode} == 4 ({r.stderr.strip()})")
 
     # bad input: exit codes of pm/errors.hpp with a message naming the problem
     empty = os.path.join(work, "empty")
