@@ -75,18 +75,21 @@ std::string command_usage(const pmfrag_app::CommandUsage& c) {
   std::string text = pmfrag_app::block_owner(c).block;
   const std::string family = c.words.substr(0, c.words.find(' '));
   const std::string mode = c.words.size() > family.size() ? c.words.substr(family.size() + 1) : "";
+  std::string options;
   if (family == "bridge")
-    text += "\n" + bridge::bridge_usage(mode);
+    options = bridge::bridge_usage(mode);
 #if PMFRAG_WITH_FEM
   if (family == "fem")
-    text += std::string("\n") + fem::kFemUsage;
+    options = fem::kFemUsage;
   if (family == "validate")
-    text += std::string("\n") + validation::kValidateUsage;
+    options = validation::kValidateUsage;
 #else
   if (c.needs_fem)
     text += "      (this pmfrag was built without the FEM reference: PMFRAG_BUILD_FEM=OFF)\n";
 #endif
-  return text + "\nExit codes: the table of `pmfrag --help`, the same for every command.\n";
+  if (!options.empty())
+    text.append("\n").append(options);
+  return text.append("\nExit codes: the table of `pmfrag --help`, the same for every command.\n");
 }
 
 std::size_t word_count(const pmfrag_app::CommandUsage& c) {

@@ -2,6 +2,8 @@
 // completion and leave readable output; bad input gives the documented exit codes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +19,9 @@ const std::string kOut = (std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "cli_test
 
 // ctest runs the tests of this file in parallel processes: each test logs to its own file.
 std::string log_path() {
-  return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".log";
+  std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::replace(name.begin(), name.end(), '/', '_'); // parameterised tests: "Name/3"
+  return kOut + "/" + name + ".log";
 }
 
 int pmfrag(const std::string& args) {
@@ -96,45 +100,59 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(pmfrag("frobnicate"), 1);
 }
 
-// Every entry of the one usage table: `pmfrag WORDS --help` (and -h, and `pmfrag help WORDS`)
-// prints it to standard output with exit 0 and names every option its parser accepts; the
-// parser knows each of those options; an unknown option points at that same help.
-TEST(Cli, EveryCommandHasHelpFromTheTable) {
-  const Outcome top = pmfrag_split("--help");
-  ASSERT_EQ(top.code, 0) << top.err;
-  for (const pmfrag_app::CommandUsage& c : pmfrag_app::command_table()) {
-    SCOPED_TRACE(c.words);
-    if (!c.block.empty())
-      EXPECT_TRUE(contains(top.out, c.block)) << "pmfrag --help lacks the block of " << c.words;
-    const Outcome help = pmfrag_split(c.words + " --help");
-    EXPECT_EQ(help.code, 0) << help.err;
-    EXPECT_TRUE(help.err.empty()) << help.err;
-    EXPECT_TRUE(contains(help.out, "pmfrag " + c.words)) << help.out;
-    EXPECT_TRUE(contains(help.out, pmfrag_app::block_owner(c).block)) << help.out;
-    EXPECT_EQ(pmfrag_split(c.words + " -h").out, help.out);
-    EXPECT_EQ(pmfrag_split("help " + c.words).out, help.out);
-    if (c.needs_fem && !PMFRAG_TEST_WITH_FEM)
-      continue;
-    for (const std::string& option : c.options) {
-      EXPECT_TRUE(contains(help.out, option + " ") || contains(help.out, option + "\n") ||
-                  contains(help.out, option + "]") || contains(help.out, option + "="))
-          << c.words << " --help does not name " << option << ":\n"
-          << help.out;
-      const Outcome given = pmfrag_split(c.words + " " + option);
-      EXPECT_FALSE(contains(given.err, "unknown option"))
-          << c.words << " " << option << ": " << given.err;
-    }
-    if (c.words == "--version")
-      continue;
-    const Outcome bad = pmfrag_split(c.words + " --no-such-option 1");
-    EXPECT_EQ(bad.code, 1) << bad.err;
-    EXPECT_TRUE(contains(bad.err, "pmfrag " + c.words + ": ")) << bad.err;
-    EXPECT_TRUE(contains(bad.err, "(see pmfrag " + c.words + " --help)")) << bad.err;
+// Every entry of the one usage table (one test per entry, so ctest runs them in parallel):
+// `pmfrag WORDS --help` (and -h, and `pmfrag help WORDS`) prints it to standard output with
+// exit 0, and `pmfrag --help` holds its block; the help names every option its parser
+// accepts; the parser knows each of those options; an unknown option points at that help.
+class CliHelp : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(CliHelp, ComesFromTheTableAndNamesEveryOption) {
+  const pmfrag_app::CommandUsage& c = pmfrag_app::command_table()[GetParam()];
+  // GOMP_SPINCOUNT set: no re-execution for the default wait policy (half the start-up).
+  ::setenv("GOMP_SPINCOUNT", "20000", 0);
+  const std::string pm;
+  const std::string& block = pmfrag_app::block_owner(c).block;
+  EXPECT_TRUE(contains(pmfrag_split(pm + "--help").out, block));
+  const Outcome help = pmfrag_split(pm + c.words + " --help");
+  EXPECT_EQ(help.code, 0) << help.err;
+  EXPECT_TRUE(help.err.empty()) << help.err;
+  EXPECT_TRUE(contains(help.out, block)) << help.out;
+  EXPECT_EQ(pmfrag_split(pm + c.words + " -h").out, help.out);
+  EXPECT_EQ(pmfrag_split(pm + "help " + c.words).out, help.out);
+  if (c.needs_fem && !PMFRAG_TEST_WITH_FEM)
+    return; // the block only, and a note that the FEM is not built
+  EXPECT_TRUE(contains(help.out, "pmfrag " + c.words)) << help.out;
+  for (const std::string& option : c.options) {
+    EXPECT_TRUE(contains(help.out, option + " ") || contains(help.out, option + "\n") ||
+                contains(help.out, option + "]") || contains(help.out, option + "="))
+        << c.words << " --help does not name " << option << ":\n"
+        << help.out;
+    const Outcome given = pmfrag_split(pm + c.words + " " + option);
+    EXPECT_FALSE(contains(given.err, "unknown option"))
+        << c.words << " " << option << ": " << given.err;
   }
-  EXPECT_EQ(pmfrag_split("help frobnicate").code, 1);
+  if (c.words == "--version")
+    return;
+  const Outcome bad = pmfrag_split(pm + c.words + " --no-such-option 1");
+  EXPECT_EQ(bad.code, 1) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "pmfrag " + c.words + ": ")) << bad.err;
+  EXPECT_TRUE(contains(bad.err, "(see pmfrag " + c.words + " --help)")) << bad.err;
 }
 
+INSTANTIATE_TEST_SUITE_P(Table, CliHelp,
+                         ::testing::Range(std::size_t(0), pmfrag_app::command_table().size()),
+                         [](const ::testing::TestParamInfo<std::size_t>& entry) {
+                           std::string name;
+                           for (char ch : pmfrag_app::command_table()[entry.param].words)
+                             if (std::isalnum(static_cast<unsigned char>(ch)))
+                               name += ch;
+                             else if (ch == ' ' || (ch == '-' && !name.empty()))
+                               name += '_';
+                           return name;
+                         });
+
 TEST(Cli, UsageErrorsPointAtTheHelpThatListsTheOption) {
+  EXPECT_EQ(pmfrag_split("help frobnicate").code, 1);
   Outcome r = pmfrag_split("bridge forward --foo 1");
   EXPECT_EQ(r.code, 1);
   EXPECT_TRUE(contains(r.err, "pmfrag bridge forward: unknown option '--foo' (see pmfrag bridge "
@@ -178,7 +196,7 @@ TEST(Cli, CheckReportsEveryIndependentProblemAtOnce) {
   Outcome r = pmfrag_split("check " + bad);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "4 problems:")) << r.err;
-  for (const std::string& needle : {"r0 = -0.002", "\"heavy\"", "vw = 1.0", "series_interval"})
+  for (const char* needle : {"r0 = -0.002", "\"heavy\"", "vw = 1.0", "series_interval"})
     EXPECT_TRUE(contains(r.err, bad + ":" + std::to_string(line_of(bad, needle)) + ":"))
         << needle << " (line " << line_of(bad, needle) << ") not named:\n"
         << r.err;
@@ -195,7 +213,7 @@ TEST(Cli, CheckReportsEveryIndependentProblemAtOnce) {
   r = pmfrag_split("check " + model);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_TRUE(contains(r.err, "3 problems:")) << r.err;
-  for (const std::string& needle : {"lo = [-0.001, -0.031]", "name = \"far\"", "series_interval"})
+  for (const char* needle : {"lo = [-0.001, -0.031]", "name = \"far\"", "series_interval"})
     EXPECT_TRUE(contains(r.err, model + ":" + std::to_string(line_of(model, needle)) + ":"))
         << needle << " (line " << line_of(model, needle) << ") not named:\n"
         << r.err;
