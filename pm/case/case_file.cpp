@@ -265,10 +265,12 @@ void check_frame_times(const TomlReader& o, const std::vector<double>& t, const 
       o.fail("frame_times",
              entry + " is after run.end_time = " + num(cf.end_time) + " s (" +
                  cf.location_of("run.end_time") + ")" +
-                 (beyond > 1 ? ", as are " + std::to_string(beyond - 1) + " more" : "") +
-                 ": drop " + (beyond > 1 ? "the " + std::to_string(beyond) + " entries" : "it") +
-                 " after end_time from frame_times, or delete frame_times to write a frame every "
-                 "frame_interval (default end_time / 10)");
+                 (beyond > 1 ? "; " + std::to_string(beyond) + " of the " +
+                                   std::to_string(t.size()) + " entries are: drop them"
+                             : ": drop it") +
+                 " from frame_times (keep the times up to " + num(cf.end_time) +
+                 " s), or delete frame_times to write a frame every frame_interval (default "
+                 "end_time / 10)");
     }
   }
 }

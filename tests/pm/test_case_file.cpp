@@ -123,9 +123,9 @@ TEST(CaseFile, FrameTimesPastTheEndTimeAreNamedWithTheFix) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(p + ":" + std::to_string(line_of(p, "end_time")) + ":"), std::string::npos)
         << msg;
-    EXPECT_NE(msg.find("as are 1 more"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("drop the 2 entries after end_time from frame_times"), std::string::npos)
+    EXPECT_NE(msg.find("; 2 of the 4 entries are: drop them from frame_times"), std::string::npos)
         << msg;
+    EXPECT_NE(msg.find("keep the times up to 2e-05 s"), std::string::npos) << msg;
     EXPECT_NE(msg.find("delete frame_times"), std::string::npos) << msg;
   }
 }
