@@ -3,6 +3,7 @@
 // in one pass and thrown together as one CaseError when the stage ends.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,7 +14,12 @@ namespace pm {
 
 class CaseProblems {
 public:
-  void add(std::string line) { lines_.push_back(std::move(line)); }
+  // A line already listed (a misspelt table named by its reader and again as an unknown
+  // key of its parent) is listed once.
+  void add(std::string line) {
+    if (std::find(lines_.begin(), lines_.end(), line) == lines_.end())
+      lines_.push_back(std::move(line));
+  }
 
   // Runs one independent part of the stage; its CaseError is recorded (false), any other
   // error propagates.
