@@ -142,7 +142,9 @@ class LoadCase(unittest.TestCase):
         with self.assertRaises(pmfrag.CaseError) as e:
             pmfrag.load_case_text("[run]\nend_time = 1e-5\n[lattice]\nkind = 'hex2d'\nr0 = -1\n",
                                   path="x.toml")
-        self.assertRegex(str(e.exception), r"^x\.toml:\d+:\d+: ")
+        # Every independent problem, each with its location (here r0 and the missing tables).
+        self.assertRegex(str(e.exception), r"(?m)^x\.toml:5:\d+: \[lattice\] r0")
+        self.assertRegex(str(e.exception), r"(?m)^x\.toml:\d+:\d+: .*missing required key 'phase'")
         # A group that selects nothing: make_run_plan names the file and line.
         with open(SMALL_PULL) as f:
             text = f.read().replace("lo = [-0.001, -0.001], hi = [0.001, 0.021]",
