@@ -112,6 +112,13 @@ endif()
 
 # Every C++ file follows the committed .clang-format.
 find_program(CLANG_FORMAT clang-format)
+# The Debian set-up list resolves on a bare machine (scripts/check_setup_list.sh), and the
+# check catches a conflicting list. It does not depend on the build, so only the full
+# (FEM-enabled, release) configuration runs it, not each of CI's four builds.
+if(PMFRAG_BUILD_FEM)
+  add_test(NAME setup.package_list COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/test_setup_list.sh)
+  set_tests_properties(setup.package_list PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
 if(CLANG_FORMAT)
   file(GLOB_RECURSE PMFRAG_FORMATTED_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
