@@ -39,6 +39,7 @@ include(cmake/PmfragHelpers.cmake)
 
 add_subdirectory(pm)
 add_subdirectory(bridge)
+add_subdirectory(open)
 if(PMFRAG_BUILD_FEM)
   add_subdirectory(fem_reference)
   add_subdirectory(validation)

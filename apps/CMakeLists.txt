@@ -2,7 +2,7 @@ add_executable(pmfrag pmfrag.cpp report_command.cpp)
 # `pmfrag report` runs the Python renderer from the source tree (PMFRAG_REPORT_DIR overrides).
 target_compile_definitions(pmfrag PRIVATE PMFRAG_REPORT_DIR="${PROJECT_SOURCE_DIR}/report")
 target_include_directories(pmfrag PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(pmfrag PRIVATE pmfrag::pm pmfrag::bridge_case pmfrag_options)
+target_link_libraries(pmfrag PRIVATE pmfrag::open pmfrag::bridge_case pmfrag_options)
 target_compile_options(pmfrag PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 if(PMFRAG_BUILD_FEM)
   target_link_libraries(pmfrag PRIVATE pmfrag::fem_case pmfrag::validation)

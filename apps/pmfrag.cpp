@@ -14,7 +14,7 @@
 
 #include "apps/report_command.hpp"
 #include "bridge/bridge_cli.hpp"
-#include "bridge/case_targets.hpp"
+#include "open/open_case.hpp"
 #include "pm/build_info.hpp"
 #if PMFRAG_WITH_FEM
 #include "fem_reference/fem_cli.hpp"
@@ -141,34 +141,21 @@ RunArgs parse_run_args(const std::vector<std::string>& args) {
   return r;
 }
 
-// The plan of a restart: the checkpoint's own case, rebuilt, with its state put back.
-pm::RunPlan restart_plan(RunArgs& a) {
-  const pm::CheckpointData ck = pm::read_checkpoint(a.restart);
-  pm::CaseFile cf = pm::read_case_text(ck.case_toml, ck.case_path);
-  bridge::resolve_bond_targets(cf);
-  pm::RunPlan plan = pm::make_run_plan(cf);
-  const std::uint64_t step = ck.simulation.state.step;
-  plan.simulation->restore(ck.simulation);
-  pm::RunOptions& o = a.options;
-  o.resume = true;
-  o.resume_next_frame = ck.next_frame;
-  o.resume_next_series_row = ck.next_series_row;
-  o.restarted_from = a.restart;
-  o.run_file_stem = cf.name + "_from_step" + std::to_string(step);
-  if (!a.out_given)
-    o.out_dir = std::filesystem::path(a.restart).parent_path().string();
-  if (o.out_dir.empty())
-    o.out_dir = ".";
-  std::cerr << "pmfrag: restart from " << a.restart << " at t = " << ck.simulation.state.time
-            << " s (step " << step << "; it continues run file " << ck.run_file << ")\n";
-  return plan;
-}
-
 int cmd_run(const std::vector<std::string>& args) {
   RunArgs a = parse_run_args(args);
   pm::set_thread_count(a.threads);
-  pm::RunPlan plan = a.restart.empty() ? pm::make_run_plan(bridge::read_resolved_case(a.case_path))
-                                       : restart_plan(a);
+  pm::RunPlan plan;
+  if (a.restart.empty()) {
+    plan = pm::open_plan_file(a.case_path);
+  } else {
+    pm::ResumedPlan r = pm::resume_plan(a.restart);
+    if (!a.out_given)
+      a.options.out_dir.clear(); // beside the checkpoint
+    pm::set_resume_options(r.at, a.options);
+    std::cerr << "pmfrag: restart from " << a.restart << " at t = " << r.at.time << " s (step "
+              << r.at.step << "; it continues run file " << r.at.run_file << ")\n";
+    plan = std::move(r.plan);
+  }
   pm::print_plan(plan, std::cerr);
   pm::install_stop_handlers(); // SIGINT/SIGTERM: finish the step, write, exit 7
   pm::run(plan, a.options, std::cerr);
@@ -179,7 +166,7 @@ int cmd_check(const std::vector<std::string>& args) {
   const RunArgs a = parse_run_args(args);
   if (!a.restart.empty())
     throw pm::UsageError("check takes a case file, not --restart");
-  const pm::RunPlan plan = pm::make_run_plan(bridge::read_resolved_case(a.case_path));
+  const pm::RunPlan plan = pm::open_plan_file(a.case_path);
   pm::print_plan(plan, std::cerr);
   std::cerr << "check: the case is valid; `pmfrag run` would accept it\n";
   std::cout << pm::resolved_case_toml(plan, pm::thread_count()) << "\n";

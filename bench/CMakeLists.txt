@@ -3,7 +3,7 @@ add_executable(bench_lattice bench_lattice.cpp)
 target_link_libraries(bench_lattice PRIVATE pmfrag::pm pmfrag_options)
 # The paper's fracturing runs: rates, the run's overhead, the step's shares (doc/benchmarks.md).
 add_executable(bench_cases bench_cases.cpp)
-target_link_libraries(bench_cases PRIVATE pmfrag::pm pmfrag::bridge_case pmfrag_options)
+target_link_libraries(bench_cases PRIVATE pmfrag::open pmfrag_options)
 target_compile_definitions(bench_cases PRIVATE PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # fem_reference speed: static 2-D / 3-D (set-up, assembly, AMG, CG) and the explicit loop.
 if(PMFRAG_BUILD_FEM)

@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "bench_clock.hpp"
-#include "bridge/case_targets.hpp"
+#include "open/open_case.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/fracture.hpp"
 #include "pm/run/run_plan.hpp"
@@ -84,7 +84,7 @@ struct Result {
 
 Result measure(const Scenario& sc, int threads, int reps, const std::string& out_dir) {
   omp_set_num_threads(threads);
-  pm::CaseFile cf = bridge::read_resolved_case(sc.file);
+  pm::CaseFile cf = pm::open_case_file(sc.file);
   if (sc.edit)
     sc.edit(cf);
   Result r;

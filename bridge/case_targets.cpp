@@ -90,14 +90,9 @@ void resolve_bond_targets(pm::CaseFile& cf) {
   cf.resolved_toml += record.str();
 }
 
-pm::CaseFile read_resolved_case(const std::string& path) {
-  pm::CaseFile cf = pm::read_case_file(path);
-  resolve_bond_targets(cf);
-  return cf;
-}
-
 int forward_case(const std::string& path, std::ostream& out, std::ostream&) {
-  const pm::CaseFile cf = read_resolved_case(path); // CaseError: exit code 2, as for `run`
+  pm::CaseFile cf = pm::read_case_file(path); // CaseError: exit code 2, as for `run`
+  resolve_bond_targets(cf);
   for (const pm::BondTypeSpec& b : cf.model.bond_types) {
     out << "== bond type '" << b.name << "' (" << b.phase_a << " - " << b.phase_b << "), density "
         << density_of(cf, b) << " kg/m^3\n";

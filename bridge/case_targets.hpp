@@ -14,12 +14,9 @@ namespace bridge {
 // case's lattice, r0, thickness and the density of the bond's phases (their mean for an
 // interface). Appends a [resolved.bonds."NAME"] table per resolved type to cf.resolved_toml
 // (targets and the derived k, k_next, break rule), so the run file records both.
-// Throws pm::CaseError (file and bond named) when a target cannot be met.
+// Throws pm::CaseError (file and bond named) when a target cannot be met. Programs open
+// cases through pm::open_case_file (open/open_case.hpp), which calls this.
 void resolve_bond_targets(pm::CaseFile& cf);
-
-// Reads a case file and resolves its bond targets: what `run`, `check`, the Python module and
-// the FEM adapter start from. Throws pm::CaseError.
-pm::CaseFile read_resolved_case(const std::string& path);
 
 // `pmfrag bridge forward CASE.toml`: the forward report of every bond type of the case.
 int forward_case(const std::string& path, std::ostream& out, std::ostream& err);

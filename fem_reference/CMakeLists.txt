@@ -42,5 +42,5 @@ add_library(fem_case
   hdf5_output.cpp
 )
 add_library(pmfrag::fem_case ALIAS fem_case)
-target_link_libraries(fem_case PUBLIC fem_reference pmfrag::pm pmfrag::bridge_case
+target_link_libraries(fem_case PUBLIC fem_reference pmfrag::open
                       PRIVATE pmfrag_options hdf5::hdf5)

@@ -11,10 +11,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "bridge/case_targets.hpp"
 #include "fem_reference/case_adapter.hpp"
 #include "fem_reference/elastic_model.hpp"
 #include "fem_reference/hdf5_output.hpp"
+#include "open/open_case.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
@@ -113,8 +113,7 @@ std::string voigt(const Voigt& v, int dim) {
 }
 
 int run(const Options& o, std::ostream& out, std::ostream& err) {
-  pm::CaseFile cf = pm::read_case_file(o.case_path);
-  bridge::resolve_bond_targets(cf);
+  const pm::CaseFile cf = pm::open_case_file(o.case_path);
   CaseOptions copt;
   copt.mesh_size = o.mesh_size;
   copt.plane = o.plane;

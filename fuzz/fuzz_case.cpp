@@ -1,13 +1,13 @@
-// Fuzz target: case text -> CaseFile -> bond targets (bridge) -> RunPlan -> a few steps.
+// Fuzz target: case text -> pm::open_case_text (CaseFile, bond targets resolved) -> RunPlan ->
+// the stored case -> a few steps.
 // Must not crash, hang or allocate without bound; every failure must be a pm::Error.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "bridge/case_targets.hpp"
 #include "fuzz_support.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
-#include "pm/run/run_plan.hpp"
 
 namespace {
 // A few thousand particles build and step in well under a millisecond each.
@@ -21,12 +21,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     // Relative CSV paths resolve against the repository's cases/ folder.
-    pm::CaseFile cf = pm::read_case_text(text, PMFRAG_SOURCE_DIR "/cases/fuzz.toml");
+    const pm::CaseFile cf = pm::open_case_text(text, PMFRAG_SOURCE_DIR "/cases/fuzz.toml");
     if (!(fuzz::lattice_sites_bound(cf) <= kMaxSites))
       return 0;
-    bridge::resolve_bond_targets(cf);
     pm::RunPlan plan = pm::make_run_plan(cf);
-    (void)pm::resolved_case_toml(plan, 1);
+    // The stored case (run file, checkpoint) must open again as it is.
+    const std::string stored = pm::resolved_case_toml(plan, 1);
+    try {
+      (void)pm::open_case_text(stored, cf.path);
+    } catch (const pm::Error& e) {
+      fuzz::unexpected("fuzz_case (the stored case does not reopen)", e);
+    }
     for (std::uint64_t k = 0; k < plan.steps && k < kSteps; ++k)
       plan.simulation->step();
   } catch (const pm::Error&) {

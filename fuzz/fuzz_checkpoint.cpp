@@ -1,17 +1,16 @@
-// Fuzz target: a mutated checkpoint file -> read_checkpoint -> the restart path of
-// `pmfrag run --restart` (its case rebuilt, the state put back, a few steps). HDF5 on garbage
-// must give a pm::OutputError, a state that does not fit the model a pm::ModelError; never a
-// crash, a hang or an unbounded allocation.
+// Fuzz target: a mutated checkpoint file -> pm::open_checkpoint -> pm::resume_plan, the restart
+// path of `pmfrag run --restart` and Python (its case rebuilt, the state put back, a few steps).
+// HDF5 on garbage must give a pm::OutputError, a state that does not fit the model a
+// pm::ModelError; never a crash, a hang or an unbounded allocation.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 
-#include "bridge/case_targets.hpp"
 #include "fuzz_support.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
-#include "pm/output/checkpoint_file.hpp"
-#include "pm/run/run_plan.hpp"
 
 namespace {
 constexpr double kMaxSites = 4000;
@@ -23,14 +22,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return -1;
   const std::string path = fuzz::write_scratch("checkpoint.h5", data, size);
   try {
-    pm::CheckpointData ck = pm::read_checkpoint(path);
-    pm::CaseFile cf = pm::read_case_text(ck.case_toml, ck.case_path);
-    if (fuzz::lattice_sites_bound(cf) <= kMaxSites) {
-      bridge::resolve_bond_targets(cf);
-      pm::RunPlan plan = pm::make_run_plan(cf);
-      plan.simulation->restore(std::move(ck.simulation));
+    pm::OpenedCheckpoint ck = pm::open_checkpoint(path);
+    if (fuzz::lattice_sites_bound(ck.case_file) <= kMaxSites) {
+      pm::ResumedPlan r = pm::resume_plan(std::move(ck));
       for (int k = 0; k < kSteps; ++k)
-        plan.simulation->step();
+        r.plan.simulation->step();
     }
   } catch (const pm::Error&) {
   } catch (const std::exception& e) {

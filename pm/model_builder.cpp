@@ -1,7 +1,9 @@
 #include "model_builder.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 #include "errors.hpp"
@@ -34,6 +36,29 @@ double resolve_break_length(const BondTypeSpec& t, const PowerLaw& law, double r
     return 1e300;
   }
   return 1e300;
+}
+
+// A k or G so extreme that G or H = G r0^(q-p) leaves the normal doubles loses the law: its
+// rest length and peak come out 0, inf or NaN (k = 1e-320 N/m once ran with a NaN break
+// length). Refused, naming the law's key.
+void check_law_fits(const BondTypeSpec& t, int shell, const PowerLaw& law, double rest,
+                    double break_length) {
+  const double r = law.rest_length();
+  if (std::isnormal(law.G) && std::isnormal(law.H) && std::abs(r - rest) <= 1e-9 * rest &&
+      break_length >= rest && break_length <= 1e300)
+    return;
+  const ShellLawSpec& s = shell == 0 ? t.nearest : *t.next;
+  std::ostringstream m;
+  m << "bond type '" << t.name << "'" << (shell ? " (next-nearest law)" : "") << ": ";
+  if (s.k)
+    m << "k = " << *s.k << " N/m";
+  else
+    m << "G = " << s.G.value_or(0.0);
+  m << " with p = " << law.p << ", q = " << law.q << " at rest length " << rest
+    << " m does not fit in double precision (G = " << law.G << ", H = " << law.H << ", rest length "
+    << r << " m, break length " << break_length
+    << " m); give k in N/m (SI), a normal positive number of a sensible size";
+  throw ModelError(m.str(), "bond." + t.name + ".law");
 }
 
 BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
@@ -166,6 +191,7 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
     } catch (const std::invalid_argument& e) { // from PowerLaw: exponents, non-finite G or H
       throw ModelError("bond type '" + bt.name + "': " + e.what(), "bond." + bt.name);
     }
+    check_law_fits(bt, shell, c.law, rest, c.break_length);
     if (model.classes.size() >= 255)
       throw ModelError("more than 254 bond classes");
     const int id = model.classes.add(c);

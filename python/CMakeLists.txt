@@ -16,7 +16,7 @@ pybind11_add_module(_pmfrag MODULE NO_EXTRAS
   src/bind_case.cpp
   src/bind_bridge.cpp
   src/bind_run_file.cpp)
-target_link_libraries(_pmfrag PRIVATE pmfrag::pm pmfrag::bridge_case pmfrag_options)
+target_link_libraries(_pmfrag PRIVATE pmfrag::open pmfrag_options)
 target_compile_options(_pmfrag PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})
 set_target_properties(_pmfrag PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${PMFRAG_PYTHON_DIR}/pmfrag)

@@ -23,7 +23,7 @@ add_library(validation
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(validation PUBLIC pmfrag::pm pmfrag::bridge_case pmfrag::fem_case
+target_link_libraries(validation PUBLIC pmfrag::open pmfrag::fem_case
                       PRIVATE pmfrag_options nlohmann_json::nlohmann_json hdf5::hdf5)
 # Eigen's GEMM under GCC 12 with -march=native: the bridge's workaround (bridge/CMakeLists.txt).
 target_compile_options(validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})

@@ -7,11 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bridge/case_targets.hpp"
 #include "bridge/forward_report.hpp"
 #include "bridge/fracture_energy.hpp"
 #include "bridge/strength.hpp"
 #include "fem_reference/elastic_model.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
 #include "pm/run/threads.hpp"
@@ -604,7 +604,7 @@ ReportRecord run_case_calibration(const std::string& case_path, const CalibrateO
   const auto file = [&](const std::string& name) {
     return (std::filesystem::path(options.out_dir) / name).string();
   };
-  const pm::CaseFile cf = bridge::read_resolved_case(case_path);
+  const pm::CaseFile cf = pm::open_case_file(case_path);
   const pm::ModelSpec& ms = cf.model;
   ReportRecord rec;
   rec.kind = "calibration";

@@ -5,9 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bridge/case_targets.hpp"
 #include "bridge/forward_report.hpp"
-#include "pm/case/case_file.hpp"
+#include "open/open_case.hpp"
 #include "pm/run/run_plan.hpp"
 #include "validation/elastic_test.hpp"
 
@@ -56,9 +55,7 @@ DynamicCheck dynamic_elastic_check(const bridge::LatticeMaterial& m, double size
      << "[[boundary]]\ngroup = \"top\"\ntype = \"velocity\"\nvy = { t = [0.0, "
      << 0.5 * out.ramp_time << ", " << out.ramp_time << "], value = [0.0, " << vmax << ", 0.0] }\n";
   out.case_text = cs.str();
-  pm::CaseFile cf = pm::read_case_text(out.case_text, "dynamic_check.toml");
-  bridge::resolve_bond_targets(cf);
-  pm::RunPlan plan = pm::make_run_plan(cf);
+  pm::RunPlan plan = pm::open_plan_text(out.case_text, "dynamic_check.toml");
   pm::Simulation& sim = *plan.simulation;
   out.particles = sim.state().particles.size();
   out.dt = sim.model().dt;

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "bridge/forward_report.hpp"
-#include "pm/case/case_file.hpp"
+#include "open/open_case.hpp"
 #include "pm/run/run_plan.hpp"
 
 namespace validation {
@@ -307,8 +307,7 @@ std::pair<double, double> strength_approach(const bridge::LatticeMaterial& m,
   o.ramp_time = 0.5;
   o.end_time = 1;
   SpecimenGeometry geo;
-  const pm::RunPlan plan =
-      pm::make_run_plan(pm::read_case_text(strength_case_toml(m, o, &geo), o.name + ".toml"));
+  const pm::RunPlan plan = pm::open_plan_text(strength_case_toml(m, o, &geo), o.name + ".toml");
   const pm::Model& model = plan.simulation->model();
   const pm::Particles& p = plan.simulation->state().particles;
   const auto platen = std::find(model.phase_names.begin(), model.phase_names.end(), "platen") -

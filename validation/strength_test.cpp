@@ -14,7 +14,7 @@
 #include "bridge/cauchy_born.hpp"
 #include "bridge/strength.hpp"
 #include "bridge/wave_speeds.hpp"
-#include "pm/case/case_file.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
 #include "pm/run/runner.hpp"
@@ -288,8 +288,7 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
     o.end_time = o.approach_time + L.time_limit * t_fail;
     o.frame_times.clear();
     r.case_toml = strength_case_toml(m, o);
-    pm::CaseFile cf = pm::read_case_text(r.case_toml, o.name + ".toml");
-    pm::RunPlan plan = pm::make_run_plan(cf);
+    pm::RunPlan plan = pm::open_plan_text(r.case_toml, o.name + ".toml");
     pass = run_pass(m, o, g, L, plan);
     r.runs = attempt + 1;
     const double tp = pass.curve.empty() ? 0 : pass.curve[pass.peak].time - o.approach_time;
@@ -351,8 +350,7 @@ StrengthResult run_strength_test(const bridge::LatticeMaterial& m, SpecimenOptio
       if (!out)
         throw pm::OutputError("cannot write " + path);
     }
-    pm::CaseFile cf = pm::read_case_text(r.case_toml, o.name + ".toml");
-    pm::RunPlan plan = pm::make_run_plan(cf);
+    pm::RunPlan plan = pm::open_plan_text(r.case_toml, o.name + ".toml");
     pm::RunOptions ro;
     const pm::ResolvedProbe& top = probe_named(plan, "top");
     const pm::ResolvedProbe& bottom = probe_named(plan, "bottom");

@@ -3,7 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
-#include "bridge/case_targets.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
 #include "validation/wave_validation.hpp"
@@ -62,7 +62,7 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
   }
   if (case_path.empty())
     throw pm::UsageError("validate waves: no case file given");
-  const pm::CaseFile cf = bridge::read_resolved_case(case_path);
+  const pm::CaseFile cf = pm::open_case_file(case_path);
   if (!out_given)
     opt.out_dir = cf.name + "_waves";
   const WaveResult r = run_wave_validation(cf, opt, err);

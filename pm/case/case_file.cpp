@@ -337,6 +337,10 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
                            "' already have bond type '" + it->second +
                            "': one phase pair has one bond type");
     cf.locations["bond." + bt.name] = b.location_of("phases");
+    // The key the law comes from, for a law that does not fit in doubles (build_model).
+    cf.locations["bond." + bt.name + ".law"] = b.location_of(b.has("k")   ? "k"
+                                                             : b.has("G") ? "G"
+                                                                          : "E");
     if (lattice_shells(sp.lattice) == 2 && !bt.next && !bt.target)
       b.fail_here(
           "the bcc3d lattice needs a next-nearest law: add a [bond.next] table with k or G");

@@ -262,10 +262,12 @@ RunPlan make_run_plan(const CaseFile& cf) {
 std::string resolved_case_toml(const RunPlan& plan, int threads) {
   const Simulation& sim = *plan.simulation;
   std::ostringstream s;
+  // One [resolved] table: after the [resolved.bonds."NAME"] tables of the bridge (a super-table
+  // defined after its sub-tables is valid TOML), so no key here may be called `bonds`.
   s << plan.source.resolved_toml << "\n\n# Derived at run time\n[resolved]\n"
     << std::setprecision(17) << "dt = " << sim.model().dt
     << "\nstable_bound = " << plan.time_step.stable.bound << "\nsteps = " << plan.steps
-    << "\nparticles = " << plan.counts.particles << "\nbonds = " << plan.counts.bonds
+    << "\nparticles = " << plan.counts.particles << "\nintact_bonds = " << plan.counts.bonds
     << "\ncontact_stiffness = " << sim.model().contacts.law.stiffness << "\nkernel = \""
     << sim.kernel_name() << "\"\nthreads = " << threads << "\n";
   return s.str();

@@ -6,6 +6,8 @@
 #include <omp.h>
 #include <sstream>
 
+#include <toml++/toml.h>
+
 #include "pm/bond_forces.hpp"
 #include "pm/build_info.hpp"
 #include "pm/output/checkpoint_file.hpp"
@@ -16,6 +18,13 @@
 
 namespace pm {
 namespace {
+
+// A TOML string of any text (quotes, backslashes escaped), so the stored case stays TOML.
+std::string toml_string(const std::string& text) {
+  std::ostringstream s;
+  s << toml::value<std::string>(text);
+  return s.str();
+}
 
 std::string megabytes(std::size_t bytes) {
   std::ostringstream s;
@@ -91,8 +100,8 @@ RunSummary run(RunPlan& plan, const RunOptions& opt, std::ostream& log) {
           : opt.checkpoint_path;
   std::string case_toml = resolved_case_toml(plan, omp_get_max_threads());
   if (opt.resume)
-    case_toml += "restarted_from = \"" + opt.restarted_from +
-                 "\"\nrestart_step = " + std::to_string(sim.state().step) + "\n";
+    case_toml += "restarted_from = " + toml_string(opt.restarted_from) +
+                 "\nrestart_step = " + std::to_string(sim.state().step) + "\n";
   ScheduledOutput out(r.output_path, plan, case_toml, opt.overwrite);
   if (opt.resume)
     out.resume_at(opt.resume_next_frame, opt.resume_next_series_row);

@@ -32,6 +32,7 @@ from ._pmfrag import (  # noqa: E402
     RunFile,
     load_case,
     load_case_text,
+    resume,
     open_run,
     bridge_inverse,
     set_threads,
@@ -42,7 +43,7 @@ from . import _pmfrag
 
 __all__ = [
     "Error", "UsageError", "CaseError", "ModelError", "InstabilityError", "OutputError",
-    "ResourceError", "Case", "Plan", "RunFile", "load_case", "load_case_text", "open_run",
+    "ResourceError", "Case", "Plan", "RunFile", "load_case", "load_case_text", "resume", "open_run",
     "bridge_forward", "bridge_inverse", "set_threads", "threads", "build_info", "SPIN_COUNT",
 ]
 

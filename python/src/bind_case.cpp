@@ -1,16 +1,17 @@
 // Cases (from a file, text or a dict, with overrides) and plans: the model's counts and dt,
-// stepping with callbacks, the state as numpy arrays, probes, energies, break events, and
-// runs to the end that write the run file like `pmfrag run`.
+// stepping with callbacks, the state as numpy arrays, probes, energies, break events, runs to
+// the end that write the run file like `pmfrag run`, and plans resumed from a checkpoint.
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "bridge/case_targets.hpp"
 #include "convert.hpp"
+#include "open/open_case.hpp"
 #include "pm/case/toml_reader.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
@@ -24,6 +25,7 @@ namespace {
 // The plan and its simulation; the Python object is the handle callbacks receive.
 struct Plan {
   pm::RunPlan plan;
+  std::optional<pm::ResumePoint> resumed; // where run() continues a resumed plan's output
   pm::Simulation& sim() { return *plan.simulation; }
   const pm::Particles& particles() const { return plan.simulation->state().particles; }
 };
@@ -32,9 +34,14 @@ Case finish(toml::table table, py::handle overrides, const std::string& path) {
   apply_overrides(table, overrides);
   Case c;
   c.table = table;
-  c.file = pm::read_case_table(std::move(table), path);
-  bridge::resolve_bond_targets(c.file); // what `pmfrag run` and `check` do
+  c.file = pm::open_case_table(std::move(table), path); // what `pmfrag run` and `check` do
   return c;
+}
+
+Plan resume(py::handle checkpoint) {
+  const std::string path = py::str(py::module_::import("os").attr("fspath")(checkpoint));
+  pm::ResumedPlan r = pm::resume_plan(path);
+  return Plan{std::move(r.plan), std::move(r.at)};
 }
 
 Case load_file(const std::string& path, py::handle overrides) {
@@ -140,13 +147,20 @@ std::uint64_t step(py::object self, std::uint64_t n, py::object callback, std::u
   return done;
 }
 
-py::dict run(py::object self, const std::string& out_dir, bool overwrite, bool progress,
-             bool verbose, py::object callback, std::uint64_t every) {
+py::dict run(py::object self, std::optional<std::string> out_dir, bool overwrite, bool progress,
+             bool verbose, py::object callback, std::uint64_t every, double checkpoint_every,
+             double checkpoint_wall) {
   Plan& p = self.cast<Plan&>();
   pm::RunOptions o;
-  o.out_dir = out_dir;
   o.overwrite = overwrite;
   o.progress = progress;
+  if (!(checkpoint_every >= 0) || !(checkpoint_wall >= 0))
+    throw pm::UsageError("run: checkpoint_every and checkpoint_wall must be >= 0 seconds");
+  o.checkpoint_every = checkpoint_every;
+  o.checkpoint_wall = checkpoint_wall;
+  o.out_dir = out_dir.value_or(p.resumed ? "" : ".");
+  if (p.resumed) // as `run --restart`: a linked run file, beside the checkpoint by default
+    pm::set_resume_options(*p.resumed, o);
   if (!callback.is_none()) {
     if (every == 0)
       throw pm::UsageError("run: every must be at least 1 when a callback is given");
@@ -169,6 +183,8 @@ py::dict run(py::object self, const std::string& out_dir, bool overwrite, bool p
   d["energy"] = energy_to_dict(s.energy);
   d["output_path"] = s.output_path;
   d["stopped_by_callback"] = s.stopped_by_callback;
+  d["checkpoints"] = s.checkpoints;
+  d["checkpoint_path"] = s.checkpoints ? py::object(py::str(s.checkpoint_path)) : py::none();
   d["log"] = captured.str();
   return d;
 }
@@ -396,16 +412,31 @@ void bind_case(py::module_& m) {
            "Advances n steps (without the GIL). With a callback, calls callback(plan) after "
            "every step whose number (current_step) is a multiple of `every`; a callback "
            "returning False stops early. Returns the steps taken.")
-      .def("run", &run, py::kw_only(), py::arg("out_dir") = ".", py::arg("overwrite") = false,
-           py::arg("progress") = false, py::arg("verbose") = false,
+      .def("run", &run, py::kw_only(), py::arg("out_dir") = py::none(),
+           py::arg("overwrite") = false, py::arg("progress") = false, py::arg("verbose") = false,
            py::arg("callback") = py::none(), py::arg("every") = 0,
+           py::arg("checkpoint_every") = 0.0, py::arg("checkpoint_wall") = 0.0,
            "Runs to end_time from the current state, writing OUT_DIR/NAME.h5 (+ .xmf, "
-           "_series.csv) like `pmfrag run`. Returns a summary dict.")
+           "_series.csv) like `pmfrag run` (OUT_DIR default '.'); a resumed plan writes the "
+           "linked NAME_from_stepK.h5 like `run --restart` (default: the checkpoint's folder). "
+           "checkpoint_every / checkpoint_wall [s] write OUT_DIR/NAME.checkpoint.h5 (0: off). "
+           "Returns a summary dict.")
+      .def_property_readonly(
+          "resumed_from",
+          [](const Plan& p) {
+            return p.resumed ? py::object(py::str(p.resumed->checkpoint_path)) : py::none();
+          },
+          "The checkpoint a resumed plan continues (None for a plan made from a case).")
       .def("__repr__", [](const Plan& p) {
         return "<pmfrag.Plan '" + p.plan.source.name +
                "': " + std::to_string(p.plan.counts.particles) + " particles, " +
                std::to_string(p.plan.steps) + " steps>";
       });
+
+  m.def("resume", &resume, py::arg("checkpoint"),
+        "A Plan put back where a checkpoint left its run (`pmfrag run --restart`): the stored "
+        "case rebuilt, the state restored; stepping or run() continues bitwise as if the run "
+        "had not stopped.");
 }
 
 } // namespace pmpy

@@ -2,6 +2,7 @@
 // was expected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -9,6 +10,7 @@
 
 #include "pm/case/case_file.hpp"
 #include "pm/case/toml_reader.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace {
 
@@ -133,6 +135,31 @@ TEST(CaseFile, BccNeedsANextNearestLaw) {
   text.replace(text.find("thickness = 0.002\n"), 18, "");
   std::ofstream(p) << text;
   expect_error(p, line_of(p, "[[bond]]"), "next-nearest law");
+}
+
+// k = 1e-320 (subnormal) with break = "peak" once ran to exit 0 with a NaN break length: G =
+// k r0^(p+1) / (q-p) underflows to 0, so the law's rest length and peak are 0/0. A normal k
+// whose G underflows (1e-300) is the same defect. Both are case errors at the k line.
+TEST(CaseFile, BondLawOutsideDoublePrecisionIsACaseErrorAtItsKey) {
+  for (const std::string k : {"1e-320", "1e-300"}) {
+    const std::string path = variant("k = 8.66e7", "k = " + k, "tiny_k_" + k);
+    try {
+      (void)pm::make_run_plan(pm::read_case_file(path));
+      ADD_FAILURE() << "k = " << k << " was accepted";
+    } catch (const pm::CaseError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "k = " + k)) + ":"),
+                std::string::npos)
+          << msg;
+      EXPECT_NE(msg.find("does not fit in double precision"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("bond type 'rock-rock'"), std::string::npos) << msg;
+    }
+  }
+  // A small but representable stiffness still builds, with a finite peak break length.
+  const pm::RunPlan plan =
+      pm::make_run_plan(pm::read_case_file(variant("k = 8.66e7", "k = 1e-3", "small_k")));
+  const double b = plan.simulation->model().classes.classes[1].break_length;
+  EXPECT_NEAR(b, 0.002 * std::pow(2.0, 1.0 / 7), 1e-12);
 }
 
 TEST(CaseFile, MissingFileIsReported) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <sys/stat.h>
 
+#include "open/open_case.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
@@ -55,12 +56,9 @@ TEST(FuzzRegressions, CheckpointWithACorruptObjectHeaderIsAnOutputError) {
 TEST(FuzzRegressions, RestartFromACheckpointWithOverflowingPositionsStaysDefined) {
   const std::string path = kData + "/fuzz/checkpoint_overflowing_positions.h5";
   try {
-    pm::CheckpointData ck = pm::read_checkpoint(path);
-    pm::CaseFile cf = pm::read_case_text(ck.case_toml, ck.case_path);
-    pm::RunPlan plan = pm::make_run_plan(cf);
-    plan.simulation->restore(std::move(ck.simulation));
+    pm::ResumedPlan r = pm::resume_plan(path);
     for (int k = 0; k < 3; ++k)
-      plan.simulation->step();
+      r.plan.simulation->step();
   } catch (const pm::Error&) {
   }
 }

@@ -98,6 +98,45 @@ TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
   EXPECT_NE(r.meta().case_toml.find("restarted_from"), std::string::npos);
 }
 
+// A run whose bonds are given by targets (E, sigma_t): `run --restart` once exited 2 ("cannot
+// redefine existing table 'bonds'") because the stored case was not TOML. Now the restart is
+// bitwise, and the run file's stored case, written out as it is, is a case `run` accepts and
+// that runs to the same end state.
+TEST(Restart, TargetBondRunRestartsBitwiseAndItsStoredCaseRunsAsItIs) {
+  std::filesystem::create_directories(kOut);
+  std::ifstream in(kData + "/cases/small_pull.toml");
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  const std::string law = "k = 8.66e7\nbreak = \"peak\"\n";
+  text.replace(text.find(law), law.size(), "E = 5.0e10\nsigma_t = 1.0e7\n");
+  const std::string end = "end_time = 2.0e-5";
+  text.replace(text.find(end), end.size(), "end_time = 6.0e-6");
+  const std::string c = kOut + "/targets.toml";
+  std::ofstream(c) << text;
+  for (const char* d : {"/ta", "/tb", "/tc"})
+    std::filesystem::remove_all(kOut + d);
+  ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/ta --no-progress", "ta"), 0) << log_of("ta");
+  ASSERT_EQ(
+      pmfrag("run " + c + " --out " + kOut + "/tb --no-progress --checkpoint-every 4e-6", "tb"), 0)
+      << log_of("tb");
+  const std::string ck = kOut + "/tb/small_pull.checkpoint.h5";
+  const std::uint64_t k = pm::read_checkpoint(ck).simulation.state.step;
+  ASSERT_EQ(pmfrag("run --restart " + ck + " --no-progress", "tr"), 0) << log_of("tr");
+  const pm::RunReader a(kOut + "/ta/small_pull.h5");
+  const pm::RunReader r(kOut + "/tb/small_pull_from_step" + std::to_string(k) + ".h5");
+  expect_same_frame(a.frame(a.frames().size() - 1), r.frame(r.frames().size() - 1));
+
+  // The stored cases of the first run and of the restart, run as they are.
+  for (const pm::RunReader* run : {&a, &r}) {
+    const std::string stored = kOut + "/stored.toml";
+    std::ofstream(stored) << run->meta().case_toml;
+    std::filesystem::remove_all(kOut + "/tc");
+    ASSERT_EQ(pmfrag("run " + stored + " --out " + kOut + "/tc --no-progress", "tc"), 0)
+        << log_of("tc");
+    const pm::RunReader s(kOut + "/tc/small_pull.h5");
+    expect_same_frame(a.frame(a.frames().size() - 1), s.frame(s.frames().size() - 1));
+  }
+}
+
 TEST(Restart, ForeignAndMissingCheckpointsAreRefusedWithExit4) {
   std::filesystem::create_directories(kOut);
   // A run file is HDF5 but not a checkpoint.

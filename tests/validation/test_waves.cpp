@@ -12,10 +12,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "bridge/case_targets.hpp"
 #include "bridge/cauchy_born.hpp"
 #include "bridge/lattice_material.hpp"
 #include "bridge/wave_speeds.hpp"
+#include "open/open_case.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
@@ -255,7 +255,7 @@ TEST(WaveValidation, ReducedCaseEndToEnd) {
   const std::filesystem::path dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "waves_small";
   std::filesystem::remove_all(dir);
   const pm::CaseFile cf =
-      bridge::read_resolved_case(PMFRAG_TEST_DATA_DIR "/validation/wave_pulse_small.toml");
+      pm::open_case_file(PMFRAG_TEST_DATA_DIR "/validation/wave_pulse_small.toml");
   WaveOptions opt;
   opt.out_dir = dir.string();
   const WaveResult r = run_wave_validation(cf, opt, std::cerr);
