@@ -310,7 +310,10 @@ void bind_case(py::module_& m) {
           "to_dict", [](const Case& c) { return table_to_dict(c.table); },
           "The case as given (after overrides), as nested dicts; load_case(d) reads it back.")
       .def(
-          "plan", [](const Case& c) { return Plan{pm::make_run_plan(c.file)}; },
+          "plan",
+          [](const Case& c) {
+            return Plan{pm::make_run_plan(c.file), std::nullopt};
+          },
           "Builds the model and chooses dt: a Plan, ready to step or run.")
       .def("__repr__", [](const Case& c) {
         return "<pmfrag.Case '" + c.file.name + "' from " + c.file.path + ">";

@@ -436,6 +436,65 @@ class RunFiles(unittest.TestCase):
                 pmfrag.open_run(junk)
 
 
+class Restart(unittest.TestCase):
+    """pmfrag.resume(checkpoint): the run of a bond given by targets (E, sigma_t), resumed from
+    a real checkpoint, continues bitwise, by stepping and by run(); its stored cases are TOML
+    that reads back into the same plan."""
+
+    TARGETS = {"bond[0].k": None, "bond[0].break": None, "bond[0].E": 5.0e10,
+               "bond[0].sigma_t": 1.0e7, "run.end_time": 4e-6, "output.frame_interval": 1e-6}
+
+    def test_resumed_plan_continues_bitwise(self):
+        case = pmfrag.load_case(SMALL_PULL, overrides=self.TARGETS)
+        whole = case.plan()
+        whole.step(whole.steps)
+        with tempfile.TemporaryDirectory() as tmp:
+            first = case.plan()
+            self.assertIsNone(first.resumed_from)
+            s = first.run(out_dir=tmp, checkpoint_every=1.5e-6)  # at 1.5e-6 and 3e-6 s
+            self.assertEqual(s["checkpoints"], 2)
+            ck = s["checkpoint_path"]
+            self.assertEqual(ck, os.path.join(tmp, "small_pull.checkpoint.h5"))
+
+            stepped = pmfrag.resume(ck)
+            self.assertEqual(stepped.resumed_from, ck)
+            k = stepped.current_step
+            self.assertGreater(k, 0)
+            self.assertLess(k, whole.steps)
+            self.assertAlmostEqual(stepped.time, 3e-6, delta=stepped.dt)
+            self.assertEqual(stepped.dt, whole.dt)
+            stepped.step(stepped.steps - k)
+            np.testing.assert_array_equal(stepped.positions(), whole.positions())
+            np.testing.assert_array_equal(stepped.velocities(), whole.velocities())
+            np.testing.assert_array_equal(stepped.damage(), whole.damage())
+
+            # run(): the linked run file beside the checkpoint, as `run --restart` writes it.
+            ran = pmfrag.resume(ck)
+            r = ran.run()
+            self.assertEqual(r["output_path"],
+                             os.path.join(tmp, "small_pull_from_step%d.h5" % k))
+            np.testing.assert_array_equal(ran.positions(), whole.positions())
+            with pmfrag.open_run(r["output_path"]) as f, pmfrag.open_run(s["output_path"]) as g:
+                # The last frames of the linked file and of the uninterrupted run's file.
+                a, b = f.frame(-1), g.frame(-1)
+                self.assertEqual(a["step"], b["step"])
+                for key in ("positions", "velocities", "forces", "damage"):
+                    np.testing.assert_array_equal(a[key], b[key])
+                stored = f.meta()["case_toml"]
+            resolved = tomllib.loads(stored)["resolved"]
+            self.assertEqual(resolved["restarted_from"], ck)
+            self.assertEqual(resolved["restart_step"], k)
+            self.assertIn("rock-rock", resolved["bonds"])  # the calibrated targets
+            again = pmfrag.load_case_text(stored).plan()
+            self.assertEqual(again.dt, whole.dt)
+            self.assertEqual(again.counts, whole.counts)
+
+    def test_missing_checkpoint_is_an_output_error(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(pmfrag.OutputError):
+                pmfrag.resume(os.path.join(tmp, "none.checkpoint.h5"))
+
+
 class Bridge(unittest.TestCase):
     def test_inverse_forward_round_trip(self):
         inv = pmfrag.bridge_inverse(lattice="hex2d", E=3e10, sigma_t=1e7, rho=2650, r0=R0)
