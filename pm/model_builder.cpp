@@ -148,8 +148,8 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
     }
     if (bt.target)
       throw ModelError("bond type '" + bt.name +
-                           "' is given by target properties (E, sigma_t): resolve it "
-                           "through the bridge (bridge::resolve_bond_targets) first",
+                           "' is given by target properties (E, sigma_t): open the case "
+                           "with pm::open_case_file (open/open_case.hpp), which calibrates it",
                        "bond." + bt.name);
     if (lattice_shells(sp.lattice) == 2 && !bt.next)
       throw ModelError("bond type '" + bt.name +
