@@ -12,5 +12,5 @@ if(PMFRAG_BUILD_FEM)
 endif()
 # Contact friction's cost: the same mid-run state stepped with and without friction.
 add_executable(bench_friction bench_friction.cpp)
-target_link_libraries(bench_friction PRIVATE pmfrag::pm pmfrag_options)
+target_link_libraries(bench_friction PRIVATE pmfrag::open pmfrag_options)
 target_compile_definitions(bench_friction PRIVATE PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "bench_clock.hpp"
-#include "pm/case/case_file.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/run_plan.hpp"
 
@@ -102,7 +102,7 @@ int main(int argc, char** argv) {
   std::printf("bench_friction: %s to t = %g s, mu = %g, %d reps of %d steps\nloadavg before: %s\n",
               file.c_str(), until, mu, reps, steps, loadavg().c_str());
 
-  pm::RunPlan plan = pm::make_run_plan(pm::read_case_text(text, file));
+  pm::RunPlan plan = pm::open_plan_text(text, file);
   pm::Simulation& sim = *plan.simulation;
   if (sim.contacts().settings().mode == pm::ContactMode::Off) {
     std::fprintf(stderr, "bench_friction: the case has no contacts\n");
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
     std::string t = text;
     t.insert(at + header.size(), "\nfriction = " + std::to_string(mu));
     try {
-      pm::RunPlan fp = pm::make_run_plan(pm::read_case_text(t, file));
+      pm::RunPlan fp = pm::open_plan_text(t, file);
       pm::Model model = fp.simulation->model();
       model.dt = sim.model().dt;
       with_mu.emplace(std::move(model), sim.state());
