@@ -107,7 +107,8 @@ void expect_same_frame(const pm::FrameRecord& a, const pm::FrameRecord& b) {
 }
 
 TEST(OpenCase, TargetBondRunResumesFromARealCheckpointBitwise) {
-  fs::remove_all(kOut);
+  for (const char* d : {"whole", "checkpointed"}) // each test its own folders (ctest -j)
+    fs::remove_all(kOut / d);
   fs::create_directories(kOut);
   const std::string text = target_case();
   const std::string case_path = (kOut / "targets.toml").string();
@@ -154,6 +155,32 @@ TEST(OpenCase, TargetBondRunResumesFromARealCheckpointBitwise) {
   const toml::table t = toml::parse(b.meta().case_toml);
   EXPECT_EQ(t["resolved"]["restarted_from"].value<std::string>(), s.checkpoint_path);
   EXPECT_EQ(t["resolved"]["restart_step"].value<std::int64_t>(), std::int64_t(r.at.step));
+}
+
+// restarted_from is written into the stored case: a checkpoint path with quotes and a
+// backslash must stay a TOML string that reads back as the path.
+TEST(OpenCase, ARestartFromAnOddlyNamedFolderStoresValidToml) {
+  const fs::path dir = kOut / "odd \"name\" \\ dir";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  pm::RunOptions o;
+  o.progress = false;
+  o.out_dir = dir.string();
+  o.checkpoint_every = 2e-6;
+  std::ostringstream log;
+  pm::RunPlan plan = pm::open_plan_text(target_case(), kData + "/cases/targets.toml");
+  const pm::RunSummary s = pm::run(plan, o, log);
+  ASSERT_GE(s.checkpoints, 1u) << log.str();
+  pm::ResumedPlan r = pm::resume_plan(s.checkpoint_path);
+  pm::RunOptions ro;
+  ro.progress = false;
+  ro.out_dir.clear();
+  pm::set_resume_options(r.at, ro);
+  const pm::RunSummary s2 = pm::run(r.plan, ro, log);
+  const std::string stored = pm::RunReader(s2.output_path).meta().case_toml;
+  const toml::table t = toml::parse(stored);
+  EXPECT_EQ(t["resolved"]["restarted_from"].value<std::string>(), s.checkpoint_path);
+  EXPECT_NO_THROW((void)pm::open_plan_text(stored, kData + "/cases/targets.toml"));
 }
 
 TEST(OpenCase, ACheckpointIsRefusedAsACheckpointNotACase) {
