@@ -5,6 +5,7 @@
     plan = case.plan()                 # model built, dt chosen
     plan.step(100)                     # or plan.run(out_dir="runs")
     x = plan.positions()               # (n, dim) numpy array, a copy
+    plan = pmfrag.resume("runs/drop_weight_hex.checkpoint.h5")  # `pmfrag run --restart`
 """
 
 import os
