@@ -118,6 +118,7 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE PMFRAG_FORMATTED_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
     ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
+    ${PROJECT_SOURCE_DIR}/open/*.cpp ${PROJECT_SOURCE_DIR}/open/*.hpp
     ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
     ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
     ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp
