@@ -17,7 +17,7 @@
 namespace pm {
 
 // A case read, checked and with its bond targets resolved: ready for make_run_plan (or for
-// the FEM, which needs the case but not the particle model). Throw CaseError (file:line).
+// the FEM, which needs the case but not the particle model). Throws CaseError (file:line).
 CaseFile open_case_file(const std::string& path);
 // TOML text; path names it in messages and resolves relative CSV paths.
 CaseFile open_case_text(const std::string& text, const std::string& path);
@@ -39,7 +39,7 @@ OpenedCheckpoint open_checkpoint(const std::string& path);
 // Where a checkpoint left a run: what run() needs to continue its output.
 struct ResumePoint {
   std::string checkpoint_path;       // resumed from
-  std::string run_file;              // the run file the checkpoint was written beside
+  std::string run_file;              // the run file the checkpointed run was writing
   std::string run_file_stem;         // of the linked run file: NAME_from_stepK
   std::uint64_t step = 0;            // K
   double time = 0;                   // [s]
