@@ -23,7 +23,7 @@ add_dependencies(test_cli pmfrag)
 pmfrag_add_test(test_error_paths SOURCES pm/test_error_paths.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_error_paths PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_error_paths pmfrag)
-pmfrag_add_test(test_fuzz_regressions SOURCES pm/test_fuzz_regressions.cpp LIBS pmfrag::pm)
+pmfrag_add_test(test_fuzz_regressions SOURCES pm/test_fuzz_regressions.cpp LIBS pmfrag::open)
 # Runs the binary as a child with a file size limit (a full disk without root).
 pmfrag_add_test(test_disk_full SOURCES pm/test_disk_full.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_disk_full PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
@@ -31,6 +31,8 @@ add_dependencies(test_disk_full pmfrag)
 pmfrag_add_test(test_soak SOURCES pm/test_soak.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_soak PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_soak pmfrag)
+# The one way into a case (open/): stored cases reopen, target-bond runs resume bitwise.
+pmfrag_add_test(test_open SOURCES open/test_open_case.cpp LIBS pmfrag::open)
 pmfrag_add_test(test_restart SOURCES pm/test_restart.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_restart PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_restart pmfrag)
@@ -123,6 +125,7 @@ if(CLANG_FORMAT)
   file(GLOB_RECURSE PMFRAG_FORMATTED_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
     ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
+    ${PROJECT_SOURCE_DIR}/open/*.cpp ${PROJECT_SOURCE_DIR}/open/*.hpp
     ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
     ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
     ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp
