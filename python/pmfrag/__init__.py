@@ -5,6 +5,7 @@
     plan = case.plan()                 # model built, dt chosen
     plan.step(100)                     # or plan.run(out_dir="runs")
     x = plan.positions()               # (n, dim) numpy array, a copy
+    plan = pmfrag.resume("runs/drop_weight_hex.checkpoint.h5")  # `pmfrag run --restart`
 """
 
 import os
@@ -32,6 +33,7 @@ from ._pmfrag import (  # noqa: E402
     RunFile,
     load_case,
     load_case_text,
+    resume,
     open_run,
     bridge_inverse,
     set_threads,
@@ -42,7 +44,7 @@ from . import _pmfrag
 
 __all__ = [
     "Error", "UsageError", "CaseError", "ModelError", "InstabilityError", "OutputError",
-    "ResourceError", "Case", "Plan", "RunFile", "load_case", "load_case_text", "open_run",
+    "ResourceError", "Case", "Plan", "RunFile", "load_case", "load_case_text", "resume", "open_run",
     "bridge_forward", "bridge_inverse", "set_threads", "threads", "build_info", "SPIN_COUNT",
 ]
 
