@@ -18,12 +18,13 @@ pmfrag_add_test(test_shapes SOURCES pm/test_shapes.cpp LIBS pmfrag::pm)
 # Links HDF5 directly only to craft malformed files for the reader tests.
 pmfrag_add_test(test_output SOURCES pm/test_output.cpp LIBS pmfrag::pm hdf5::hdf5 PREFIX "output.")
 pmfrag_add_test(test_cli SOURCES pm/test_cli.cpp LIBS pmfrag::pm)
-target_compile_definitions(test_cli PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
+target_compile_definitions(test_cli PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>"
+                                            PMFRAG_TEST_WITH_FEM=$<BOOL:${PMFRAG_BUILD_FEM}>)
 add_dependencies(test_cli pmfrag)
 pmfrag_add_test(test_error_paths SOURCES pm/test_error_paths.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_error_paths PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_error_paths pmfrag)
-pmfrag_add_test(test_fuzz_regressions SOURCES pm/test_fuzz_regressions.cpp LIBS pmfrag::pm)
+pmfrag_add_test(test_fuzz_regressions SOURCES pm/test_fuzz_regressions.cpp LIBS pmfrag::open)
 # Runs the binary as a child with a file size limit (a full disk without root).
 pmfrag_add_test(test_integrity SOURCES pm/test_integrity.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_integrity PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
@@ -34,6 +35,8 @@ add_dependencies(test_disk_full pmfrag)
 pmfrag_add_test(test_soak SOURCES pm/test_soak.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_soak PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_soak pmfrag)
+# The one way into a case (open/): stored cases reopen, target-bond runs resume bitwise.
+pmfrag_add_test(test_open SOURCES open/test_open_case.cpp LIBS pmfrag::open)
 pmfrag_add_test(test_restart SOURCES pm/test_restart.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_restart PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_restart pmfrag)
@@ -125,10 +128,18 @@ endif()
 
 # Every C++ file follows the committed .clang-format.
 find_program(CLANG_FORMAT clang-format)
+# The Debian set-up list resolves on a bare machine (scripts/check_setup_list.sh), and the
+# check catches a conflicting list. It does not depend on the build, so only the full
+# (FEM-enabled, release) configuration runs it, not each of CI's four builds.
+if(PMFRAG_BUILD_FEM)
+  add_test(NAME setup.package_list COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup/test_setup_list.sh)
+  set_tests_properties(setup.package_list PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endif()
 if(CLANG_FORMAT)
   file(GLOB_RECURSE PMFRAG_FORMATTED_SOURCES CONFIGURE_DEPENDS
     ${PROJECT_SOURCE_DIR}/pm/*.cpp ${PROJECT_SOURCE_DIR}/pm/*.hpp
     ${PROJECT_SOURCE_DIR}/bridge/*.cpp ${PROJECT_SOURCE_DIR}/bridge/*.hpp
+    ${PROJECT_SOURCE_DIR}/open/*.cpp ${PROJECT_SOURCE_DIR}/open/*.hpp
     ${PROJECT_SOURCE_DIR}/apps/*.cpp ${PROJECT_SOURCE_DIR}/bench/*.cpp
     ${PROJECT_SOURCE_DIR}/tests/*.cpp ${PROJECT_SOURCE_DIR}/tests/*.hpp
     ${PROJECT_SOURCE_DIR}/python/*.cpp ${PROJECT_SOURCE_DIR}/python/*.hpp

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "pm/case/case_problems.hpp"
 #include "pm/errors.hpp"
 #include "pm/lattice.hpp"
 
@@ -22,21 +23,12 @@ std::string fmt(double v, int precision = 6) {
 // Collects problems, each "location: message", and throws them together.
 struct Problems {
   const CaseFile& cf;
-  std::vector<std::string> lines;
+  CaseProblems lines;
   void add(const std::string& subject, const std::string& message) {
-    lines.push_back(cf.location_of(subject) + ": " + message);
+    lines.add(cf.location_of(subject) + ": " + message);
   }
   void add(const ModelError& e) { add(e.subject(), e.what()); }
-  void throw_if_any() const {
-    if (lines.empty())
-      return;
-    std::string all = lines[0];
-    for (std::size_t k = 1; k < lines.size(); ++k)
-      all += "\n" + lines[k];
-    if (lines.size() > 1)
-      all = std::to_string(lines.size()) + " problems:\n" + all;
-    throw CaseError(all);
-  }
+  void throw_if_any() const { lines.throw_if_any(); }
 };
 
 // Frame times: the explicit list, or k * interval for k = 0, 1, ... up to end_time.
@@ -262,10 +254,12 @@ RunPlan make_run_plan(const CaseFile& cf) {
 std::string resolved_case_toml(const RunPlan& plan, int threads) {
   const Simulation& sim = *plan.simulation;
   std::ostringstream s;
+  // One [resolved] table: after the [resolved.bonds."NAME"] tables of the bridge (a super-table
+  // defined after its sub-tables is valid TOML), so no key here may be called `bonds`.
   s << plan.source.resolved_toml << "\n\n# Derived at run time\n[resolved]\n"
     << std::setprecision(17) << "dt = " << sim.model().dt
     << "\nstable_bound = " << plan.time_step.stable.bound << "\nsteps = " << plan.steps
-    << "\nparticles = " << plan.counts.particles << "\nbonds = " << plan.counts.bonds
+    << "\nparticles = " << plan.counts.particles << "\nintact_bonds = " << plan.counts.bonds
     << "\ncontact_stiffness = " << sim.model().contacts.law.stiffness << "\nkernel = \""
     << sim.kernel_name() << "\"\nthreads = " << threads << "\n";
   return s.str();

@@ -2,6 +2,7 @@
 // was expected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -9,6 +10,7 @@
 
 #include "pm/case/case_file.hpp"
 #include "pm/case/toml_reader.hpp"
+#include "pm/run/run_plan.hpp"
 
 namespace {
 
@@ -106,7 +108,78 @@ TEST(CaseFile, BadValuesSayWhatWasExpected) {
   p = variant("q = 14", "q = 5", "q_below_p");
   expect_error(p, line_of(p, "q = 5"), "expected q > p");
   p = variant("frame_interval = 5.0e-6", "frame_times = [1e-5, 5e-6]", "frame_order");
-  expect_error(p, line_of(p, "frame_times"), "increasing times");
+  expect_error(p, line_of(p, "frame_times"),
+               "frame_times[1] = 5e-06 s does not come after frame_times[0] = 1e-05 s");
+}
+
+// run.end_time shortened below the last frame_times: the message names the first entry past
+// it, its index, the end time's own line, and the two ways out.
+TEST(CaseFile, FrameTimesPastTheEndTimeAreNamedWithTheFix) {
+  const auto p = variant("frame_interval = 5.0e-6", "frame_times = [0.0, 1e-5, 2.5e-5, 3e-5]",
+                         "frame_times_past_end");
+  expect_error(p, line_of(p, "frame_times"),
+               "frame_times[2] = 2.5e-05 s is after run.end_time = 2e-05 s");
+  try {
+    pm::read_case_file(p);
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(p + ":" + std::to_string(line_of(p, "end_time")) + ":"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("; 2 of the 4 entries are: drop them from frame_times"), std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("keep the times up to 2e-05 s"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("delete frame_times"), std::string::npos) << msg;
+  }
+}
+
+// Independent problems in different sections are all reported in one CaseError, each with
+// its line; what depends on a failed part is not reported again.
+TEST(CaseFile, IndependentProblemsAreCollected) {
+  std::string text = read_text(kGood);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  replace("end_time = 2.0e-5", "end_time = 2.0e-5\nthreads = 4"); // [run]: unknown key
+  replace("density = 2700", "density = -1");                      // [[phase]]
+  replace("k = 8.66e7", "k = 8.66e7\nG = 1.0");                   // [[bond]]: k and G
+  replace("hi = [0.001, 0.021] }", "hi = [0.001] }");             // [[group]] left
+  replace("at = [0.03, 0.01]", "at = [0.03, 0.01, 0.0]");         // [[probe]] middle
+  replace("series_interval = 1.0e-6", "series_interval = 0");     // [output]
+  const auto dir = std::filesystem::path(PMFRAG_TEST_OUT_DIR) / "case_tests";
+  std::filesystem::create_directories(dir);
+  const std::string p = (dir / "six_problems.toml").string();
+  std::ofstream(p) << text;
+  try {
+    pm::read_case_file(p);
+    ADD_FAILURE() << "no error for " << p;
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("6 problems:\n", 0), 0u) << msg;
+    for (const char* needle : {"threads = 4", "density = -1", "[[bond]]", "hi = [0.001] }",
+                               "at = [0.03", "series_interval"})
+      EXPECT_NE(msg.find(p + ":" + std::to_string(line_of(p, needle)) + ":"), std::string::npos)
+          << needle << " (line " << line_of(p, needle) << "):\n"
+          << msg;
+    // The group 'left' was named before its region failed: its boundary and probe are fine.
+    EXPECT_EQ(msg.find("unknown group"), std::string::npos) << msg;
+  }
+
+  // A bad lattice kind: the sections that need the dimension are skipped, the others read.
+  const auto q = variant("kind = \"hex2d\"", "kind = \"square\"", "bad_kind_and_more");
+  std::string more = read_text(q);
+  more.replace(more.find("series_interval = 1.0e-6"), 24, "series_interval = -1");
+  std::ofstream(q) << more;
+  try {
+    pm::read_case_file(q);
+    ADD_FAILURE() << "no error for " << q;
+  } catch (const pm::CaseError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("2 problems:\n", 0), 0u) << msg;
+    EXPECT_NE(msg.find("got 'square'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("series_interval: expected a positive number"), std::string::npos) << msg;
+  }
 }
 
 TEST(CaseFile, ReferencesToUndefinedNamesAreRejected) {
@@ -133,6 +206,31 @@ TEST(CaseFile, BccNeedsANextNearestLaw) {
   text.replace(text.find("thickness = 0.002\n"), 18, "");
   std::ofstream(p) << text;
   expect_error(p, line_of(p, "[[bond]]"), "next-nearest law");
+}
+
+// k = 1e-320 (subnormal) with break = "peak" once ran to exit 0 with a NaN break length: G =
+// k r0^(p+1) / (q-p) underflows to 0, so the law's rest length and peak are 0/0. A normal k
+// whose G underflows (1e-300) is the same defect. Both are case errors at the k line.
+TEST(CaseFile, BondLawOutsideDoublePrecisionIsACaseErrorAtItsKey) {
+  for (const std::string k : {"1e-320", "1e-300"}) {
+    const std::string path = variant("k = 8.66e7", "k = " + k, "tiny_k_" + k);
+    try {
+      (void)pm::make_run_plan(pm::read_case_file(path));
+      ADD_FAILURE() << "k = " << k << " was accepted";
+    } catch (const pm::CaseError& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(path + ":" + std::to_string(line_of(path, "k = " + k)) + ":"),
+                std::string::npos)
+          << msg;
+      EXPECT_NE(msg.find("does not fit in double precision"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("bond type 'rock-rock'"), std::string::npos) << msg;
+    }
+  }
+  // A small but representable stiffness still builds, with a finite peak break length.
+  const pm::RunPlan plan =
+      pm::make_run_plan(pm::read_case_file(variant("k = 8.66e7", "k = 1e-3", "small_k")));
+  const double b = plan.simulation->model().classes.classes[1].break_length;
+  EXPECT_NEAR(b, 0.002 * std::pow(2.0, 1.0 / 7), 1e-12);
 }
 
 TEST(CaseFile, MissingFileIsReported) {
