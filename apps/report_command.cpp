@@ -84,21 +84,24 @@ void check_directory(const std::string& dir) {
                               "nor a run file NAME.h5 (written by pmfrag run) to report");
 }
 
-// Every run file of a plain run directory is read whole before rendering, so a damaged one
-// is refused (exit 4, naming the dataset) instead of half-drawn by the renderer. Checkpoints
-// and other HDF5 files are left to the renderer, which skips them.
-void verify_run_files(const std::string& dir) {
-  std::error_code ec;
-  if (fs::exists(fs::path(dir) / "summary.json", ec))
-    return;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    if (e.path().extension() != ".h5")
-      continue;
-    const std::string path = e.path().string();
-    const std::string tag = pm::hdf5_format_tag(path);
-    if (tag == "pmfrag-run")
+// The run file given, or every run file of a plain run directory, is read whole before
+// rendering, so a damaged one is refused (exit 4, naming the dataset) instead of half-drawn
+// by the renderer. Checkpoints and other HDF5 files are left to the renderer.
+void verify_run_files(const std::string& target) {
+  const auto verify = [](const std::string& path) {
+    if (pm::hdf5_format_tag(path) == "pmfrag-run")
       pm::verify_run_file(path);
+  };
+  std::error_code ec;
+  if (fs::is_regular_file(target, ec)) { // report RUN.h5
+    verify(target);
+    return;
   }
+  if (fs::exists(fs::path(target) / "summary.json", ec))
+    return;
+  for (const auto& e : fs::directory_iterator(target, ec))
+    if (e.path().extension() == ".h5")
+      verify(e.path().string());
 }
 
 } // namespace
