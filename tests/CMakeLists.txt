@@ -89,7 +89,7 @@ if(PMFRAG_SYSTEM_PYTHON)
            COMMAND ${PMFRAG_SYSTEM_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/corruption_trial.py
                    $<TARGET_FILE:pmfrag> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/test_scratch/corruption_trial
-                   --checkpoints 8 --run-files 8 --report-every 4)
+                   --checkpoints 8 --run-files 8 --report-every 2)
   set_tests_properties(robustness.corruption_trial PROPERTIES TIMEOUT 600
                        ENVIRONMENT "OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
   # The contract from the writer's side: summary.json written by validation::write_summary.
