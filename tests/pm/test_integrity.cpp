@@ -479,7 +479,8 @@ TEST(Integrity, EveryPathReaderRefusesFifosAndDirectories) {
       std::string log;
       const int code = exit_code(spawn(args, dir / "log.txt", &log, 20));
       EXPECT_EQ(code, 4) << args[0] << " " << path << ": " << log;
-      EXPECT_TRUE(has(log, "must be a regular file")) << log;
+      // (fragments names a folder in its own words first)
+      EXPECT_TRUE(has(log, "must be a regular file") || has(log, "is a directory")) << log;
     }
   }
   try {
