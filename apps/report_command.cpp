@@ -94,7 +94,13 @@ void verify_run_files(const std::string& target) {
   };
   std::error_code ec;
   if (fs::is_regular_file(target, ec)) { // report RUN.h5
-    verify(target);
+    try {
+      if (pm::hdf5_format_tag(target) != "pmfrag-run")
+        return;
+    } catch (const pm::OutputError&) {
+      return; // not HDF5 at all: the renderer refuses it as "not a pmfrag run file" (exit 4)
+    }
+    pm::verify_run_file(target);
     return;
   }
   if (fs::exists(fs::path(target) / "summary.json", ec))
