@@ -135,6 +135,10 @@ if(PMFRAG_BUILD_FEM)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
     validation/test_waves.cpp validation/test_static_equilibrium.cpp validation/test_elastic_test.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
+  # `validate static`: PM vs FEM on a case's own specimen (plate with a hole, two phases,
+  # a deliberate mismatch, refusal).
+  pmfrag_add_test(test_static_validation SOURCES validation/test_static_validation.cpp
+    LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
   pmfrag_add_test(test_strength SOURCES validation/test_strength.cpp
     LIBS pmfrag::validation nlohmann_json::nlohmann_json PREFIX "validation.")
   target_compile_options(test_validation PRIVATE ${PMFRAG_EIGEN_AVX512_WORKAROUND})

@@ -20,6 +20,8 @@ add_library(validation
   validate_cli.cpp
   wave_validation.cpp
   static_equilibrium.cpp
+  static_validation.cpp
+  validate_static_cli.cpp
 )
 add_library(pmfrag::validation ALIAS validation)
 target_include_directories(validation PUBLIC ${PROJECT_SOURCE_DIR})

@@ -116,6 +116,10 @@ void write_summary(const std::string& dir, const ReportRecord& r) {
                       {"unit", f.unit},
                       {"group", f.group}});
   j["fields"] = fields;
+  ordered_json tables = ordered_json::array();
+  for (const Table& t : r.tables)
+    tables.push_back({{"name", t.name}, {"title", t.title}, {"file", t.file}, {"group", t.group}});
+  j["tables"] = tables;
   ordered_json runs = ordered_json::array();
   for (const RunPicture& p : r.runs) {
     ordered_json e = {{"label", p.label}, {"file", p.file}, {"group", p.group}};

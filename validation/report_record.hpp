@@ -44,6 +44,14 @@ struct Field {
   std::string group;
 };
 
+// A CSV file shown as a table (text cells allowed), e.g. the reactions of every group.
+struct Table {
+  std::string name;
+  std::string title;
+  std::string file; // CSV relative to the directory: a header line, then rows
+  std::string group;
+};
+
 // A run file (HDF5, doc/output.md) to picture: snapshot of the last frame (or at `time`).
 struct RunPicture {
   std::string label;
@@ -62,6 +70,7 @@ struct ReportRecord {
   std::vector<std::string> notes;
   std::vector<Series> series;
   std::vector<Field> fields;
+  std::vector<Table> tables;
   std::vector<RunPicture> runs;
   std::string result_toml;        // e.g. the calibrated [[bond]] fragment
   std::vector<std::string> files; // every other file written (HDF5, CSV), relative names

@@ -157,11 +157,24 @@ StaticResult solve_static(const pm::Model& model, const pm::State& state,
   out.round_off_floor = 4.0 * std::numeric_limits<double>::epsilon() * term *
                         std::sqrt(double(std::max<long>(nf, 1)));
 
+  const bool loaded = !options.external_force.empty();
+  if (loaded && options.external_force.size() != std::size_t(ndof))
+    throw pm::ModelError("static equilibrium: external_force has " +
+                         std::to_string(options.external_force.size()) + " entries, expected " +
+                         std::to_string(ndof));
+  double load_norm = 0;
+  for (double f : options.external_force)
+    load_norm += f * f;
+  load_norm = std::sqrt(load_norm);
+
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
   bool analysed = false;
   bridge::BondSystem sys;
   for (int it = 0;; ++it) {
     sys = bridge::assemble_bond_system(state.slots, model.classes, dim, n, X, u, true);
+    if (loaded)
+      for (long d = 0; d < ndof; ++d)
+        sys.force[d] += options.external_force[std::size_t(d)];
     Eigen::VectorXd R(nf);
     double fp2 = 0;
     for (long d = 0; d < ndof; ++d) {
@@ -172,14 +185,15 @@ StaticResult solve_static(const pm::Model& model, const pm::State& state,
     }
     out.residual = R.norm();
     out.reaction_norm = std::sqrt(fp2);
+    const double reference = std::max(out.reaction_norm, load_norm);
     out.residual_history.push_back(out.residual);
     if (!std::isfinite(out.residual))
       throw pm::InstabilityError("static equilibrium: non-finite residual at Newton step " +
                                  std::to_string(it));
-    if (out.residual <= options.rtol * out.reaction_norm || out.residual <= options.atol ||
+    if (out.residual <= options.rtol * reference || out.residual <= options.atol ||
         out.residual <= out.round_off_floor ||
         (it > 1 && out.residual > 0.5 * out.residual_history[std::size_t(it - 1)] &&
-         out.residual <= 1e-8 * out.reaction_norm)) {
+         out.residual <= 1e-8 * reference)) {
       out.converged = true;
       break;
     }

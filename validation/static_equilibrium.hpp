@@ -43,6 +43,9 @@ struct StaticOptions {
   std::size_t direct_max_dofs_3d = 6000; // 3-D (fill-in grows much faster); above: CG
   double cg_tolerance = 1e-12;           // relative, for the CG path
   bool pin_rigid_modes = true;
+  // Applied loads per dof (dim * i + c) [N], added to the bond forces; empty: none. The
+  // convergence reference is then the larger of |reactions| and |loads|.
+  std::vector<double> external_force;
 };
 
 struct StaticResult {

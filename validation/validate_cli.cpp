@@ -6,6 +6,7 @@
 #include "bridge/case_targets.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
+#include "validation/validate_static_cli.hpp"
 #include "validation/wave_validation.hpp"
 
 namespace validation {
@@ -109,7 +110,9 @@ int run_validate_command(const std::vector<std::string>& args, std::ostream& out
     }
     if (args[0] == "waves")
       return run_waves(args, out, err);
-    throw pm::UsageError("validate: unknown workflow '" + args[0] + "' (expected waves)");
+    if (args[0] == "static")
+      return run_validate_static(args, out, err);
+    throw pm::UsageError("validate: unknown workflow '" + args[0] + "' (expected waves or static)");
   } catch (const pm::UsageError& e) {
     err << "pmfrag validate: " << e.what() << "\n" << kValidateUsage;
     return e.exit_code();

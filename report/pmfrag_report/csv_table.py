@@ -37,3 +37,29 @@ def columns(path, names):
         raise ReportError(f"{path}: no column {', '.join(repr(m) for m in missing)} "
                           f"(columns: {', '.join(cols)})")
     return cols
+
+
+def read_text_table(path, max_rows=1000):
+    """A CSV shown as a table: (header, rows of strings), numbers re-printed to 6 digits."""
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        raise ReportError(f"cannot read {path}: {e.strerror}") from None
+    if not rows:
+        raise ReportError(f"{path}: empty CSV file")
+    header = [h.strip() for h in rows[0]]
+    out = []
+    for line, r in enumerate(rows[1:max_rows + 1], start=2):
+        if not r or not any(c.strip() for c in r):
+            continue
+        if len(r) != len(header):
+            raise ReportError(f"{path}:{line}: {len(r)} values for {len(header)} columns")
+        cells = []
+        for v in r:
+            try:
+                cells.append(f"{float(v):.6g}")
+            except ValueError:
+                cells.append(v)
+        out.append(cells)
+    return header, out

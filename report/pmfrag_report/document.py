@@ -5,6 +5,7 @@ import os
 import platform
 import urllib.parse
 
+from . import csv_table
 from . import figures as fig_mod
 from . import run_pictures
 from .errors import ReportError
@@ -30,6 +31,7 @@ class Document:
         self.checks = None      # list of check dicts, or None when the kind has no checks
         self.run_facts = []     # [(label, [(name, value)])]
         self.groups = {}        # group name -> [figure dicts], in first-use order
+        self.tables = []        # [(title, header, rows)]: CSV tables (e.g. reactions)
         self.limits, self.notes = [], []
         self.result_toml = ""
         self.inputs = []        # [(file, text)]
@@ -90,6 +92,11 @@ def from_summary(rec, directory, report_dir, figs):
         f = _try(doc, f"field {fl['name']}", lambda fl=fl: fig_mod.field_figure(figs, directory, fl))
         if f:
             doc.add_figures(fl["group"], [f])
+    for t in rec["tables"]:
+        tab = _try(doc, f"table {t['name']}", lambda t=t: csv_table.read_text_table(
+            os.path.join(directory, t["file"])))
+        if tab:
+            doc.tables.append((t["title"] or t["name"], tab[0], tab[1]))
     for r in rec["runs"]:
         path = os.path.join(directory, r["file"])
         if not os.path.exists(path):
@@ -97,7 +104,8 @@ def from_summary(rec, directory, report_dir, figs):
             continue
         _run_pictures(doc, figs, path, r["label"], r["time"], r["group"], all_frames=False)
     doc.set_files(["summary.json"] + rec["files"] + [s["file"] for s in rec["series"]]
-                  + [f["file"] for f in rec["fields"]] + [r["file"] for r in rec["runs"]])
+                  + [f["file"] for f in rec["fields"]] + [t["file"] for t in rec["tables"]]
+                  + [r["file"] for r in rec["runs"]])
     for name, _, exists in doc.files:
         if not exists:
             doc.problems.append(f"file {name} named by summary.json does not exist")

@@ -71,6 +71,8 @@ def render(doc):
         h.append('<div class="problems"><b>Problems while rendering this report:</b><ul>'
                  + "".join(f"<li>{escape(p)}</li>" for p in doc.problems) + "</ul></div>")
     h += ['<h2 id="verdict">Verdict</h2>', _checks(doc.checks)]
+    for title, header, rows in doc.tables:
+        h += [f"<h3>{escape(title)}</h3>", _table(rows, header)]
     for label, rows in doc.run_facts:
         h += [f"<h3>Run {escape(label)}</h3>", _table(rows)]
     for group, figs in doc.groups.items():

@@ -39,6 +39,8 @@ def render(doc):
                       "pass" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
                     ["quantity", "value", "reference", "unit", "error", "tolerance", "result",
                      "note"]) + [""]
+    for title, header, rows in doc.tables:
+        m += [f"### {title}", ""] + _table(rows, header) + [""]
     for label, rows in doc.run_facts:
         m += [f"### Run {label}", ""] + _table(rows, ["", ""]) + [""]
     for group, figs in doc.groups.items():

@@ -62,7 +62,7 @@ def load_summary(path):
         "notes": [str(s) for s in _list(j, "notes", path)],
         "result_toml": _str(j, "result_toml"),
         "files": [str(s) for s in _list(j, "files", path)],
-        "checks": [], "series": [], "fields": [], "runs": [],
+        "checks": [], "series": [], "fields": [], "tables": [], "runs": [],
     }
     for k, c in enumerate(_list(j, "checks", path)):
         w = f"{path}: checks[{k}]"
@@ -91,6 +91,12 @@ def load_summary(path):
             "name": _str(fl, "name", f"field{k}"), "title": _str(fl, "title"),
             "file": _str(fl, "file"), "columns": [str(c) for c in _list(fl, "columns", w)],
             "unit": _str(fl, "unit"), "group": _str(fl, "group")})
+    for k, t in enumerate(_list(j, "tables", path)):
+        w = f"{path}: tables[{k}]"
+        if not t.get("file"):
+            raise ReportError(f"{w}: needs 'file'")
+        rec["tables"].append({"name": _str(t, "name", f"table{k}"), "title": _str(t, "title"),
+                              "file": _str(t, "file"), "group": _str(t, "group")})
     for k, r in enumerate(_list(j, "runs", path)):
         w = f"{path}: runs[{k}]"
         if not r.get("file"):

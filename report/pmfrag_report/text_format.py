@@ -17,4 +17,5 @@ def verdict_line(checks):
 
 def kind_title(kind):
     return {"calibration": "Calibration", "wave_validation": "Wave validation",
+            "static_validation": "Static validation",
             "run": "Run"}.get(kind, kind.replace("_", " ").capitalize() or "Report")

@@ -96,6 +96,8 @@ def make(d, run_file=None):
     write_csv(os.path.join(d, "stress_3d.csv"), ["x", "y", "z", "s_yy"], zip(x3, y3, z3, s_yy))
     spec = ("# renderer fixture: analytic curves, not a calibration\n[lattice]\nkind = \"hex2d\"\n"
             f"r0 = {A}\nthickness = {T}\n[target]\nE = {E:.6g}\nnu = 0.3333\n")
+    with open(os.path.join(d, "reactions.csv"), "w") as f:  # a text table (group names)
+        f.write("group,component,pm_N,fem_N\ntop,y,1000.5,1000\nbottom,y,-1000.5,-1000\n")
     files = ["stress_strain.csv", "dispersion.csv", "convergence.csv", "displacement.csv",
              "stress_3d.csv"]
     runs = []
@@ -144,6 +146,10 @@ def make(d, run_file=None):
              "unit": "m", "group": "elastic"},
             {"name": "stress_3d", "title": "sigma_yy of a block under its own weight (3-D)",
              "file": "stress_3d.csv", "columns": ["s_yy"], "unit": "Pa", "group": "elastic"},
+        ],
+        "tables": [
+            {"name": "reactions", "title": "Reactions of the grips [N]", "file": "reactions.csv",
+             "group": "elastic"},
         ],
         "runs": runs,
         "result_toml": f"[[bond]]\nphases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = {K_BOND:.6g}\n",

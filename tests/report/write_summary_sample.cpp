@@ -7,6 +7,7 @@
 //   report_summary_sample DIR [RUN_FILE]   (RUN_FILE: a run file in DIR to picture)
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -71,6 +72,11 @@ int main(int argc, char** argv) {
   f.unit = "-";
   f.group = "fields";
   r.fields.push_back(f);
+  {
+    std::ofstream table(std::filesystem::path(dir) / "reactions.csv");
+    table << "group,component,pm_N,fem_N\ntop,y,1000.5,1000\nbottom,y,-1000.5,-1000\n";
+  }
+  r.tables.push_back({"reactions", "Reactions", "reactions.csv", "tables"});
   r.files = {"size_effect.csv", "strain_field.csv"};
   if (argc == 3) {
     validation::RunPicture p;

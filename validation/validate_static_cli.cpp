@@ -1,0 +1,140 @@
+#include "validation/validate_static_cli.hpp"
+
+#include <iomanip>
+#include <iostream>
+
+#include "bridge/case_targets.hpp"
+#include "pm/errors.hpp"
+#include "pm/run/option_values.hpp"
+#include "validation/static_validation.hpp"
+
+namespace validation {
+
+const char* const kValidateStaticUsage =
+    "usage: pmfrag validate static CASE.toml [--out DIR] [--strain EPS] [--boundary-layer L]\n"
+    "                              [--l2-tolerance X] [--max-tolerance X]\n"
+    "                              [--reaction-tolerance X] [--kt-tolerance X] [--threads N]\n"
+    "                              [--mesh-size H] [--degree 1|2] [--fem-modulus-factor F]\n"
+    "  PM against the FEM on the case's own specimen at small strain: the case's loads made\n"
+    "  static (a velocity gives a displacement direction, a force its value) and scaled to\n"
+    "  the nominal strain EPS; PM in static equilibrium (Newton on the bond laws), the FEM\n"
+    "  (deal.II) on the same outline, phases and groups. Displacements at the particle sites\n"
+    "  (relative L2 and max, all and beyond the boundary layer), every group's reactions,\n"
+    "  the stress concentration of a plate with a central round hole against Heywood's\n"
+    "  finite-width formula; DIR/static_sites.csv, static_reactions.csv,\n"
+    "  static_ligament.csv and DIR/summary.json for `pmfrag report` (doc/validation.md).\n"
+    "  Exit 0 when every check passes, 8 when one fails. DIR defaults to NAME_static.\n"
+    "  --strain EPS          nominal strain of the scaled loads (default 1e-4)\n"
+    "  --boundary-layer L    [r0] sites nearer the boundary count only in 'all' (default 5)\n"
+    "  --l2-tolerance X      relative L2 beyond the boundary layer (default 0.02)\n"
+    "  --max-tolerance X     relative max beyond the boundary layer (default 0.05)\n"
+    "  --reaction-tolerance X  per group and component, PM vs FEM (default 0.02)\n"
+    "  --kt-tolerance X      K_tn vs Heywood and PM vs FEM (default 0.03)\n"
+    "  --mesh-size H         FEM element size [m] (default r0)  --degree  FEM order (default 2)\n"
+    "  --fem-modulus-factor F  multiply every FEM modulus by F: a deliberate mismatch\n";
+
+namespace {
+
+int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  StaticValidationOptions opt;
+  std::string case_path;
+  bool out_given = false;
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
+    auto positive = [&](const char* what) {
+      const double v = pm::option_number(a, value());
+      if (!(v > 0))
+        throw pm::UsageError(std::string("validate static: ") + what + " must be positive");
+      return v;
+    };
+    if (a == "--help" || a == "-h") {
+      out << kValidateStaticUsage;
+      return pm::kExitOk;
+    } else if (a == "--out") {
+      opt.out_dir = value(), out_given = true;
+    } else if (a == "--threads") {
+      opt.threads = pm::option_thread_count(a, value());
+    } else if (a == "--strain") {
+      opt.strain = positive("--strain");
+    } else if (a == "--boundary-layer") {
+      opt.boundary_layer_r0 = pm::option_number(a, value());
+      if (!(opt.boundary_layer_r0 >= 0))
+        throw pm::UsageError("validate static: --boundary-layer must be >= 0 (in r0)");
+    } else if (a == "--l2-tolerance") {
+      opt.l2_tolerance = positive("--l2-tolerance");
+    } else if (a == "--max-tolerance") {
+      opt.max_tolerance = positive("--max-tolerance");
+    } else if (a == "--reaction-tolerance") {
+      opt.reaction_tolerance = positive("--reaction-tolerance");
+    } else if (a == "--kt-tolerance") {
+      opt.kt_tolerance = positive("--kt-tolerance");
+    } else if (a == "--mesh-size") {
+      opt.fem_mesh_size = positive("--mesh-size");
+    } else if (a == "--degree") {
+      const double d = pm::option_number(a, value());
+      if (d != 1 && d != 2)
+        throw pm::UsageError("validate static: --degree must be 1 or 2");
+      opt.fem_degree = static_cast<unsigned>(d);
+    } else if (a == "--fem-modulus-factor") {
+      opt.fem_modulus_factor = positive("--fem-modulus-factor");
+    } else if (!a.empty() && a[0] == '-') {
+      throw pm::UsageError("validate static: unknown option '" + a + "'");
+    } else if (case_path.empty()) {
+      case_path = a;
+    } else {
+      throw pm::UsageError("validate static: more than one case file given");
+    }
+  }
+  if (case_path.empty())
+    throw pm::UsageError("validate static: no case file given");
+  const pm::CaseFile cf = bridge::read_resolved_case(case_path);
+  if (!out_given)
+    opt.out_dir = cf.name + "_static";
+  const StaticValidationResult r = run_static_validation(cf, opt, err);
+  const double r0 = cf.model.specimen.r0;
+  out << std::setprecision(5) << "pmfrag validate static: case '" << cf.name << "' (" << cf.path
+      << ")\n  strain " << opt.strain << " (load scale " << r.scale << "), boundary layer "
+      << opt.boundary_layer_r0 << " r0\n  PM " << r.particles << " particles, Newton "
+      << r.newton_iterations << " steps, " << r.pm_wall_s << " s;  FEM " << r.fem_dofs << " DoFs, "
+      << r.fem_wall_s << " s;  total " << r.total_wall_s << " s\n";
+  out << "  displacement PM vs FEM: all " << r.all.points << " sites L2 " << r.all.l2 << ", max "
+      << r.all.max << ";  beyond the layer " << r.interior.points << " sites L2 " << r.interior.l2
+      << ", max " << r.interior.max << "\n";
+  const char* ax[3] = {"x", "y", "z"};
+  for (const GroupReaction& g : r.reactions)
+    for (int c = 0; c < r.dim; ++c)
+      if (g.components[std::size_t(c)])
+        out << "  " << (g.support ? "reaction " : "force    ") << g.group << " F" << ax[c]
+            << ": PM " << g.pm[std::size_t(c)] << " N, FEM " << g.fem[std::size_t(c)] << " N\n";
+  if (r.hole && r.hole->heywood)
+    out << "  hole: d/W = " << r.hole->d / r.hole->W << " (a = " << r.hole->a / r0
+        << " r0), K_tn PM " << r.hole->kt_pm << ", FEM " << r.hole->kt_fem << ", Heywood "
+        << r.hole->kt_heywood << ", Howland " << r.hole->kt_howland << "\n";
+  else if (r.hole)
+    out << "  hole: no finite-width comparison: " << r.hole->reason << "\n";
+  int passed = 0;
+  for (const Check& c : r.record.checks) {
+    passed += c.pass;
+    out << "  " << (c.pass ? "pass " : "FAIL ") << c.quantity << ": " << c.value << " vs "
+        << c.reference << " " << c.unit << ", error " << c.error << " (tolerance " << c.tolerance
+        << ")\n";
+  }
+  out << "  " << passed << " of " << r.record.checks.size() << " checks pass; files in "
+      << opt.out_dir << "\n";
+  return passed == int(r.record.checks.size()) ? pm::kExitOk : pm::kExitChecksFailed;
+}
+
+} // namespace
+
+int run_validate_static(const std::vector<std::string>& args, std::ostream& out,
+                        std::ostream& err) {
+  try {
+    return run(args, out, err);
+  } catch (const pm::UsageError& e) { // this workflow's usage, not the waves one
+    err << "pmfrag validate: " << e.what() << "\n" << kValidateStaticUsage;
+    return e.exit_code();
+  }
+}
+
+} // namespace validation
