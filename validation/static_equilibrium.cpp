@@ -133,6 +133,21 @@ StaticResult solve_static(const pm::Model& model, const pm::State& state,
       ++out.pinned;
     }
 
+  if (!options.initial_u.empty()) {
+    if (options.initial_u.size() != std::size_t(ndof))
+      throw pm::ModelError("static equilibrium: initial_u has " +
+                           std::to_string(options.initial_u.size()) + " entries, expected " +
+                           std::to_string(ndof));
+    double shift[3] = {0, 0, 0};
+    bool shifted[3] = {false, false, false};
+    for (long d = 0; d < ndof; ++d)
+      if (out.prescribed[std::size_t(d)] == 2 && !shifted[d % dim])
+        shift[d % dim] = options.initial_u[std::size_t(d)], shifted[d % dim] = true;
+    for (long d = 0; d < ndof; ++d)
+      if (out.prescribed[std::size_t(d)] == 0)
+        u[d] = options.initial_u[std::size_t(d)] - shift[d % dim];
+  }
+
   std::vector<long> map(std::size_t(ndof), -1);
   long nf = 0;
   for (long d = 0; d < ndof; ++d)

@@ -46,6 +46,9 @@ struct StaticOptions {
   // Applied loads per dof (dim * i + c) [N], added to the bond forces; empty: none. The
   // convergence reference is then the larger of |reactions| and |loads|.
   std::vector<double> external_force;
+  // Start of the free components per dof [m] (e.g. a linear solution); empty: zero. Shifted
+  // per component so that the translation pins keep u = 0.
+  std::vector<double> initial_u;
 };
 
 struct StaticResult {

@@ -411,6 +411,7 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
   t0 = Clock::now();
   std::vector<PrescribedDisplacement> pres;
   StaticOptions sopt;
+  sopt.initial_u = res.u_fem; // the linear FEM solution: Newton starts close
   for (const Load& l : loads) {
     if (l.support) {
       const pm::Vec3 u{res.scale * l.value[0], res.scale * l.value[1], res.scale * l.value[2]};
@@ -670,6 +671,7 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
           hc.kt_heywood = heywood_ktn(hc.d / hc.W);
           hc.kt_howland = howland_ktn(hc.d / hc.W);
           hc.kt_heywood_pm = heywood_ktn(2 * hc.a_pm / hc.W);
+          hc.kt_howland_pm = howland_ktn(2 * hc.a_pm / hc.W);
           hc.r = r, hc.s_pm = spm, hc.s_fem = sfem;
         }
       }
@@ -709,21 +711,23 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
                                             "sum of the support forces on the group"));
   }
   const std::string hey_note =
-      "Heywood's finite-width formula K_tn = 2 + (1 - d/W)^3 (net section, infinitely long "
-      "strip; Heywood 1952, in Roark's Formulas); it lies within 1.5 % of Howland's series "
-      "solution for d/W <= 0.5 (Peterson's fit). K_tn from the ligament stresses extrapolated "
-      "to the hole edge (fit of c0 + c1 (a/r)^2 + c2 (a/r)^4 over the ligament sites beyond the "
-      "boundary layer)";
+      "finite-width reference: Howland's series solution for a central hole in a strip under "
+      "remote tension, as Peterson's fit K_tn = 2 + 0.284 (1 - d/W) - 0.600 (1 - d/W)^2 + "
+      "1.32 (1 - d/W)^3 (net section; Pilkey & Pilkey, Peterson's Stress Concentration "
+      "Factors, chart 4.1; 3.004 at d/W -> 0, Kirsch's 3.0); Heywood's 2 + (1 - d/W)^3 "
+      "(Roark's) lies within 1.5 % of it for d/W <= 0.5. K_tn from the ligament stresses "
+      "beyond the boundary layer, extrapolated to the hole edge (fit of c0 + c1 (a/r)^2 + "
+      "c2 (a/r)^4)";
   if (res.hole && res.hole->heywood) {
     const HoleConcentration& hc = *res.hole;
     rec.checks.push_back(
-        relative_check("K_tn PM vs Heywood (lattice d/W = " + fmt(2 * hc.a_pm / hc.W, 4) + ")",
-                       hc.kt_pm, hc.kt_heywood_pm, "-", opt.kt_tolerance,
+        relative_check("K_tn PM vs Howland (lattice d/W = " + fmt(2 * hc.a_pm / hc.W, 4) + ")",
+                       hc.kt_pm, hc.kt_howland_pm, "-", opt.kt_tolerance,
                        hey_note + "; the lattice's hole edge a_PM = " + fmt(hc.a_pm / r0, 4) +
                            " r0 (midway between the "
                            "first kept and the removed site on the ligament)"));
-    rec.checks.push_back(relative_check("K_tn FEM vs Heywood (d/W = " + fmt(hc.d / hc.W, 3) + ")",
-                                        hc.kt_fem, hc.kt_heywood, "-", opt.kt_tolerance, hey_note));
+    rec.checks.push_back(relative_check("K_tn FEM vs Howland (d/W = " + fmt(hc.d / hc.W, 3) + ")",
+                                        hc.kt_fem, hc.kt_howland, "-", opt.kt_tolerance, hey_note));
     rec.checks.push_back(relative_check("K_tn PM vs FEM", hc.kt_pm, hc.kt_fem, "-",
                                         opt.kt_tolerance, "the same fit on the same sites"));
     rec.notes.push_back(
@@ -911,7 +915,7 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
                                   "Stress along the load on the ligament over sigma_net; "
                                   "K_tn PM " +
                                       fmt(hc.kt_pm, 4) + ", FEM " + fmt(hc.kt_fem, 4) +
-                                      ", Heywood " + fmt(hc.kt_heywood, 4),
+                                      ", Howland " + fmt(hc.kt_howland, 4),
                                   "static_ligament.csv",
                                   "r_over_a",
                                   {"pm_over_sigma_net", "fem_over_sigma_net", "kirsch_infinite"},

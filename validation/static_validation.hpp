@@ -27,15 +27,15 @@
 // particles; FEM: on the group's DoFs), component by component;
 // for a rectangular plate with one round central hole loaded along an axis, the stress
 // concentration K_tn = sigma_max / sigma_net (sigma_net = F / ((W - d) t), F the mean grip
-// reaction) of PM and FEM against Heywood's finite-width formula K_tn = 2 + (1 - d/W)^3
-// (doc/validation.md states its accuracy). sigma_max: the normal stress along the load at the
-// hole's edge on the ligament, from a least-squares fit of c0 + c1 (a/r)^2 + c2 (a/r)^4 (the
-// form of Kirsch's solution) to the site stresses on the ligament from the boundary layer
-// (a + layer; the lattice's surface rows are softer than the continuum) to
-// a + max(a/2, layer + 10 r0), evaluated at the edge: r = a for the FEM, r = a_PM for PM, the
-// lattice's own edge midway between the first kept site and the removed one before it (a + ~r0/2;
-// the PM's d/W and sigma_net use it too); PM site stress: the virial of the site's bonds over its
-// volume,
+// reaction) of PM and FEM against the finite-width solution of Howland (Peterson's fit,
+// howland_ktn; Heywood's simpler 2 + (1 - d/W)^3 is reported beside it; doc/validation.md).
+// sigma_max: the normal stress along the load at the hole's edge on the ligament, from a
+// least-squares fit of c0 + c1 (a/r)^2 + c2 (a/r)^4 (the form of Kirsch's solution) to the site
+// stresses on the ligament from the boundary layer (a + layer; the lattice's surface rows are
+// softer than the continuum) to a + max(a/2, layer + 10 r0), evaluated at the edge: r = a for the
+// FEM, r = a_PM for PM, the lattice's own edge midway between the first kept site and the removed
+// one before it (a + ~r0/2; the PM's d/W and sigma_net use it too); PM site stress: the virial of
+// the site's bonds over its volume,
 //   sigma_i = (1 / (2 V)) sum_j T_ij r_ij n_ij n_ij^T,   V = site area x thickness (2-D),
 // the FEM's at the same sites.
 #pragma once
@@ -60,9 +60,9 @@ struct StaticValidationOptions {
   double l2_tolerance = 0.02;       // relative L2 beyond the boundary layer
   double max_tolerance = 0.05;      // relative max beyond the boundary layer
   double reaction_tolerance = 0.02; // per group and component, PM vs FEM
-  double kt_tolerance = 0.03;       // K_tn vs Heywood and PM vs FEM
+  double kt_tolerance = 0.03;       // K_tn vs Howland (finite width) and PM vs FEM
   double fem_mesh_size = 0;         // FEM element size [m]; 0: r0
-  unsigned fem_degree = 2;          // FEM order (Q2: the hole-edge stress converges faster)
+  unsigned fem_degree = 1;          // FEM order
   double fem_modulus_factor = 1;    // multiplies every FEM modulus: a deliberate mismatch
 };
 
@@ -87,10 +87,10 @@ struct HoleConcentration {
   double sigma_net_pm = 0, sigma_net_fem = 0; // [Pa]
   double kt_pm = 0, kt_fem = 0;               // K_tn measured
   double kt_heywood = 0, kt_howland = 0;      // Heywood; Peterson's fit of Howland's solution
-  double a_pm = 0, r_first = 0;  // the lattice's hole edge on the ligament; first kept site [m]
-  double kt_heywood_pm = 0;      // Heywood at the lattice's d/W = 2 a_pm / W
-  double fit_lo = 0, fit_hi = 0; // ligament fit range [m] from the hole centre
-  double edge_site_pm = 0, edge_site_fem = 0; // stress at the site nearest the edge [Pa]
+  double a_pm = 0, r_first = 0; // the lattice's hole edge on the ligament; first kept site [m]
+  double kt_heywood_pm = 0, kt_howland_pm = 0; // Heywood at the lattice's d/W = 2 a_pm / W
+  double fit_lo = 0, fit_hi = 0;               // ligament fit range [m] from the hole centre
+  double edge_site_pm = 0, edge_site_fem = 0;  // stress at the site nearest the edge [Pa]
   std::size_t ligament_sites = 0;
   std::vector<double> r, s_pm, s_fem; // ligament sites: distance from the hole centre [m],
                                       // stress along the load [Pa]

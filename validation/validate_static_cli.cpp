@@ -20,7 +20,7 @@ const char* const kValidateStaticUsage =
     "  the nominal strain EPS; PM in static equilibrium (Newton on the bond laws), the FEM\n"
     "  (deal.II) on the same outline, phases and groups. Displacements at the particle sites\n"
     "  (relative L2 and max, all and beyond the boundary layer), every group's reactions,\n"
-    "  the stress concentration of a plate with a central round hole against Heywood's\n"
+    "  the stress concentration of a plate with a central round hole against Howland's\n"
     "  finite-width formula; DIR/static_sites.csv, static_reactions.csv,\n"
     "  static_ligament.csv and DIR/summary.json for `pmfrag report` (doc/validation.md).\n"
     "  Exit 0 when every check passes, 8 when one fails. DIR defaults to NAME_static.\n"
@@ -29,8 +29,8 @@ const char* const kValidateStaticUsage =
     "  --l2-tolerance X      relative L2 beyond the boundary layer (default 0.02)\n"
     "  --max-tolerance X     relative max beyond the boundary layer (default 0.05)\n"
     "  --reaction-tolerance X  per group and component, PM vs FEM (default 0.02)\n"
-    "  --kt-tolerance X      K_tn vs Heywood and PM vs FEM (default 0.03)\n"
-    "  --mesh-size H         FEM element size [m] (default r0)  --degree  FEM order (default 2)\n"
+    "  --kt-tolerance X      K_tn vs Howland and PM vs FEM (default 0.03)\n"
+    "  --mesh-size H         FEM element size [m] (default r0)  --degree  FEM order (default 1)\n"
     "  --fem-modulus-factor F  multiply every FEM modulus by F: a deliberate mismatch\n";
 
 namespace {
