@@ -132,7 +132,10 @@ FemComparison compare_with_fem(const ElasticTestResult& test, double boundary_la
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < dim; ++d)
       dvec[long(dim) * long(i) + d] = out.u_pm[i][std::size_t(d)] - out.u_fem[i][std::size_t(d)];
-  const Eigen::VectorXd coef = B.colPivHouseholderQr().solve(dvec);
+  // Row-major: libgmsh has its own ColPivHouseholderQR<MatrixXd>, which the executable's
+  // -march=native copy would replace (static_validation.cpp).
+  using QrMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::VectorXd coef = QrMatrix(B).colPivHouseholderQr().solve(dvec);
   const Eigen::VectorXd rigid = B * coef;
   for (std::size_t i = 0; i < n; ++i)
     for (int d = 0; d < dim; ++d)

@@ -82,7 +82,10 @@ std::vector<long> rigid_mode_pins(const pm::Particles& p, int dim,
     for (std::size_t f = 0; f < free_dofs.size(); ++f)
       Zt(long(k), long(f)) = z[free_dofs[f]];
   }
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Zt);
+  // Row-major: libgmsh instantiates ColPivHouseholderQR<MatrixXd> too, and the executable's
+  // -march=native copy of that symbol would be interposed on gmsh's (static_validation.cpp).
+  using QrMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  Eigen::ColPivHouseholderQR<QrMatrix> qr(Zt);
   std::vector<long> pins;
   for (long k = 0; k < qr.rank(); ++k)
     pins.push_back(free_dofs[std::size_t(qr.colsPermutation().indices()[k])]);

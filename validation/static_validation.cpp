@@ -25,6 +25,11 @@
 namespace validation {
 namespace {
 
+// Row-major on purpose: libgmsh instantiates ColPivHouseholderQR<MatrixXd> too, and the
+// executable's -march=native copy of that symbol would be interposed on gmsh's (a crash in
+// gmsh's meshing of curved outlines) until the mesher hides it.
+using QrMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -165,7 +170,7 @@ double edge_value(const std::vector<double>& r, const std::vector<double>& s, do
     A(long(k), 0) = 1, A(long(k), 1) = q, A(long(k), 2) = q * q;
     b[long(k)] = s[k];
   }
-  const Eigen::VectorXd c = A.colPivHouseholderQr().solve(b);
+  const Eigen::VectorXd c = QrMatrix(A).colPivHouseholderQr().solve(b);
   return c.sum();
 }
 
@@ -448,7 +453,7 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
       Eigen::VectorXd d(long(res.X.size()));
       for (std::size_t k = 0; k < res.X.size(); ++k)
         d[long(k)] = res.u_pm[k] - res.u_fem[k];
-      const Eigen::VectorXd coef = Z.colPivHouseholderQr().solve(d);
+      const Eigen::VectorXd coef = QrMatrix(Z).colPivHouseholderQr().solve(d);
       const Eigen::VectorXd rigid = Z * coef;
       for (std::size_t k = 0; k < res.X.size(); ++k)
         res.u_pm[k] -= rigid[long(k)];
