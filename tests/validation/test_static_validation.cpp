@@ -208,7 +208,8 @@ TEST(StaticValidation, TwoPhaseSpecimenMatchesFem) {
 TEST(StaticValidation, DeliberateMismatchFailsTheVerdict) {
   Plate p;
   p.W_r0 = 60;
-  p.rows = 121; // no hole: gmsh 4.8 crashes on this one until the mesher fix (doc/validation.md)
+  p.rows = 121;
+  // no hole: at a = 10 r0 the lattice hole is too coarse for the 1 % reaction assertion
   const std::string path = write_case("mismatch", plate_case(p));
   const pm::CaseFile cf = bridge::read_resolved_case(path);
   StaticValidationOptions opt;
