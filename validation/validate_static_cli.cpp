@@ -3,7 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
-#include "bridge/case_targets.hpp"
+#include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
 #include "validation/static_validation.hpp"
@@ -88,7 +88,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   }
   if (case_path.empty())
     throw pm::UsageError("validate static: no case file given");
-  const pm::CaseFile cf = bridge::read_resolved_case(case_path);
+  const pm::CaseFile cf = pm::open_case_file(case_path);
   if (!out_given)
     opt.out_dir = cf.name + "_static";
   const StaticValidationResult r = run_static_validation(cf, opt, err);

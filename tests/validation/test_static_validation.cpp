@@ -12,7 +12,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "bridge/case_targets.hpp"
+#include "open/open_case.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 #include "validation/static_validation.hpp"
@@ -211,7 +211,7 @@ TEST(StaticValidation, DeliberateMismatchFailsTheVerdict) {
   p.rows = 121;
   // no hole: at a = 10 r0 the lattice hole is too coarse for the 1 % reaction assertion
   const std::string path = write_case("mismatch", plate_case(p));
-  const pm::CaseFile cf = bridge::read_resolved_case(path);
+  const pm::CaseFile cf = pm::open_case_file(path);
   StaticValidationOptions opt;
   opt.fem_modulus_factor = 1.1;
   std::ostringstream log;
@@ -246,7 +246,7 @@ TEST(StaticValidation, DeliberateMismatchFailsTheVerdict) {
 
 TEST(StaticValidation, RefusesACaseWithNoStaticLoad) {
   const std::string path = std::string(PMFRAG_SOURCE_DIR) + "/cases/drop_weight_hex.toml";
-  const pm::CaseFile cf = bridge::read_resolved_case(path);
+  const pm::CaseFile cf = pm::open_case_file(path);
   std::ostringstream log;
   try {
     run_static_validation(cf, {}, log);
