@@ -45,7 +45,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     auto positive = [&](const char* what) {
       const double v = pm::option_number(a, value());
       if (!(v > 0))
-        throw pm::UsageError(std::string("validate static: ") + what + " must be positive");
+        throw pm::UsageError(std::string(what) + " must be positive");
       return v;
     };
     if (a == "--help" || a == "-h") {
@@ -60,7 +60,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } else if (a == "--boundary-layer") {
       opt.boundary_layer_r0 = pm::option_number(a, value());
       if (!(opt.boundary_layer_r0 >= 0))
-        throw pm::UsageError("validate static: --boundary-layer must be >= 0 (in r0)");
+        throw pm::UsageError("--boundary-layer must be >= 0 (in r0)");
     } else if (a == "--l2-tolerance") {
       opt.l2_tolerance = positive("--l2-tolerance");
     } else if (a == "--max-tolerance") {
@@ -74,20 +74,20 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } else if (a == "--degree") {
       const double d = pm::option_number(a, value());
       if (d != 1 && d != 2)
-        throw pm::UsageError("validate static: --degree must be 1 or 2");
+        throw pm::UsageError("--degree must be 1 or 2");
       opt.fem_degree = static_cast<unsigned>(d);
     } else if (a == "--fem-modulus-factor") {
       opt.fem_modulus_factor = positive("--fem-modulus-factor");
     } else if (!a.empty() && a[0] == '-') {
-      throw pm::UsageError("validate static: unknown option '" + a + "'");
+      throw pm::UsageError("unknown option '" + a + "'");
     } else if (case_path.empty()) {
       case_path = a;
     } else {
-      throw pm::UsageError("validate static: more than one case file given");
+      throw pm::UsageError("more than one case file given");
     }
   }
   if (case_path.empty())
-    throw pm::UsageError("validate static: no case file given");
+    throw pm::UsageError("no case file given");
   const pm::CaseFile cf = pm::open_case_file(case_path);
   if (!out_given)
     opt.out_dir = cf.name + "_static";
@@ -129,12 +129,7 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
 
 int run_validate_static(const std::vector<std::string>& args, std::ostream& out,
                         std::ostream& err) {
-  try {
-    return run(args, out, err);
-  } catch (const pm::UsageError& e) { // this workflow's usage, not the waves one
-    err << "pmfrag validate: " << e.what() << "\n" << kValidateStaticUsage;
-    return e.exit_code();
-  }
+  return run(args, out, err); // usage errors go up: the caller points at this --help
 }
 
 } // namespace validation

@@ -264,9 +264,8 @@ TEST(StaticValidation, RefusesACaseWithNoStaticLoad) {
   std::ostringstream ho, he;
   EXPECT_EQ(run_validate_command({"static", "--help"}, ho, he), pm::kExitOk);
   EXPECT_NE(ho.str().find("validate static CASE.toml"), std::string::npos);
-  std::ostringstream uo, ue;
-  EXPECT_EQ(run_validate_command({"static", path, "--bogus"}, uo, ue), pm::kExitUsage);
-  EXPECT_NE(ue.str().find("validate static CASE.toml"), std::string::npos) << ue.str();
+  std::ostringstream uo, ue; // usage errors go to the caller, which points at the help
+  EXPECT_THROW(run_validate_command({"static", path, "--bogus"}, uo, ue), pm::UsageError);
 }
 
 } // namespace
