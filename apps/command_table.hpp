@@ -84,8 +84,19 @@ inline const std::vector<CommandUsage>& command_table() {
       histories, P/S arrivals against the analytic speeds, the PM-FEM L2 difference before
       the first reflection, the lattice dispersion; CSVs and DIR/summary.json
       (doc/validation.md; `pmfrag validate --help` lists the options).
+  pmfrag validate static CASE.toml [--out DIR] [--strain EPS] [--boundary-layer L] [...]
+      PM against the FEM on the case's own specimen at small strain: displacements at the
+      sites, every group's reactions, a plate with a hole's stress concentration against the
+      finite-width solution; CSVs and DIR/summary.json (doc/validation.md;
+      `pmfrag validate static --help` lists the options).
 )",
        {},
+       true},
+      {"validate static",
+       "",
+       {"--out", "--threads", "--strain", "--boundary-layer", "--l2-tolerance", "--max-tolerance",
+        "--reaction-tolerance", "--kt-tolerance", "--mesh-size", "--degree",
+        "--fem-modulus-factor"},
        true},
       {"validate waves",
        "",

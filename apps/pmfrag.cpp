@@ -23,6 +23,7 @@
 #include "fem_reference/fem_cli.hpp"
 #include "validation/calibrate_command.hpp"
 #include "validation/validate_cli.hpp"
+#include "validation/validate_static_cli.hpp"
 #endif
 #include "pm/errors.hpp"
 #include "pm/output/checkpoint_file.hpp"
@@ -82,7 +83,7 @@ std::string command_usage(const pmfrag_app::CommandUsage& c) {
   if (family == "fem")
     options = fem::kFemUsage;
   if (family == "validate")
-    options = validation::kValidateUsage;
+    options = mode == "static" ? validation::kValidateStaticUsage : validation::kValidateUsage;
 #else
   if (c.needs_fem)
     text += "      (this pmfrag was built without the FEM reference: PMFRAG_BUILD_FEM=OFF)\n";

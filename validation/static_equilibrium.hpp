@@ -43,6 +43,12 @@ struct StaticOptions {
   std::size_t direct_max_dofs_3d = 6000; // 3-D (fill-in grows much faster); above: CG
   double cg_tolerance = 1e-12;           // relative, for the CG path
   bool pin_rigid_modes = true;
+  // Applied loads per dof (dim * i + c) [N], added to the bond forces; empty: none. The
+  // convergence reference is then the larger of |reactions| and |loads|.
+  std::vector<double> external_force;
+  // Start of the free components per dof [m] (e.g. a linear solution); empty: zero. Shifted
+  // per component so that the translation pins keep u = 0.
+  std::vector<double> initial_u;
 };
 
 struct StaticResult {

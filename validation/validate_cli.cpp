@@ -6,6 +6,7 @@
 #include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
+#include "validation/validate_static_cli.hpp"
 #include "validation/wave_validation.hpp"
 
 namespace validation {
@@ -104,14 +105,16 @@ int run_validate_command(const std::vector<std::string>& args, std::ostream& out
                          std::ostream& err) {
   try {
     if (args.empty())
-      throw pm::UsageError("needs a workflow (waves)");
+      throw pm::UsageError("needs a workflow (waves or static)");
     if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       out << kValidateUsage;
       return pm::kExitOk;
     }
     if (args[0] == "waves")
       return run_waves(args, out, err);
-    throw pm::UsageError("unknown workflow '" + args[0] + "' (expected waves)");
+    if (args[0] == "static")
+      return run_validate_static(args, out, err);
+    throw pm::UsageError("unknown workflow '" + args[0] + "' (expected waves or static)");
   } catch (const pm::UsageError&) {
     throw; // the caller points at `pmfrag validate --help`
   } catch (const pm::Error& e) {
