@@ -44,3 +44,14 @@ add_library(fem_case
 add_library(pmfrag::fem_case ALIAS fem_case)
 target_link_libraries(fem_case PUBLIC fem_reference pmfrag::pm pmfrag::bridge_case
                       PRIVATE pmfrag_options hdf5::hdf5)
+
+# Every program that links the FEM links libgmsh, whose own copies of Eigen's templates
+# (ColPivHouseholderQR, built for generic x86-64, 16-byte alignment) are default-visibility
+# weak symbols. ld then exports the executable's copies of the same templates (built with
+# -march=native: AVX-512, 64-byte aligned allocations) and the dynamic linker binds gmsh's
+# calls to them, so gmsh frees with one allocator what the other allocated: the heap
+# corruption (signal 11, "double free or corruption") that gmsh::model::mesh::generate ended
+# with on any curved outline. Keeping Eigen's symbols out of the executable's dynamic table
+# lets libgmsh use its own.
+target_link_options(fem_reference INTERFACE
+  "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/hide_eigen.map")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 
 #include "bridge/cauchy_born.hpp"
 #include "bridge/elastic_constants.hpp"
@@ -29,6 +30,25 @@ std::vector<Polygon> to_polygons(const pm::Outline2D& outline) {
     out.push_back(std::move(q));
   }
   return out;
+}
+
+// u(t) = int_0^t v. A velocity given as the integral of a tabulated acceleration (an
+// `acceleration` boundary) cannot be integrated again by TimeFunction, so it is sampled at
+// kSamples + 1 uniform times over [0, end_time] and its piecewise-linear interpolant is
+// integrated exactly: v is piecewise quadratic and continuous, so the error is
+// O((end_time / kSamples)^2 max|a'|) relative, about 1e-9 here; beyond end_time v is held.
+pm::TimeFunction displacement_of(const pm::TimeFunction& v, double end_time) {
+  try {
+    return pm::TimeFunction::integral_of(v, 0.0);
+  } catch (const std::invalid_argument&) {
+    constexpr int kSamples = 20000;
+    std::vector<double> t(kSamples + 1), y(kSamples + 1);
+    for (int k = 0; k <= kSamples; ++k) {
+      t[std::size_t(k)] = end_time * k / kSamples;
+      y[std::size_t(k)] = v(t[std::size_t(k)]);
+    }
+    return pm::TimeFunction::integral_of(pm::TimeFunction::table(t, y), 0.0);
+  }
 }
 
 // The constants of one phase: its own (phase, phase) bond type read by the bridge.
@@ -159,7 +179,7 @@ CaseProblem case_problem(const pm::CaseFile& cf, const CaseOptions& options) {
     for (int k = 0; k < 3; ++k) {
       d.components[k] = k < dim && (c.mask >> k) & 1u;
       if (d.components[k])
-        u[k] = pm::TimeFunction::integral_of(c.velocity[k], 0.0);
+        u[k] = displacement_of(c.velocity[k], cf.end_time);
     }
     d.displacement = [u](const Point&, double t) { return Vector{u[0](t), u[1](t), u[2](t)}; };
     p.dirichlet.push_back(std::move(d));

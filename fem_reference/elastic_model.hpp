@@ -19,6 +19,7 @@ struct MeshStats {
   std::size_t cells = 0, vertices = 0, dofs = 0;
   std::size_t constrained_dofs = 0;
   double h_min = 0, h_max = 0;          // smallest / largest cell diameter [m]
+  unsigned mesher_levels = 0;           // gmsh meshed at 2^levels h, refined globally (MeshSpec)
   std::vector<std::size_t> group_faces; // faces (or nodes) selected per group, in order
 };
 

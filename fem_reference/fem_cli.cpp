@@ -140,6 +140,9 @@ int run(const Options& o, std::ostream& out, std::ostream& err) {
         << ", thickness " << cp.problem.thickness << " m";
   out << ", Q" << ms.degree << ", " << ms.cells << " cells, " << ms.dofs << " DoFs ("
       << ms.constrained_dofs << " prescribed), h " << ms.h_min << " .. " << ms.h_max << " m\n";
+  if (ms.mesher_levels > 0)
+    out << "  gmsh meshed at " << (1u << ms.mesher_levels) << " x the element size, then "
+        << ms.mesher_levels << " automatic global refinement(s)\n";
   for (const auto& n : cp.material_notes)
     out << "  material " << n << "\n";
   for (std::size_t g = 0; g < model->group_names().size(); ++g)

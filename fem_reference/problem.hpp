@@ -52,8 +52,13 @@ struct MeshSpec {
   std::vector<Polygon> polygons;
   std::vector<std::vector<Polygon>> inclusions; // outlines whose edges the mesh must follow
   double h = 0;                                 // target element size for gmsh [m]
-  std::string path;                             // MshFile
-  unsigned refine = 0;                          // global refinements after generation
+  // Polygons: gmsh meshes at most about this many quadrilaterals (area / h^2); a finer h is
+  // reached by meshing at 2^k h and k extra global refinements, boundary and interface
+  // vertices projected onto the outline (gmsh's quad recombination is far slower than
+  // deal.II's refinement). 0: no limit.
+  std::size_t max_mesher_cells = 20000;
+  std::string path;    // MshFile
+  unsigned refine = 0; // global refinements after generation
 };
 
 // Boundary and load data are functions of position [m] and time [s].

@@ -147,6 +147,15 @@ template <int dim> void Model<dim>::select_groups() {
           mark[i] = true;
           ++selected;
         }
+    // A region narrower than the elements (a pin one particle wide between two face centres)
+    // holds the nodes within half the largest element of it: a reach that shrinks with the
+    // mesh, so the held set tends to the region's own.
+    if (selected == 0 && group.select == Group::Select::Faces)
+      for (global_dof_index i = 0; i < dof_.n_dofs(); ++i)
+        if (group.contains(to_fem<dim>(support_[i]), 0.5 * stats_.h_max)) {
+          mark[i] = true;
+          ++selected;
+        }
     for (global_dof_index i = 0; i < dof_.n_dofs(); ++i)
       if (mark[i])
         group_dofs_[g].push_back(i);

@@ -84,6 +84,7 @@ private:
   Problem problem_;
   Discretisation disc_;
   dealii::Triangulation<dim> tria_;
+  unsigned coarse_levels_ = 0; // refinements that replace a finer gmsh mesh (make_mesh)
   std::unique_ptr<dealii::MappingQ<dim>> mapping_;
   std::unique_ptr<dealii::FESystem<dim>> fe_;
   dealii::DoFHandler<dim> dof_;
