@@ -233,9 +233,34 @@ template <int dim> void Model<dim>::make_mesh() {
           (std::filesystem::temp_directory_path() /
            ("pmfrag_fem_" + std::to_string(::getpid()) + "_" + std::to_string(serial++) + ".msh"))
               .string();
-      mesh_polygons(m, h, path);
-      read_msh(tria_, path);
-      std::remove(path.c_str());
+      // A feature narrower than the elements (a sliver between nearly tangent holes, a hole
+      // a hair from an edge) can make gmsh fail or return a zero-area quadrilateral; halve
+      // the size and try again, up to three times.
+      std::string why;
+      for (int attempt = 0;; ++attempt) {
+        try {
+          tria_.clear();
+          mesh_polygons(m, h, path);
+          read_msh(tria_, path);
+          std::remove(path.c_str());
+          break;
+        } catch (const pm::ModelError& e) {
+          std::remove(path.c_str());
+          const std::string msg = e.what();
+          why += (why.empty() ? "" : "; ") + ("at h = " + std::to_string(h) + " m: ") +
+                 (msg.find("cell_measure") != std::string::npos
+                      ? std::string("gmsh returned a zero-area element")
+                      : msg.substr(0, 300));
+          if (attempt == 3)
+            throw pm::ModelError("fem mesh: the specimen outline could not be meshed (" + why +
+                                 "); a feature of the shape is probably narrower than "
+                                 "gmsh can resolve (nearly tangent holes, a hole a hair from "
+                                 "an edge)");
+          if (coarse_levels_ > 0)
+            --coarse_levels_;
+          h /= 2;
+        }
+      }
     }
     break;
   }

@@ -130,6 +130,9 @@ if(PMFRAG_BUILD_FEM)
   pmfrag_add_test(test_fem SOURCES fem/test_fem_static.cpp fem/test_fem_dynamic.cpp
     LIBS pmfrag::fem PREFIX "fem.")
   pmfrag_add_test(test_fem_cli SOURCES fem/test_fem_cli.cpp LIBS pmfrag::fem_case PREFIX "fem.")
+  # Every shipped case and 200 seeded CSG specimens mesh or give a clear error (forked).
+  pmfrag_add_test(test_fem_shapes SOURCES fem/test_fem_shapes.cpp LIBS pmfrag::fem_case
+    PREFIX "fem.")
   # The workflows that use pm, bridge and the FEM together (validation/).
   find_package(nlohmann_json 3.10 REQUIRED)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
