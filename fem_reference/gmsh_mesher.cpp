@@ -83,11 +83,15 @@ struct Builder {
         return true;
     return false;
   }
+  // Splines only for body rings: a periodic spline inclusion fragmented with the body was
+  // seen to leave overlapping surfaces (mesh area above the outline's), so interfaces stay
+  // polylines.
+  bool splines = true;
   int add_loop(const Ring& ring) const {
     std::vector<int> points;
     for (const auto& v : ring)
       points.push_back(gmsh::model::occ::addPoint(v[0], v[1], 0.0));
-    if (smooth_closed(ring) && !shares_vertex(ring)) {
+    if (splines && smooth_closed(ring) && !shares_vertex(ring)) {
       points.push_back(points.front()); // same first and last point: a periodic spline
       return gmsh::model::occ::addCurveLoop({gmsh::model::occ::addSpline(points)});
     }
@@ -138,6 +142,7 @@ void mesh_here(const MeshSpec& spec, double h, const std::string& msh_path) {
     }
   auto body = b.add_polygons(spec.polygons);
   std::vector<std::pair<int, int>> tools;
+  b.splines = false;
   for (const auto& inc : spec.inclusions) {
     auto s = b.add_polygons(inc);
     tools.insert(tools.end(), s.begin(), s.end());
