@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <cstdio>
 #include <filesystem>
@@ -289,6 +290,43 @@ template <int dim> void Model<dim>::make_mesh() {
       dealii::GridGenerator::create_triangulation_with_removed_cells(tria_, remove, kept);
       tria_.clear();
       tria_.copy_triangulation(kept);
+    }
+  }
+  // A piece joined to the rest by no face (an island cut off by holes tangent to each other
+  // or to an edge, a staircase in 3-D) has rigid modes nothing holds: K is singular. Refuse
+  // it with the pieces named rather than let the solver fail.
+  {
+    std::map<typename dealii::Triangulation<dim>::active_cell_iterator, unsigned> piece;
+    std::vector<std::pair<double, dealii::Point<dim>>> pieces; // area, a centre
+    for (const auto& start : tria_.active_cell_iterators()) {
+      if (piece.count(start))
+        continue;
+      const unsigned id = unsigned(pieces.size());
+      pieces.push_back({0.0, start->center()});
+      std::vector<typename dealii::Triangulation<dim>::active_cell_iterator> stack{start};
+      piece[start] = id;
+      while (!stack.empty()) {
+        const auto c = stack.back();
+        stack.pop_back();
+        pieces[id].first += c->measure();
+        for (unsigned f = 0; f < c->n_faces(); ++f)
+          if (!c->at_boundary(f) && piece.emplace(c->neighbor(f), id).second)
+            stack.push_back(c->neighbor(f));
+      }
+    }
+    if (pieces.size() > 1) {
+      std::string list;
+      for (std::size_t k = 0; k < pieces.size() && k < 5; ++k) {
+        list +=
+            (k ? "; " : "") + std::string("measure ") + std::to_string(pieces[k].first) + " near (";
+        for (int d = 0; d < dim; ++d)
+          list += (d ? ", " : "") + std::to_string(pieces[k].second[d]);
+        list += ")";
+      }
+      throw pm::ModelError("fem mesh: the specimen falls into " + std::to_string(pieces.size()) +
+                           " pieces joined by no element face (" + list +
+                           "); a piece cut off by holes that touch each other or an edge "
+                           "cannot be held in a continuum: separate or merge those holes");
     }
   }
   if constexpr (dim == 2)

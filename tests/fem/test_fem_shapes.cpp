@@ -451,3 +451,12 @@ components = ["x"]
     }
   }
 }
+
+// Two disc voids 1e-7 m apart, both tangent to the top edge, cut off an island: before, the
+// static solve ended with signal 11 (apply_boundary_values) or an UMFPACK "singular" exit 6.
+TEST(FemShapes, AnIslandCutOffByTangentHolesIsAClearModelError) {
+  const Outcome o = solve_in_child(PMFRAG_TEST_DATA_DIR "/fem/tangent_island.toml", 0.0);
+  EXPECT_FALSE(o.signaled) << "signal " << o.signal;
+  EXPECT_EQ(o.code, pm::kExitCase) << o.message;
+  EXPECT_NE(o.message.find("falls into 2 pieces"), std::string::npos) << o.message;
+}
