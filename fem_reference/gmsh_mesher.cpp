@@ -147,14 +147,12 @@ void mesh_here(const MeshSpec& spec, double h, const std::string& msh_path) {
     auto s = b.add_polygons(inc);
     tools.insert(tools.end(), s.begin(), s.end());
   }
+  std::vector<std::pair<int, int>> all = body;
   if (!tools.empty()) {
-    std::vector<std::pair<int, int>> out;
     std::vector<std::vector<std::pair<int, int>>> out_map;
-    gmsh::model::occ::fragment(body, tools, out, out_map);
+    gmsh::model::occ::fragment(body, tools, all, out_map);
   }
   gmsh::model::occ::synchronize();
-  std::vector<std::pair<int, int>> all;
-  gmsh::model::getEntities(all, 2);
   std::vector<int> tags;
   for (const auto& [d, t] : all)
     tags.push_back(t);
