@@ -70,6 +70,16 @@ bool smooth_closed(const Ring& r) {
   return true;
 }
 
+Ring counter_clockwise(const Ring& r) {
+  double twice_area = 0; // shoelace, > 0 for counter-clockwise
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const auto& a = r[i];
+    const auto& b = r[(i + 1) % r.size()];
+    twice_area += a[0] * b[1] - b[0] * a[1];
+  }
+  return twice_area >= 0 ? r : Ring(r.rbegin(), r.rend());
+}
+
 struct Builder {
   std::map<P2, int> rings_of_vertex; // how many rings carry each vertex (shared: > 1)
 
@@ -87,7 +97,11 @@ struct Builder {
   // seen to leave overlapping surfaces (mesh area above the outline's), so interfaces stay
   // polylines.
   bool splines = true;
-  int add_loop(const Ring& ring) const {
+  int add_loop(const Ring& given) const {
+    // Every ring counter-clockwise. Boost.Geometry's outlines are clockwise; OCC took a
+    // clockwise outer ring with its holes as a surface whose holes added area, and its
+    // fragment with the inclusions then returned the body uncut (inclusions overlapping it).
+    const Ring ring = counter_clockwise(given);
     std::vector<int> points;
     for (const auto& v : ring)
       points.push_back(gmsh::model::occ::addPoint(v[0], v[1], 0.0));
@@ -129,6 +143,10 @@ void mesh_here(const MeshSpec& spec, double h, const std::string& msh_path) {
   gmsh::option::setNumber("General.NumThreads", 1);
   gmsh::model::add("specimen");
   Builder b;
+  // With inclusions every ring stays a polyline, so the fragment meets only straight edges
+  // (conservative: the uncut-body failure came from the ring orientation, see add_loop;
+  // spline holes beside inclusions were not tested after that fix).
+  b.splines = spec.inclusions.empty();
   for (const auto& p : spec.polygons) {
     b.count(p.outer);
     for (const auto& r : p.holes)
@@ -174,6 +192,9 @@ void mesh_here(const MeshSpec& spec, double h, const std::string& msh_path) {
   gmsh::option::setNumber("Mesh.SubdivisionAlgorithm", 1);   // all quadrilaterals
   gmsh::option::setNumber("Mesh.MshFileVersion", 2.2);
   gmsh::model::mesh::generate(2);
+  // Nodes that coincide on an interface (an inclusion's outline met by the body's mesh)
+  // become one, so the phases share their interface nodes.
+  gmsh::model::mesh::removeDuplicateNodes();
   gmsh::write(msh_path);
   gmsh::finalize();
 }
