@@ -278,7 +278,7 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
   // ---- the FEM of the same case with the unscaled static loads
   auto t0 = Clock::now();
   fem::CaseOptions copt;
-  copt.mesh_size = opt.fem_mesh_size > 0 ? opt.fem_mesh_size : r0;
+  copt.mesh_size = opt.fem_mesh_size > 0 ? opt.fem_mesh_size : 2 * r0;
   fem::CaseProblem cp = fem::case_problem(cf, copt);
   fem::Problem& prob = cp.problem;
   res.material_notes = cp.material_notes;

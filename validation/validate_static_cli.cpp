@@ -30,7 +30,7 @@ const char* const kValidateStaticUsage =
     "  --max-tolerance X     relative max beyond the boundary layer (default 0.05)\n"
     "  --reaction-tolerance X  per group and component, PM vs FEM (default 0.02)\n"
     "  --kt-tolerance X      K_tn vs Howland and PM vs FEM (default 0.03)\n"
-    "  --mesh-size H         FEM element size [m] (default r0)  --degree  FEM order (default 1)\n"
+    "  --mesh-size H         FEM element size [m] (default 2 r0)  --degree  FEM order (default 2)\n"
     "  --fem-modulus-factor F  multiply every FEM modulus by F: a deliberate mismatch\n";
 
 namespace {

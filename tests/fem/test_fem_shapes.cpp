@@ -17,9 +17,9 @@
 #include <random>
 #include <sstream>
 
-#include "bridge/case_targets.hpp"
 #include "fem_reference/case_adapter.hpp"
 #include "fem_reference/elastic_model.hpp"
+#include "open/open_case.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/errors.hpp"
 
@@ -47,8 +47,7 @@ Outcome solve_in_child(const std::string& path, double mesh_size) {
     std::string msg;
     int code = 0;
     try {
-      pm::CaseFile cf = pm::read_case_file(path);
-      bridge::resolve_bond_targets(cf);
+      pm::CaseFile cf = pm::open_case_file(path);
       fem::CaseOptions opt;
       opt.mesh_size = mesh_size;
       fem::CaseProblem cp = fem::case_problem(cf, opt);
@@ -336,7 +335,7 @@ TEST(FemShapes, TwoHundredSeededCsgSpecimensMeshOrGiveAClearError) {
 // (R_top / (W t)). Heywood's finite-width form of Kirsch's 3: Kt = (2 + (1 - d/W)^3) /
 // (1 - d/W) = 3.140 for d/W = 0.2 (Howland's series for the infinite strip: 3.14).
 TEST(FemShapes, PlateWithHoleConvergesToTheFiniteWidthKirschFactor) {
-  const double W = 0.1, L = 0.3, r = 0.01, t = 0.002, x0 = 0.05, y0 = 0.15;
+  const double W = 0.1, r = 0.01, t = 0.002, x0 = 0.05, y0 = 0.15; // plate 0.3 m long
   const std::string path = scratch("plate_hole.toml");
   {
     std::ofstream c(path);
@@ -397,8 +396,7 @@ type = "fixed"
 components = ["x"]
 )";
   }
-  pm::CaseFile cf = pm::read_case_file(path);
-  bridge::resolve_bond_targets(cf);
+  pm::CaseFile cf = pm::open_case_file(path);
   fem::CaseOptions opt;
   opt.mesh_size = 0.01; // r: the coarsest mesh has a few elements around the hole
   const fem::CaseProblem cp = fem::case_problem(cf, opt);

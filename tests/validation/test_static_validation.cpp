@@ -32,14 +32,14 @@ std::string num(double v) {
 }
 
 // A hex2d plate W x (rows - 1) row spacing, bottom row held in y, top row pulled in y, an
-// optional round hole (a polygon of nv vertices, radius a) about the centre site and an
-// optional second phase.
+// optional round hole (a disc void of radius a, or a polygon of hole_vertices vertices) about
+// the centre site and an optional second phase.
 struct Plate {
   double W_r0 = 120;
   int rows = 277;
   double hole_r0 = 0;
-  int hole_vertices = 96;
-  std::string extra; // more TOML (inclusions, bonds)
+  int hole_vertices = 0; // 0: a disc
+  std::string extra;     // more TOML (inclusions, bonds)
   std::string top_load = "type = \"velocity\"\nvy = 1.0\n";
 };
 
@@ -55,7 +55,10 @@ std::string plate_case(const Plate& p) {
     << p.extra
     << "[specimen]\nphase = \"steel\"\nshape = { type = \"rectangle\", lo = [0, 0], hi = ["
     << num(W) << ", " << num(H + 1e-9) << "] }\n"; // the top row kept whatever the rounding
-  if (p.hole_r0 > 0) {
+  if (p.hole_r0 > 0 && p.hole_vertices == 0) {
+    s << "[[specimen.void]]\nshape = { type = \"disc\", center = [" << num(cx) << ", " << num(cy)
+      << "], radius = " << num(p.hole_r0 * kR0) << " }\n";
+  } else if (p.hole_r0 > 0) {
     s << "[[specimen.void]]\nshape = { type = \"polygon\", vertices = [";
     for (int k = 0; k < p.hole_vertices; ++k) {
       const double t = 2 * std::numbers::pi * k / p.hole_vertices;
