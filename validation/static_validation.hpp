@@ -63,9 +63,9 @@ struct StaticValidationOptions {
   double kt_tolerance = 0.03;       // K_tn vs Howland (finite width) and PM vs FEM
   // Q2 at h = 2 r0 costs the DoFs of Q1 at h = r0 and resolves a hole's stress concentration
   // 4x better (plate_hole_hex: K_tn 0.25 % from Howland's against 1.1 %).
-  double fem_mesh_size = 0;         // FEM element size [m]; 0: 2 r0
-  unsigned fem_degree = 2;          // FEM order
-  double fem_modulus_factor = 1;    // multiplies every FEM modulus: a deliberate mismatch
+  double fem_mesh_size = 0;      // FEM element size [m]; 0: 2 r0
+  unsigned fem_degree = 2;       // FEM order
+  double fem_modulus_factor = 1; // multiplies every FEM modulus: a deliberate mismatch
 };
 
 struct SiteError {

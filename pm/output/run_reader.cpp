@@ -319,19 +319,37 @@ std::vector<BreakEvent> RunReader::break_events() const {
   h5::Handle group = h5::open_group(h5_->file.get(), run_layout::breaks, path_);
   const hid_t g = group.get();
   const std::string f = path_ + ":" + run_layout::breaks;
-  const auto time = read_1d<double>(g, "time", -1, f);
-  const long long k = static_cast<long long>(time.size());
-  const auto step = read_1d<std::uint64_t>(g, "step", k, f);
-  const auto i = read_1d<std::uint32_t>(g, "i", k, f);
-  const auto j = read_1d<std::uint32_t>(g, "j", k, f);
-  const auto slot = read_1d<std::uint32_t>(g, "slot", k, f);
-  const auto bond_class = read_1d<std::uint8_t>(g, "class", k, f);
-  const auto stretch = read_1d<double>(g, "stretch", k, f);
-  const auto energy = read_1d<double>(g, "energy", k, f);
+  // The columns are extended one after another, so a run killed inside a flush can leave
+  // them of unequal lengths: the events they all hold are the flushed ones, the rest is the
+  // torn tail (dropped, as an interrupted frame is). A closed run has no tail to excuse.
+  auto time = read_1d<double>(g, "time", -1, f);
+  auto step = read_1d<std::uint64_t>(g, "step", -1, f);
+  auto i = read_1d<std::uint32_t>(g, "i", -1, f);
+  auto j = read_1d<std::uint32_t>(g, "j", -1, f);
+  auto slot = read_1d<std::uint32_t>(g, "slot", -1, f);
+  auto bond_class = read_1d<std::uint8_t>(g, "class", -1, f);
+  auto stretch = read_1d<double>(g, "stretch", -1, f);
+  auto energy = read_1d<double>(g, "energy", -1, f);
   std::vector<hsize_t> dims;
   const auto midpoint = h5::read_numeric<double>(g, "midpoint", 2, dims, f);
-  expect_shape(dims, {hsize_t(k), 3}, f, "midpoint");
-  std::vector<BreakEvent> events(time.size());
+  if (dims.size() != 2 || dims[1] != 3)
+    malformed(f, "midpoint", "shape " + shape_text(dims) + ", expected (k, 3)");
+  const std::size_t lengths[] = {time.size(),    step.size(),   i.size(),
+                                 j.size(),       slot.size(),   bond_class.size(),
+                                 stretch.size(), energy.size(), std::size_t(dims[0])};
+  const std::size_t k = *std::min_element(std::begin(lengths), std::end(lengths));
+  const bool complete = [&] {
+    h5::Handle meta = h5::open_group(h5_->file.get(), run_layout::meta, path_);
+    return H5Aexists(meta.get(), run_layout::complete_attribute) > 0;
+  }();
+  const char* names[] = {"time",  "step",    "i",      "j",       "slot",
+                         "class", "stretch", "energy", "midpoint"};
+  for (std::size_t c = 0; c < std::size(lengths); ++c)
+    if (complete && lengths[c] != time.size())
+      malformed(f, names[c],
+                "shape (" + std::to_string(lengths[c]) + "), expected (" +
+                    std::to_string(time.size()) + ") as /breaks/time");
+  std::vector<BreakEvent> events(k);
   for (std::size_t e = 0; e < events.size(); ++e) {
     if (!(i[e] < j[e] && j[e] < particle_count_))
       malformed(path_, "/breaks", "event " + std::to_string(e) + " does not have i < j < n");

@@ -262,7 +262,9 @@ struct Tally {
 // Builds the run file and a mid-run checkpoint of tiny_impact once.
 const fs::path& clean_files() {
   static const fs::path dir = [] {
-    const fs::path d = kOut / "clean";
+    // One folder per test process: ctest runs the two damage trials at once, and a shared
+    // folder would have the second run refused by the first's lock.
+    const fs::path d = kOut / ("clean_" + std::to_string(::getpid()));
     fs::remove_all(d);
     fs::create_directories(d);
     std::string log;

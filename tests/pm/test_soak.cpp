@@ -86,7 +86,7 @@ TEST(Soak, StopRestartChainIsBitwiseTheUninterruptedRun) {
 
   std::mt19937 random(12122026);
   std::vector<pm::BreakEvent> chain_events;
-  std::string checkpoint;
+  std::string checkpoint, previous_run_file;
   int stops = 0, segments = 0;
   for (; segments < 12; ++segments) {
     const fs::path dir = kOut / ("segment" + std::to_string(segments));
@@ -106,20 +106,25 @@ TEST(Soak, StopRestartChainIsBitwiseTheUninterruptedRun) {
     const auto events = seg.break_events();
     chain_events.insert(chain_events.end(), events.begin(), events.end());
     if (code == 0) {
-      const pm::FrameRecord last = seg.frame(seg.frames().size() - 1);
+      // A stop that lands on the last step leaves its checkpoint at the end: the restart then
+      // has no step to take and writes no frame; the final frame is the stopped segment's.
+      const pm::RunReader final_file(seg.frames().empty() ? previous_run_file : run_file_in(dir));
+      ASSERT_FALSE(final_file.frames().empty()) << "segment " << segments;
+      const pm::FrameRecord last = final_file.frame(final_file.frames().size() - 1);
       EXPECT_EQ(last.step, whole_last.step);
       for (int d = 0; d < 2; ++d) {
         EXPECT_EQ(last.positions[d], whole_last.positions[d]);
         EXPECT_EQ(last.velocities[d], whole_last.velocities[d]);
       }
       EXPECT_EQ(last.intact_bonds, whole_last.intact_bonds);
-      const pm::SeriesRecord s = seg.series(), w = whole.series();
+      const pm::SeriesRecord s = final_file.series(), w = whole.series();
       ASSERT_GT(s.rows, 0u);
       for (std::size_t c = 0; c < w.columns.size(); ++c)
         EXPECT_EQ(s.at(s.rows - 1, c), w.at(w.rows - 1, c)) << "ledger column " << w.columns[c];
       break;
     }
     ++stops;
+    previous_run_file = run_file_in(dir);
     checkpoint = (dir / "soak_impact.checkpoint.h5").string();
     ASSERT_TRUE(fs::exists(checkpoint)) << read_text(dir / "log.txt");
   }
