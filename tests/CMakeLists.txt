@@ -155,8 +155,9 @@ if(PMFRAG_BUILD_FEM)
     LIBS pmfrag::fem PREFIX "fem.")
   pmfrag_add_test(test_fem_cli SOURCES fem/test_fem_cli.cpp LIBS pmfrag::fem_case PREFIX "fem.")
   # Every shipped case and 200 seeded CSG specimens mesh or give a clear error (forked).
+  # The 200 seeded CSG specimens take about 20 min on 2 shared cores (above ctest's 900 s).
   pmfrag_add_test(test_fem_shapes SOURCES fem/test_fem_shapes.cpp LIBS pmfrag::fem_case pmfrag::open
-    PREFIX "fem.")
+    PREFIX "fem." TIMEOUT 3600)
   # The workflows that use pm, bridge and the FEM together (validation/).
   find_package(nlohmann_json 3.10 REQUIRED)
   pmfrag_add_test(test_validation SOURCES validation/test_report_record.cpp
