@@ -14,13 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return -1;
   const std::string path = fuzz::write_scratch("run.h5", data, size);
   try {
-    pm::RunReader r(path);
-    (void)r.meta();
-    (void)r.lattice();
-    for (std::size_t k = 0; k < r.frames().size(); ++k)
-      (void)r.frame(k);
-    (void)r.break_events();
-    (void)r.series();
+    pm::verify_run_file(path); // every part of the file, as `pmfrag report` reads it
   } catch (const pm::Error&) {
   } catch (const std::exception& e) {
     fuzz::unexpected("fuzz_run_file", e);

@@ -23,6 +23,24 @@ const char* const kValidateUsage =
     "  --fraction F    detector level, fraction of the peak (default 0.5)\n"
     "  --l2-tolerance X  pass limit of the relative L2 (default 0.03)\n";
 
+int print_checks(const ReportRecord& record, std::ostream& out) {
+  int passed = 0;
+  for (const Check& c : record.checks) {
+    passed += c.pass;
+    out << "  " << (c.pass ? "pass " : "FAIL ") << c.quantity << ": " << c.value << " vs "
+        << c.reference << " " << c.unit << ", error " << c.error << " (tolerance " << c.tolerance
+        << ")\n";
+  }
+  return passed;
+}
+
+int print_verdict(int passed, const ReportRecord& record, const std::string& out_dir,
+                  std::ostream& out) {
+  out << "  " << passed << " of " << record.checks.size() << " checks pass; files in " << out_dir
+      << "\n";
+  return passed == int(record.checks.size()) ? pm::kExitOk : pm::kExitChecksFailed;
+}
+
 namespace {
 
 int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -83,20 +101,12 @@ int run_waves(const std::vector<std::string>& args, std::ostream& out, std::ostr
         << std::setw(11) << h.pm_S.arrival.time << "  " << std::setw(11) << h.fem_S.arrival.time
         << "  " << std::setw(7) << h.l2_L << "  " << std::setw(7) << (h.l2_T_valid ? h.l2_T : 0.0)
         << "\n";
-  int passed = 0;
-  for (const Check& c : r.record.checks) {
-    passed += c.pass;
-    out << "  " << (c.pass ? "pass " : "FAIL ") << c.quantity << ": " << c.value << " vs "
-        << c.reference << " " << c.unit << ", error " << c.error << " (tolerance " << c.tolerance
-        << ")\n";
-  }
+  const int passed = print_checks(r.record, out);
   for (const std::string& s : r.record.limits)
     out << "  limit: " << s << "\n";
   for (const std::string& s : r.record.notes)
     out << "  note: " << s << "\n";
-  out << "  " << passed << " of " << r.record.checks.size() << " checks pass; files in "
-      << opt.out_dir << "\n";
-  return passed == int(r.record.checks.size()) ? pm::kExitOk : pm::kExitChecksFailed;
+  return print_verdict(passed, r.record, opt.out_dir, out);
 }
 
 } // namespace

@@ -16,4 +16,15 @@ int run_validate_command(const std::vector<std::string>& args, std::ostream& out
 
 extern const char* const kValidateUsage;
 
+struct ReportRecord;
+
+// One line per check of a validation ("pass"/"FAIL", value, reference, error, tolerance), as
+// `validate waves` and `validate static` print them; returns how many pass.
+int print_checks(const ReportRecord& record, std::ostream& out);
+
+// "N of M checks pass; files in DIR"; returns the exit code: 0 when every check passes, else
+// pm::kExitChecksFailed (8).
+int print_verdict(int passed, const ReportRecord& record, const std::string& out_dir,
+                  std::ostream& out);
+
 } // namespace validation

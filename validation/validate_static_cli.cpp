@@ -1,5 +1,7 @@
 #include "validation/validate_static_cli.hpp"
 
+#include "validation/validate_cli.hpp"
+
 #include <iomanip>
 #include <iostream>
 
@@ -113,16 +115,8 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
         << r.hole->kt_heywood << ", Howland " << r.hole->kt_howland << "\n";
   else if (r.hole)
     out << "  hole: no finite-width comparison: " << r.hole->reason << "\n";
-  int passed = 0;
-  for (const Check& c : r.record.checks) {
-    passed += c.pass;
-    out << "  " << (c.pass ? "pass " : "FAIL ") << c.quantity << ": " << c.value << " vs "
-        << c.reference << " " << c.unit << ", error " << c.error << " (tolerance " << c.tolerance
-        << ")\n";
-  }
-  out << "  " << passed << " of " << r.record.checks.size() << " checks pass; files in "
-      << opt.out_dir << "\n";
-  return passed == int(r.record.checks.size()) ? pm::kExitOk : pm::kExitChecksFailed;
+  const int passed = print_checks(r.record, out);
+  return print_verdict(passed, r.record, opt.out_dir, out);
 }
 
 } // namespace
