@@ -15,6 +15,7 @@ add_library(bridge
   lattice_material.cpp
   md_mapping.cpp
   mixture.cpp
+  network_elasticity.cpp
   stable_step.cpp
   strength.cpp
   sweep.cpp

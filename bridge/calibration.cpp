@@ -117,6 +117,11 @@ Calibration calibrate(const CalibrationTarget& t) {
     c.notes.push_back("k2/k1 = " + num(ratio) + ", nu[100] = " + num(1 / (2 + 3 * ratio)) +
                       ", Zener anisotropy 2 C44/(C11 - C12) = " + num(2 / (3 * ratio)) +
                       (std::abs(ratio - 2.0 / 3.0) < 1e-12 ? " (isotropic)" : ""));
+  } else if (pm::is_random_network(t.lattice)) {
+    throw std::invalid_argument(
+        "the bridge's target calibration (E, sigma_t -> k, break) is for the regular lattices: "
+        "a random network's stiffness and strength depend on its disorder and are measured on "
+        "the built network, not summed over one site; give k and the break rule of its [[bond]]s");
   } else {
     throw std::invalid_argument("cannot calibrate " + pm::to_string(t.lattice) +
                                 ": the nearest-neighbour-only BCC lattice is unstable (C11 = C12)");

@@ -65,13 +65,37 @@ CauchyBornState cauchy_born(const BondSum& s, const Eigen::Matrix3d& E) {
   return st;
 }
 
+// A random network's forward estimate is the isotropic limit of its affine sum
+// (network_elasticity.hpp): lambda = mu = sqrt(3) k / (4 t) in 2-D (the hex lattice's) and
+// 4 k / (5 sqrt(3) r0) in 3-D, with k the bond type's stiffness at rest.
+Eigen::MatrixXd isotropic_network_stiffness(const LatticeMaterial& m) {
+  validate(m);
+  const std::vector<ShellLaw> shells = resolve_shells(m);
+  const double k = shells[0].law.stiffness(shells[0].rest_length);
+  const int dim = pm::lattice_dim(m.lattice);
+  const double lame = dim == 2 ? std::sqrt(3.0) * k / (4.0 * m.thickness)
+                               : 4.0 * k / (5.0 * std::sqrt(3.0) * m.r0);
+  const int n = voigt_size(dim);
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
+  for (int I = 0; I < dim; ++I) {
+    for (int J = 0; J < dim; ++J)
+      C(I, J) = lame;
+    C(I, I) = 3.0 * lame; // lambda + 2 mu
+  }
+  for (int I = dim; I < n; ++I)
+    C(I, I) = lame; // mu
+  return C;
+}
+
 Eigen::MatrixXd elastic_stiffness(const LatticeMaterial& m) {
+  if (pm::is_random_network(m.lattice))
+    return isotropic_network_stiffness(m);
   return cauchy_born(make_bond_sum(m), Eigen::Matrix3d::Zero()).tangent;
 }
 
 Eigen::MatrixXd elastic_stiffness_2d(const LatticeMaterial& m) {
   if (pm::lattice_dim(m.lattice) != 2)
-    throw std::invalid_argument("2-D stiffness is defined for the hex2d lattice only");
+    throw std::invalid_argument("2-D stiffness is defined for the 2-D lattices only");
   return elastic_stiffness(m) * m.thickness;
 }
 

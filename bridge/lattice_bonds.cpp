@@ -8,6 +8,10 @@ namespace bridge {
 SiteGeometry site_geometry(pm::LatticeKind kind, double r0) {
   if (!(r0 > 0))
     throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (pm::is_random_network(kind))
+    throw std::invalid_argument(pm::to_string(kind) +
+                                " has no site geometry: every site of a random network differs "
+                                "(bridge/network_elasticity.hpp sums a built network's bonds)");
   SiteGeometry g;
   g.kind = kind;
   g.dim = pm::lattice_dim(kind);

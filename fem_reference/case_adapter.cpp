@@ -71,7 +71,7 @@ Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, Plan
   const Eigen::MatrixXd C = bridge::elastic_stiffness(lm);
   std::ostringstream s;
   s.precision(6);
-  if (spec.lattice == pm::LatticeKind::Hex2D) {
+  if (pm::lattice_dim(spec.lattice) == 2) {
     const auto pc = bridge::plate_constants(C);
     s << phase.name << ": E = " << pc.E << " Pa, nu = " << pc.nu
       << " (plane stress; plane strain E = " << pc.E_plane_strain
@@ -82,6 +82,16 @@ Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, Plan
     if (plane == PlaneModel::PlaneStrain)
       return Material::isotropic(pc.E_plane_strain, pc.nu_plane_strain, phase.density);
     return Material::isotropic(pc.E, pc.nu, phase.density);
+  }
+  if (pm::is_random_network(spec.lattice)) { // isotropic: lambda = mu (affine estimate)
+    const double lambda = C(0, 1), mu = C(3, 3);
+    const double E = mu * (3 * lambda + 2 * mu) / (lambda + mu);
+    const double nu = lambda / (2 * (lambda + mu));
+    s << phase.name << ": E = " << E << " Pa, nu = " << nu
+      << " (the network's affine estimate, an upper bound), rho = " << phase.density
+      << " kg/m^3 (bond type " << it->name << ")";
+    note = s.str();
+    return Material::isotropic(E, nu, phase.density);
   }
   const auto cc = bridge::cubic_constants(C);
   if (!cc.stable)
@@ -98,7 +108,7 @@ Material phase_material(const pm::CaseFile& cf, const pm::PhaseSpec& phase, Plan
 CaseProblem case_problem(const pm::CaseFile& cf, const CaseOptions& options) {
   CaseProblem out;
   const auto& spec = cf.model.specimen;
-  const int dim = spec.lattice == pm::LatticeKind::Hex2D ? 2 : 3;
+  const int dim = pm::lattice_dim(spec.lattice);
   Problem& p = out.problem;
   p.dim = dim;
   p.plane = options.plane;

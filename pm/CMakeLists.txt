@@ -14,6 +14,7 @@ add_library(pm_core
   heterogeneity.cpp
   lattice.cpp
   model_builder.cpp
+  network_lattice.cpp
   regular_file.cpp
   shapes.cpp
   simulation.cpp

@@ -18,8 +18,12 @@ LatticeKind lattice_kind_from_string(const std::string& s) {
     return LatticeKind::Bcc3D;
   if (s == "bcc3d_nearest")
     return LatticeKind::Bcc3DNearest;
+  if (s == "random2d")
+    return LatticeKind::Random2D;
+  if (s == "random3d")
+    return LatticeKind::Random3D;
   throw std::invalid_argument("unknown lattice '" + s +
-                              "' (expected hex2d, bcc3d or bcc3d_nearest)");
+                              "' (expected hex2d, bcc3d, bcc3d_nearest, random2d or random3d)");
 }
 
 std::string to_string(LatticeKind k) {
@@ -30,14 +34,25 @@ std::string to_string(LatticeKind k) {
     return "bcc3d";
   case LatticeKind::Bcc3DNearest:
     return "bcc3d_nearest";
+  case LatticeKind::Random2D:
+    return "random2d";
+  case LatticeKind::Random3D:
+    return "random3d";
   }
   return "?";
 }
 
+bool is_random_network(LatticeKind k) {
+  return k == LatticeKind::Random2D || k == LatticeKind::Random3D;
+}
+
 int lattice_dim(LatticeKind k) {
-  return k == LatticeKind::Hex2D ? 2 : 3;
+  return k == LatticeKind::Hex2D || k == LatticeKind::Random2D ? 2 : 3;
 }
 int lattice_stride(LatticeKind k) {
+  if (is_random_network(k))
+    throw std::invalid_argument("a random network's bond count varies per particle: its slot "
+                                "stride is the network's largest (RandomNetwork::max_degree)");
   return k == LatticeKind::Hex2D ? 6 : (k == LatticeKind::Bcc3D ? 14 : 8);
 }
 int lattice_shells(LatticeKind k) {
@@ -53,7 +68,7 @@ double shell_distance(LatticeKind k, double r0, int s) {
 }
 
 double site_measure(LatticeKind k, double r0) {
-  if (k == LatticeKind::Hex2D)
+  if (k == LatticeKind::Hex2D || k == LatticeKind::Random2D)
     return std::sqrt(3.0) / 2.0 * r0 * r0;
   const double a = 2.0 * r0 / std::sqrt(3.0);
   return a * a * a / 2.0; // two sites per cubic cell
@@ -237,6 +252,9 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
                               double rotation_deg) {
   if (!(r0 > 0))
     throw std::invalid_argument("lattice spacing r0 must be positive");
+  if (is_random_network(kind))
+    throw std::invalid_argument(to_string(kind) + " is a random network: build it with "
+                                "generate_random_network (pm/random_network.hpp)");
   if (region.dim() != lattice_dim(kind))
     throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +
                                 to_string(kind) + " lattice");

@@ -14,16 +14,29 @@ enum class LatticeKind {
   Hex2D,        // triangular, 6 nearest neighbours at r0
   Bcc3D,        // 8 nearest at r0 and 6 next-nearest at a = 2 r0 / sqrt(3)
   Bcc3DNearest, // 8 nearest only: mechanically unstable (C11 = C12), for fidelity to the paper
+  // Random networks (pm/random_network.hpp): seeded Poisson-disc sites at the density of the
+  // regular lattice of the same r0 (hex2d's, bcc3d's), Delaunay bonds, Voronoi masses and
+  // stiffnesses. Statistically isotropic; r0 is a nominal spacing. Built by build_model, not
+  // by generate_lattice.
+  Random2D,
+  Random3D,
 };
+
+// True for random2d and random3d.
+bool is_random_network(LatticeKind k);
 
 LatticeKind lattice_kind_from_string(const std::string& s); // "hex2d", "bcc3d", "bcc3d_nearest"
 std::string to_string(LatticeKind k);
 int lattice_dim(LatticeKind k);
-int lattice_stride(LatticeKind k); // neighbour slots per particle
+int lattice_stride(LatticeKind k); // neighbour slots per particle; random networks: throws
+                                   // std::invalid_argument (their stride is the network's
+                                   // largest bond count)
 int lattice_shells(LatticeKind k); // 1 or 2
-// Ideal rest length of shell s [m].
+// Ideal rest length of shell s [m]; random networks: r0 for shell 0 (each bond's own rest
+// length is its initial length, BondSlots::rest_scale).
 double shell_distance(LatticeKind k, double r0, int s);
-// Volume (3-D) or area (2-D) per site [m^3] or [m^2].
+// Volume (3-D) or area (2-D) per site [m^3] or [m^2]; random networks: the mean, that of the
+// regular lattice of the same r0 (hex2d, bcc3d), which sets their number of sites.
 double site_measure(LatticeKind k, double r0);
 
 struct LatticeSites {

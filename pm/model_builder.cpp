@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "errors.hpp"
+#include "network_lattice.hpp"
 
 namespace pm {
 
@@ -86,11 +87,24 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   };
 
   // 1. Lattice sites in the shape, phases by region, voids removed.
+  //    A random network is made in the shape minus its voids (network_lattice.hpp) and
+  //    carries per-bond rest lengths and Voronoi weights and per-site masses.
+  const bool network = is_random_network(sp.lattice);
   LatticeSites sites;
-  try {
-    sites = generate_lattice(sp.lattice, sp.r0, *sp.shape, sp.rotation_deg);
-  } catch (const std::invalid_argument& e) {
-    throw ModelError(std::string("specimen: ") + e.what(), "specimen");
+  NetworkLattice net;
+  if (network) {
+    if (spec.site_jitter.fraction != 0.0)
+      throw ModelError("site jitter perturbs a regular lattice; a random network (" +
+                           to_string(sp.lattice) + ") is disordered already",
+                       "heterogeneity");
+    net = make_network_lattice(sp);
+    sites = std::move(net.sites);
+  } else {
+    try {
+      sites = generate_lattice(sp.lattice, sp.r0, *sp.shape, sp.rotation_deg);
+    } catch (const std::invalid_argument& e) {
+      throw ModelError(std::string("specimen: ") + e.what(), "specimen");
+    }
   }
   const double tol = 1e-6 * sp.r0;
   const std::size_t n_all = sites.size();
@@ -104,8 +118,8 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   std::vector<std::int64_t> new_id(n_all, -1);
   std::size_t n = 0;
   for (std::size_t i = 0; i < n_all; ++i) {
-    bool removed = false;
-    for (const RegionPtr& v : sp.voids)
+    bool removed = false; // a network's sites are outside the voids by construction
+    for (const RegionPtr& v : network ? std::vector<RegionPtr>{} : sp.voids)
       removed = removed || v->contains(sites.position[i], tol);
     if (!removed)
       new_id[i] = std::int64_t(n++);
@@ -203,6 +217,11 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
   std::map<std::pair<int, int>, std::size_t> missing_pairs;
   BondSlots& slots = state.slots;
   slots.resize(n, sites.stride);
+  if (network) {
+    slots.rest_scale.assign(slots.neighbour.size(), 1.0);
+    slots.stiffness_scale.assign(slots.neighbour.size(), 1.0);
+    slots.break2.assign(slots.neighbour.size(), 1e300);
+  }
   for (std::size_t i = 0; i < n_all; ++i) {
     if (new_id[i] < 0)
       continue;
@@ -223,7 +242,14 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
         continue;
       }
       slots.neighbour[out_s] = std::uint32_t(new_id[j]);
-      slots.bond_class[out_s] = std::uint8_t(class_for(type, sites.shell[s] - 1));
+      const int c = class_for(type, sites.shell[s] - 1);
+      slots.bond_class[out_s] = std::uint8_t(c);
+      if (network) { // the bond's own rest length s r0 and break length s r_break
+        const double br = model.classes.classes[c].break_length;
+        slots.rest_scale[out_s] = net.rest_scale[s];
+        slots.stiffness_scale[out_s] = net.weight[s];
+        slots.break2[out_s] = br >= 1e150 ? 1e300 : std::pow(net.rest_scale[s] * br, 2);
+      }
       ++count;
     }
     slots.initial_count[me] = std::uint8_t(count);
@@ -316,6 +342,12 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
     }
     p.motion[i] = std::uint8_t(it->second);
   }
+  if (network) { // m_i = rho V_i: the clipped Voronoi cell as a scale of the site measure
+    model.mass_scale.resize(n);
+    for (std::size_t i = 0; i < n_all; ++i)
+      if (new_id[i] >= 0)
+        model.mass_scale[std::size_t(new_id[i])] = net.mass_scale[i];
+  }
 
   // 5. Initial velocities, then prescribed velocities at t = 0 (so that the constraint
   //    holds from the first step on).
@@ -333,6 +365,14 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
           p.v[d][i] = c.velocity[d](0.0);
 
   model.contacts = spec.contacts;
+  if (network && model.contacts.mode != ContactMode::Off &&
+      !(model.contacts.law.activation < sp.network.min_distance * sp.r0))
+    throw ModelError("contacts: the activation distance " +
+                         std::to_string(model.contacts.law.activation) +
+                         " m is not below the random network's minimum site distance " +
+                         std::to_string(sp.network.min_distance * sp.r0) +
+                         " m: unbonded neighbours would repel at t = 0",
+                     "contacts");
   if (!(spec.local_damping >= 0.0 && spec.local_damping < 1.0))
     throw ModelError("local damping must be in [0, 1)", "damping");
   model.local_damping = spec.local_damping;

@@ -11,6 +11,7 @@
 #include "contacts.hpp"
 #include "heterogeneity.hpp"
 #include "lattice.hpp"
+#include "random_network.hpp"
 #include "region.hpp"
 #include "simulation.hpp"
 
@@ -60,6 +61,9 @@ struct SpecimenSpec {
   double r0 = 0;                           // [m]
   double thickness = 0;                    // [m], 2-D only
   double rotation_deg = 0;                 // lattice turned about z (lattice.hpp) [degrees]
+  // random2d / random3d: seed and rules of the network (dim and r0 are filled from the
+  // lattice); unused on regular lattices.
+  RandomNetworkSpec network;
   RegionPtr shape;                         // the specimen outline (may be a union of parts)
   std::string base_phase;                  // phase of every particle not in an inclusion
   std::vector<PhaseRegionSpec> inclusions; // later entries win

@@ -211,6 +211,29 @@ void read_lattice_rotation(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
   }
 }
 
+// [lattice] keys of a random network (random2d, random3d): the seed is required (the network
+// is part of the case: no silent default), the rules have documented defaults, written back.
+// On a regular lattice these keys are refused.
+void read_network_keys(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
+  static const char* const keys[] = {"seed", "min_distance", "max_bond_length", "min_facet"};
+  if (!is_random_network(sp.lattice)) {
+    for (const char* k : keys)
+      if (lat.has(k))
+        lat.fail(k, std::string("no '") + k + "': only a random network (kind = \"random2d\" or "
+                    "\"random3d\") has it");
+    return;
+  }
+  if (lat.has("rotation"))
+    lat.fail("rotation", "no rotation: a random network is statistically isotropic (rotation "
+                         "turns the regular lattices only)");
+  RandomNetworkSpec& n = sp.network;
+  n.seed = std::uint64_t(lat.integer("seed", 0, std::numeric_limits<long long>::max()));
+  n.min_distance = lat.number_or("min_distance", n.min_distance, in_range(0.3, 0.85));
+  n.max_bond_length = lat.number_or("max_bond_length", n.max_bond_length, in_range(1.2, 4.0));
+  n.min_facet = lat.number_or("min_facet", n.min_facet, in_range(0.0, 0.5));
+  cf.locations["lattice.seed"] = lat.location_of("seed");
+}
+
 // [heterogeneity] site_jitter: fraction of r0, with the table's seed (absent: off, nothing
 // written back).
 void read_site_jitter(TomlReader& h, CaseFile& cf) {
@@ -343,7 +366,8 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
   bool dim_known = false;
   problems.attempt([&] {
     TomlReader lat = top.table("lattice");
-    const std::string kind = lat.string("kind", {"hex2d", "bcc3d", "bcc3d_nearest"});
+    const std::string kind =
+        lat.string("kind", {"hex2d", "bcc3d", "bcc3d_nearest", "random2d", "random3d"});
     sp.lattice = lattice_kind_from_string(kind);
     dim = lattice_dim(sp.lattice);
     dim_known = true;
@@ -355,6 +379,7 @@ CaseFile read_case_table(toml::table root, const std::string& path) {
     else if (lat.has("thickness"))
       lat.fail("thickness", "only a 2-D lattice has a plate thickness");
     read_lattice_rotation(lat, sp, cf);
+    read_network_keys(lat, sp, cf);
     lat.finish();
   });
   // [time_step]

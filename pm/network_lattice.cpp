@@ -1,0 +1,67 @@
+#include "network_lattice.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "errors.hpp"
+#include "shapes.hpp"
+
+namespace pm {
+
+double voronoi_reference_ratio(int dim, double r0) {
+  return dim == 2 ? 1.0 / std::sqrt(3.0) : std::sqrt(3.0) * r0 / 4.0;
+}
+
+NetworkLattice make_network_lattice(const SpecimenSpec& sp) {
+  const int dim = lattice_dim(sp.lattice);
+  RegionPtr region = sp.shape;
+  if (!sp.voids.empty())
+    region = make_difference(sp.shape, make_union(sp.voids));
+  RandomNetworkSpec ns = sp.network;
+  ns.dim = dim;
+  ns.r0 = sp.r0;
+  RandomNetwork net;
+  try {
+    net = generate_random_network(ns, *region);
+  } catch (const std::invalid_argument& e) {
+    throw ModelError(std::string("random network: ") + e.what(), "lattice");
+  }
+  const std::size_t n = net.size();
+  if (n > 0xFFFFFFF0u)
+    throw ModelError("random network too large for 32-bit particle indices", "lattice");
+  NetworkLattice out;
+  out.region_measure = net.region_measure;
+  LatticeSites& s = out.sites;
+  s.dim = dim;
+  s.stride = std::max(1, net.max_degree());
+  s.position = net.position;
+  s.neighbour.resize(n * s.stride);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < s.stride; ++k)
+      s.neighbour[i * s.stride + k] = std::uint32_t(i);
+  s.shell.assign(n * s.stride, 0);
+  out.rest_scale.assign(n * s.stride, 1.0);
+  out.weight.assign(n * s.stride, 0.0);
+  const double ref = voronoi_reference_ratio(dim, sp.r0);
+  std::vector<int> used(n, 0);
+  // Bonds in the network's order (i < j sorted): both slots get the same bits.
+  for (std::size_t b = 0; b < net.bond_i.size(); ++b) {
+    const std::uint32_t i = net.bond_i[b], j = net.bond_j[b];
+    const double scale = net.bond_length[b] / sp.r0;
+    const double w = net.facet_measure[b] / net.bond_length[b] / ref;
+    for (auto [a, c] : {std::pair{i, j}, std::pair{j, i}}) {
+      const std::size_t at = std::size_t(a) * s.stride + used[a]++;
+      s.neighbour[at] = c;
+      s.shell[at] = 1;
+      out.rest_scale[at] = scale;
+      out.weight[at] = w;
+    }
+  }
+  const double measure = site_measure(sp.lattice, sp.r0);
+  out.mass_scale.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    out.mass_scale[i] = net.cell_measure[i] / measure;
+  return out;
+}
+
+} // namespace pm
