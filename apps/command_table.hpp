@@ -89,6 +89,10 @@ inline const std::vector<CommandUsage>& command_table() {
       sites, every group's reactions, a plate with a hole's stress concentration against the
       finite-width solution; CSVs and DIR/summary.json (doc/validation.md;
       `pmfrag validate static --help` lists the options).
+  pmfrag validate isotropy CASE.toml [--seeds N] [--radius R] [...]
+      Elastic isotropy of the case's material: Young's modulus along six directions and nu,
+      measured by static equilibrium on a disc or ball of its lattice or random network
+      (several seeds), beside the affine estimate (`pmfrag validate isotropy --help`).
 )",
        {},
        true},
@@ -98,6 +102,7 @@ inline const std::vector<CommandUsage>& command_table() {
         "--reaction-tolerance", "--kt-tolerance", "--mesh-size", "--degree",
         "--fem-modulus-factor"},
        true},
+      {"validate isotropy", "", {"--seeds", "--radius", "--strain", "--tolerance"}, true},
       {"validate waves",
        "",
        {"--out", "--threads", "--mesh-size", "--degree", "--fraction", "--l2-tolerance"},

@@ -23,6 +23,7 @@
 #include "fem_reference/fem_cli.hpp"
 #include "validation/calibrate_command.hpp"
 #include "validation/validate_cli.hpp"
+#include "validation/isotropy_cli.hpp"
 #include "validation/validate_static_cli.hpp"
 #endif
 #include "pm/errors.hpp"
@@ -83,7 +84,9 @@ std::string command_usage(const pmfrag_app::CommandUsage& c) {
   if (family == "fem")
     options = fem::kFemUsage;
   if (family == "validate")
-    options = mode == "static" ? validation::kValidateStaticUsage : validation::kValidateUsage;
+    options = mode == "static"     ? validation::kValidateStaticUsage
+              : mode == "isotropy" ? validation::kValidateIsotropyUsage
+                                   : validation::kValidateUsage;
 #else
   if (c.needs_fem)
     text += "      (this pmfrag was built without the FEM reference: PMFRAG_BUILD_FEM=OFF)\n";

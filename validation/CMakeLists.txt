@@ -10,6 +10,8 @@ add_library(validation
   dynamic_check.cpp
   elastic_test.cpp
   fem_comparison.cpp
+  isotropy_cli.cpp
+  network_isotropy.cpp
   report_record.cpp
   arrival.cpp
   lattice_dispersion.cpp

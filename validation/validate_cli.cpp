@@ -6,6 +6,7 @@
 #include "open/open_case.hpp"
 #include "pm/errors.hpp"
 #include "pm/run/option_values.hpp"
+#include "validation/isotropy_cli.hpp"
 #include "validation/validate_static_cli.hpp"
 #include "validation/wave_validation.hpp"
 
@@ -115,7 +116,7 @@ int run_validate_command(const std::vector<std::string>& args, std::ostream& out
                          std::ostream& err) {
   try {
     if (args.empty())
-      throw pm::UsageError("needs a workflow (waves or static)");
+      throw pm::UsageError("needs a workflow (waves, static or isotropy)");
     if (args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
       out << kValidateUsage;
       return pm::kExitOk;
@@ -124,7 +125,9 @@ int run_validate_command(const std::vector<std::string>& args, std::ostream& out
       return run_waves(args, out, err);
     if (args[0] == "static")
       return run_validate_static(args, out, err);
-    throw pm::UsageError("unknown workflow '" + args[0] + "' (expected waves or static)");
+    if (args[0] == "isotropy")
+      return run_validate_isotropy(args, out, err);
+    throw pm::UsageError("unknown workflow '" + args[0] + "' (expected waves, static or isotropy)");
   } catch (const pm::UsageError&) {
     throw; // the caller points at `pmfrag validate --help`
   } catch (const pm::Error& e) {
