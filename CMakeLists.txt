@@ -25,6 +25,15 @@ find_package(Boost 1.74 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# Random networks (pm/random_network*.cpp): CGAL's triangulations (header-only, with GMP/MPFR)
+# and voro++ (Debian ships no CMake config for it).
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
+find_package(CGAL 5.5 REQUIRED)
+find_path(VORO_INCLUDE_DIR voro++/voro++.hh REQUIRED)
+find_library(VORO_LIBRARY voro++ REQUIRED)
+add_library(voro::voro UNKNOWN IMPORTED)
+set_target_properties(voro::voro PROPERTIES IMPORTED_LOCATION "${VORO_LIBRARY}"
+                      INTERFACE_INCLUDE_DIRECTORIES "${VORO_INCLUDE_DIR}")
 
 # One interface target carries warnings and optimisation flags for our own code.
 add_library(pmfrag_options INTERFACE)

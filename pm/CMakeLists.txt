@@ -14,6 +14,9 @@ add_library(pm_core
   heterogeneity.cpp
   lattice.cpp
   model_builder.cpp
+  random_network.cpp
+  random_network_2d.cpp
+  random_network_3d.cpp
   regular_file.cpp
   shapes.cpp
   simulation.cpp
@@ -22,7 +25,12 @@ add_library(pm_core
   time_step.cpp
 )
 target_include_directories(pm_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pm_core PUBLIC OpenMP::OpenMP_CXX Boost::boost PRIVATE pmfrag_options)
+target_link_libraries(pm_core PUBLIC OpenMP::OpenMP_CXX Boost::boost
+                              PRIVATE pmfrag_options CGAL::CGAL voro::voro)
+# CGAL's filtered predicates switch the FPU rounding mode; without -frounding-math GCC may fold
+# interval arithmetic across those switches (CGAL's own advice).
+set_source_files_properties(random_network_2d.cpp random_network_3d.cpp PROPERTIES
+                            COMPILE_OPTIONS -frounding-math)
 
 add_library(pm_case case/case_file.cpp case/shape_reader.cpp case/toml_reader.cpp)
 target_link_libraries(pm_case PUBLIC pm_core PkgConfig::TOMLPP PRIVATE pmfrag_options)

@@ -15,6 +15,7 @@ pmfrag_add_test(test_fragments SOURCES pm/test_fragments.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_case_file SOURCES pm/test_case_file.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_golden SOURCES pm/test_golden.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_shapes SOURCES pm/test_shapes.cpp LIBS pmfrag::pm)
+pmfrag_add_test(test_random_network SOURCES pm/test_random_network.cpp LIBS pmfrag::pm)
 # Links HDF5 directly only to craft malformed files for the reader tests.
 pmfrag_add_test(test_output SOURCES pm/test_output.cpp LIBS pmfrag::pm hdf5::hdf5 PREFIX "output.")
 pmfrag_add_test(test_cli SOURCES pm/test_cli.cpp LIBS pmfrag::pm)
