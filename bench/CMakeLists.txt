@@ -14,3 +14,6 @@ endif()
 add_executable(bench_friction bench_friction.cpp)
 target_link_libraries(bench_friction PRIVATE pmfrag::open pmfrag_options)
 target_compile_definitions(bench_friction PRIVATE PMFRAG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Random networks' geometry: sites, Delaunay, clipped Voronoi cells at 1e5 / 1e6 sites.
+add_executable(bench_random_network bench_random_network.cpp)
+target_link_libraries(bench_random_network PRIVATE pmfrag::pm_core pmfrag_options)

@@ -8,6 +8,7 @@
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <omp.h>
 #include <voro++/voro++.hh>
 
 #include "random_network_detail.hpp"
@@ -224,70 +225,82 @@ VoronoiCells voronoi_cells_3d(const std::vector<Vec3>& p, const Region& region, 
   cells.clipped.assign(n, 0);
   std::vector<std::uint32_t> count(n, 0);
   std::vector<std::size_t> first(n, 0);
-  std::vector<std::uint32_t> fnb;
-  std::vector<double> fm;
-  fnb.reserve(16 * n);
-  fm.reserve(16 * n);
-  std::vector<std::uint8_t> done(n, 0);
-
-  voro::c_loop_all loop(con);
-  voro::voronoicell_neighbor vc;
-  CellGeometry g;
-  std::vector<int> neighbours;
-  std::vector<double> areas;
+  std::vector<std::uint8_t> done(n, 0), thread_of(n, 0);
+  // Faces per thread, appended cell by cell; gathered into CSR below.
+  const int threads = std::min(omp_get_max_threads(), 255);
+  std::vector<std::vector<std::uint32_t>> fnb(static_cast<std::size_t>(threads));
+  std::vector<std::vector<double>> fm(static_cast<std::size_t>(threads));
   const double vertex_tol = 1e-9 * r0;
-  if (loop.start()) {
-    do {
-      if (!con.compute_cell(vc, loop))
-        continue;
-      const std::size_t s = static_cast<std::size_t>(loop.pid());
-      vc.neighbors(neighbours);
-      vc.face_areas(areas);
-      // Vertices back in metres, about the site itself (not its rescaled copy).
-      vc.vertices(g.vert);
-      for (std::size_t k = 0; k < g.vert.size(); ++k)
-        g.vert[k] = p[s][static_cast<int>(k % 3)] + g.vert[k] * r0;
-      vc.face_vertices(g.face_vert);
-      vc.normals(g.normal);
-      g.planes();
-      bool cut = false;
-      for (std::size_t v = 0; 3 * v < g.vert.size() && !cut; ++v)
-        cut = !region.contains({g.vert[3 * v], g.vert[3 * v + 1], g.vert[3 * v + 2]}, vertex_tol);
-      if (!cut) {
-        const auto [in_cell, in_both] = g.sample_grid(region, kTestGrid);
-        cut = in_both < in_cell;
-      }
-      const double volume = vc.volume() * r3;
-      first[s] = fnb.size();
-      done[s] = 1;
-      // A face on a container wall lies on the region's boundary (the region's box).
-      bool on_wall = false;
-      for (int nbr : neighbours)
-        on_wall = on_wall || nbr < 0;
-      cells.clipped[s] = cut || on_wall ? 1 : 0;
-      if (!cut) {
-        cells.measure[s] = volume;
-        for (std::size_t f = 0; f < neighbours.size(); ++f)
-          if (neighbours[f] >= 0) {
-            fnb.push_back(static_cast<std::uint32_t>(neighbours[f]));
-            fm.push_back(areas[f] * r2);
-          }
-      } else {
-        const auto [in_cell, in_both] = g.sample_kronecker(region, kMeasurePoints);
-        cells.measure[s] =
-            in_cell > 0 ? volume * static_cast<double>(in_both) / static_cast<double>(in_cell) : 0;
-        std::size_t k = 0;
-        for (std::size_t f = 0; f < neighbours.size(); ++f) {
-          const int nv = g.face_vert[k];
-          if (neighbours[f] >= 0) {
-            fnb.push_back(static_cast<std::uint32_t>(neighbours[f]));
-            fm.push_back(clipped_face_area(g, &g.face_vert[k + 1], nv, region, kFacePoints));
-          }
-          k += static_cast<std::size_t>(nv) + 1;
+  const int nxyz = nb[0] * nb[1] * nb[2];
+
+  // One voro_compute per thread (the container's own is shared state); the container is only
+  // read. Each cell depends on the container alone, so the result is the same for any
+  // number of threads.
+#pragma omp parallel num_threads(threads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    voro::voro_compute<voro::container> compute(con, nb[0], nb[1], nb[2]);
+    voro::voronoicell_neighbor vc;
+    CellGeometry g;
+    std::vector<int> neighbours;
+    std::vector<double> areas;
+#pragma omp for schedule(dynamic, 8)
+    for (int ijk = 0; ijk < nxyz; ++ijk) {
+      const int ci = ijk % nb[0], cj = (ijk / nb[0]) % nb[1], ck = ijk / (nb[0] * nb[1]);
+      for (int q = 0; q < con.co[ijk]; ++q) {
+        if (!compute.compute_cell(vc, ijk, q, ci, cj, ck))
+          continue;
+        const std::size_t s = static_cast<std::size_t>(con.id[ijk][q]);
+        vc.neighbors(neighbours);
+        vc.face_areas(areas);
+        // Vertices back in metres, about the site itself (not its rescaled copy).
+        vc.vertices(g.vert);
+        for (std::size_t k = 0; k < g.vert.size(); ++k)
+          g.vert[k] = p[s][static_cast<int>(k % 3)] + g.vert[k] * r0;
+        vc.face_vertices(g.face_vert);
+        vc.normals(g.normal);
+        g.planes();
+        bool cut = false;
+        for (std::size_t v = 0; 3 * v < g.vert.size() && !cut; ++v)
+          cut = !region.contains({g.vert[3 * v], g.vert[3 * v + 1], g.vert[3 * v + 2]}, vertex_tol);
+        if (!cut) {
+          const auto [in_cell, in_both] = g.sample_grid(region, kTestGrid);
+          cut = in_both < in_cell;
         }
+        const double volume = vc.volume() * r3;
+        first[s] = fnb[t].size();
+        thread_of[s] = static_cast<std::uint8_t>(t);
+        done[s] = 1;
+        // A face on a container wall lies on the region's boundary (the region's box).
+        bool on_wall = false;
+        for (int nbr : neighbours)
+          on_wall = on_wall || nbr < 0;
+        cells.clipped[s] = cut || on_wall ? 1 : 0;
+        if (!cut) {
+          cells.measure[s] = volume;
+          for (std::size_t f = 0; f < neighbours.size(); ++f)
+            if (neighbours[f] >= 0) {
+              fnb[t].push_back(static_cast<std::uint32_t>(neighbours[f]));
+              fm[t].push_back(areas[f] * r2);
+            }
+        } else {
+          const auto [in_cell, in_both] = g.sample_kronecker(region, kMeasurePoints);
+          cells.measure[s] =
+              in_cell > 0 ? volume * static_cast<double>(in_both) / static_cast<double>(in_cell)
+                          : 0;
+          std::size_t k = 0;
+          for (std::size_t f = 0; f < neighbours.size(); ++f) {
+            const int nv = g.face_vert[k];
+            if (neighbours[f] >= 0) {
+              fnb[t].push_back(static_cast<std::uint32_t>(neighbours[f]));
+              fm[t].push_back(clipped_face_area(g, &g.face_vert[k + 1], nv, region, kFacePoints));
+            }
+            k += static_cast<std::size_t>(nv) + 1;
+          }
+        }
+        count[s] = static_cast<std::uint32_t>(fnb[t].size() - first[s]);
       }
-      count[s] = static_cast<std::uint32_t>(fnb.size() - first[s]);
-    } while (loop.inc());
+    }
   }
   for (std::size_t s = 0; s < n; ++s)
     if (!done[s])
@@ -300,8 +313,8 @@ VoronoiCells voronoi_cells_3d(const std::vector<Vec3>& p, const Region& region, 
   cells.face_measure.resize(cells.face_offset[n]);
   for (std::size_t s = 0; s < n; ++s)
     for (std::uint32_t f = 0; f < count[s]; ++f) {
-      cells.face_neighbour[cells.face_offset[s] + f] = fnb[first[s] + f];
-      cells.face_measure[cells.face_offset[s] + f] = fm[first[s] + f];
+      cells.face_neighbour[cells.face_offset[s] + f] = fnb[thread_of[s]][first[s] + f];
+      cells.face_measure[cells.face_offset[s] + f] = fm[thread_of[s]][first[s] + f];
     }
   return cells;
 }

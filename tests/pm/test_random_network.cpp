@@ -3,6 +3,7 @@
 // the divergence identity of the Voronoi cells, voro++ against CGAL.
 // Suites are lower case so that `ctest -R random_network` selects them.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -105,6 +106,18 @@ TEST(random_network, same_seed_same_network_other_seed_differs) {
   expect_equal(d, e);
   const auto f = pm::generate_random_network(spec3(9), *box);
   EXPECT_FALSE(f.position == d.position);
+
+  // The cells are computed in parallel: one thread gives bitwise the same network.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const auto a1 = pm::generate_random_network(spec2(7), *region);
+  const auto sphere = pm::make_sphere({0, 0, 0}, 6 * r0);
+  const auto g1 = pm::generate_random_network(spec3(7), *sphere);
+  omp_set_num_threads(std::max(threads, 2));
+  const auto g2 = pm::generate_random_network(spec3(7), *sphere);
+  omp_set_num_threads(threads);
+  expect_equal(a, a1);
+  expect_equal(g1, g2);
 }
 
 TEST(random_network, min_distance_and_site_count) {
