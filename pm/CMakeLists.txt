@@ -15,6 +15,9 @@ add_library(pm_core
   lattice.cpp
   model_builder.cpp
   network_lattice.cpp
+  random_network.cpp
+  random_network_2d.cpp
+  random_network_3d.cpp
   regular_file.cpp
   shapes.cpp
   simulation.cpp
@@ -23,7 +26,12 @@ add_library(pm_core
   time_step.cpp
 )
 target_include_directories(pm_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(pm_core PUBLIC OpenMP::OpenMP_CXX Boost::boost PRIVATE pmfrag_options)
+target_link_libraries(pm_core PUBLIC OpenMP::OpenMP_CXX Boost::boost
+                              PRIVATE pmfrag_options CGAL::CGAL voro::voro)
+# CGAL's filtered predicates switch the FPU rounding mode; without -frounding-math GCC may fold
+# interval arithmetic across those switches (CGAL's own advice).
+set_source_files_properties(random_network_2d.cpp random_network_3d.cpp PROPERTIES
+                            COMPILE_OPTIONS -frounding-math)
 
 add_library(pm_case case/case_file.cpp case/shape_reader.cpp case/toml_reader.cpp)
 target_link_libraries(pm_case PUBLIC pm_core PkgConfig::TOMLPP PRIVATE pmfrag_options)
