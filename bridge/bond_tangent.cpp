@@ -29,8 +29,12 @@ BondSystem assemble_bond_system(const pm::BondSlots& slots, const pm::BondClassT
         r2 += d[a] * d[a];
       }
       const double r = std::sqrt(r2);
-      const double F = bc.law.force(r); // > 0 repulsive [N]
-      out.energy += bc.law.potential(r) - bc.law.potential(bc.rest_length);
+      // The bond's own law (pm/bond_slots.hpp): F_b(r) = w s F_c(r / s), stiffness
+      // w k_c(r / s), energy w s^2 (U_c(r / s) - U_c(r_c)); s = w = 1 on regular lattices.
+      const double sc = slots.scale(s), w = slots.weight(s);
+      const double F = w * sc * bc.law.force(r / sc); // > 0 repulsive [N]
+      out.energy +=
+          w * sc * sc * (bc.law.potential(r / sc) - bc.law.potential(bc.rest_length));
       ++out.bonds;
       double nv[3];
       for (int a = 0; a < dim; ++a) {
@@ -40,7 +44,7 @@ BondSystem assemble_bond_system(const pm::BondSlots& slots, const pm::BondClassT
       }
       if (!with_tangent)
         continue;
-      const double kt = bc.law.stiffness(r); // dT/dr, T = -F
+      const double kt = w * bc.law.stiffness(r / sc); // dT/dr, T = -F
       const double geo = -F / r;             // T / r
       for (int a = 0; a < dim; ++a)
         for (int b = 0; b < dim; ++b) {

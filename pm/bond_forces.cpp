@@ -27,13 +27,22 @@ namespace {
 template <int D>
 void kick_block(Particles& p, std::size_t i0, std::size_t m, const InverseMassTable& im, double h) {
   const std::uint8_t* mo = p.motion.data();
+  // Per-particle 1 / mass_scale, or empty. (w * ip) is formed first: at ip = 1 it is w
+  // exactly, so unit scales give bitwise the class-mass kick whatever the compiler contracts.
+  const double* ip = im.particle.data();
   for (int d = 0; d < D; ++d) {
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
     const double* w = im.table[d].data();
+    if (im.particle.empty()) {
 #pragma omp simd
-    for (std::size_t i = i0; i < i0 + m; ++i)
-      v[i] += h * f[i] * w[mo[i]];
+      for (std::size_t i = i0; i < i0 + m; ++i)
+        v[i] += h * f[i] * w[mo[i]];
+    } else {
+#pragma omp simd
+      for (std::size_t i = i0; i < i0 + m; ++i)
+        v[i] += h * f[i] * (w[mo[i]] * ip[i]);
+    }
   }
 }
 
@@ -90,6 +99,8 @@ inline int uniform_class(const std::uint8_t* cn, std::size_t m) {
 // the class's break length (the bond's own is s r_break, fracture.cpp checks it exactly):
 // rho^2 > b^2 as b^2 (1/rho)^2 < 1, with a 1e-12 margin so that rounding never hides a bond
 // the exact check would break (it only flags a block a little early).
+// Weighted: per-bond stiffness weight wt[l] (BondSlots::stiffness_scale), F_b(r)/r =
+// w F_c(rho)/rho; the break check does not change (breaking is by length).
 inline constexpr double kScaledOver = 1.0 + 1e-12;
 
 // The exponent group of a row whose bonds mix classes: the single group of every bonded
@@ -101,10 +112,10 @@ inline int row_group(const std::uint8_t* cn, std::size_t m, const std::int64_t* 
   return single_group(bits);
 }
 
-template <int D, class Exponents, bool Uniform, bool Scaled>
-int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, std::size_t i0,
-               std::size_t m, const BondClassTable& t, int c_row, const double* const x[3],
-               double* const f[3]) {
+template <int D, class Exponents, bool Uniform, bool Scaled, bool Weighted>
+int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc,
+               const double* wt, std::size_t i0, std::size_t m, const BondClassTable& t,
+               int c_row, const double* const x[3], double* const f[3]) {
   const double* x0 = x[0];
   const double* x1 = x[1];
   const double* x2 = x[2];
@@ -150,6 +161,8 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc
       else
         over |= r2 > b2[c];
     }
+    if constexpr (Weighted)
+      fr *= wt[l];
     f0[l] += fr * dx;
     f1[l] += fr * dy;
     if constexpr (D == 3)
@@ -161,7 +174,7 @@ int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc
 // The kernels are work-sharing loops for the calling team: every thread of a parallel region
 // calls them (or the one thread of serial code), and they end without a barrier (the
 // region's end, or the caller, provides it). over_break holds one entry per block already.
-template <int D, class Exponents, bool Scaled>
+template <int D, class Exponents, bool Scaled, bool Weighted>
 void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& p,
                     std::vector<std::uint8_t>& over_break,
                     const InverseMassTable* kick_inverse_mass, double half_dt) {
@@ -170,7 +183,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
   const std::uint32_t* nbr = slots.neighbour.data();
   const std::uint8_t* cls = slots.bond_class.data();
-  const double* scl = slots.rest_scale.data(); // read only when Scaled
+  const double* scl = slots.rest_scale.data();      // read only when Scaled
+  const double* wgt = slots.stiffness_scale.data(); // read only when Weighted
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
   double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
   const bool kick = kick_inverse_mass != nullptr;
@@ -194,6 +208,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
       if (c_row == 0)
         continue; // no bond in this row
       const double* sr = Scaled ? scl + r : nullptr;
+      const double* wr = Weighted ? wgt + r : nullptr;
       if constexpr (!Exponents::fixed) {
         // Several laws in the run: a row whose bonds share one compiled law (every row
         // inside a phase) runs that law's fixed-exponent formula; only rows that mix laws
@@ -203,18 +218,18 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
         if (g >= 0 && g < kRuntimeGroup) {
           over |= with_group(g, [&](auto e) {
             using E = decltype(e);
-            return c_row > 0
-                       ? row_forces<D, E, true, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x, f)
-                       : row_forces<D, E, false, Scaled>(nbr + r, cls + r, sr, i0, m, t, c_row, x,
-                                                         f);
+            return c_row > 0 ? row_forces<D, E, true, Scaled, Weighted>(nbr + r, cls + r, sr, wr,
+                                                                        i0, m, t, c_row, x, f)
+                             : row_forces<D, E, false, Scaled, Weighted>(nbr + r, cls + r, sr, wr,
+                                                                         i0, m, t, c_row, x, f);
           });
           continue;
         }
       }
-      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled>(nbr + r, cls + r, sr, i0, m, t,
-                                                                 c_row, x, f)
-                        : row_forces<D, Exponents, false, Scaled>(nbr + r, cls + r, sr, i0, m, t,
-                                                                  c_row, x, f);
+      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled, Weighted>(nbr + r, cls + r, sr,
+                                                                           wr, i0, m, t, c_row, x, f)
+                        : row_forces<D, Exponents, false, Scaled, Weighted>(
+                              nbr + r, cls + r, sr, wr, i0, m, t, c_row, x, f);
     }
     over_break[blk] = std::uint8_t(over);
     if (kick)
@@ -359,7 +374,7 @@ inline __m512d segment_force(const LawTables& L, __m512d inv_r, __m512i c, __mma
                       _mm512_setzero_pd());
 }
 
-template <int D, class Law, bool Scaled>
+template <int D, class Law, bool Scaled, bool Weighted>
 void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p,
                    std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
                    double half_dt) {
@@ -375,8 +390,10 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
     const std::size_t block_slots = kBlock * std::size_t(S);
     const std::uint32_t* const nbr = slots.neighbour.data();
     const std::uint8_t* const cls = slots.bond_class.data();
-    const double* const scl = slots.rest_scale.data(); // read only when Scaled
+    const double* const scl = slots.rest_scale.data();      // read only when Scaled
+    const double* const wgt = slots.stiffness_scale.data(); // read only when Weighted
     const std::uint8_t* const mo = p.motion.data();
+    const double* const ip = inv_mass.particle.empty() ? nullptr : inv_mass.particle.data();
     std::uint8_t* const over_flags = over_break.data();
     const double* x[D];
     double* f[D];
@@ -406,6 +423,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       const std::uint32_t* const nbr_b = nbr + blk * block_slots;
       const std::uint8_t* const cls_b = cls + blk * block_slots;
       const double* const scl_b = Scaled ? scl + blk * block_slots : nullptr;
+      const double* const wgt_b = Weighted ? wgt + blk * block_slots : nullptr;
       unsigned over = 0;
       for (std::size_t l0 = 0; l0 < m; l0 += 8) {
         const std::size_t i = i0 + l0;
@@ -492,6 +510,8 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
                                               _mm512_set1_pd(kScaledOver), _CMP_LT_OQ);
             else
               over |= _mm512_mask_cmp_pd_mask(bonded, r2, lookup(B2, c), _CMP_GT_OQ);
+            if constexpr (Weighted) // w F_c(rho)/rho (padded rows: no mask)
+              fr = fr * _mm512_loadu_pd(wgt_b + s);
             for (int d = 0; d < D; ++d)
               acc[d] = acc[d] + fr * dx[d]; // class 0: fr = 0
           }
@@ -516,9 +536,17 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
         if (kick) {
           const __m512i mc = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(live, mo + i));
-          for (int d = 0; d < D; ++d) {
-            const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
-            _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * lookup(im[d], mc));
+          if (ip) { // per-particle masses: 1/m = table * (1 / mass_scale), kick_block's order
+            const __m512d ipi = _mm512_maskz_loadu_pd(live, ip + i);
+            for (int d = 0; d < D; ++d) {
+              const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
+              _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * (lookup(im[d], mc) * ipi));
+            }
+          } else {
+            for (int d = 0; d < D; ++d) {
+              const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
+              _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * lookup(im[d], mc));
+            }
           }
         }
       }
@@ -539,8 +567,9 @@ template <int D>
 void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
          std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
          double half_dt) {
-  auto go = [&](auto scaled) {
+  auto go = [&](auto scaled, auto weighted) {
     constexpr bool S = decltype(scaled)::value;
+    constexpr bool W = decltype(weighted)::value;
 #ifdef PM_BOND_KERNEL_AVX512
     // The gathers take signed 32-bit indices.
     const bool simd = p.size() < (std::size_t(1) << 31);
@@ -554,27 +583,32 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
         if constexpr (E::fixed) {
 #ifdef PM_BOND_KERNEL_AVX512
           if (simd)
-            return kernel_avx512<D, E, S>(slots, classes, p, over_break, kick_inverse_mass,
-                                          half_dt);
+            return kernel_avx512<D, E, S, W>(slots, classes, p, over_break, kick_inverse_mass,
+                                             half_dt);
 #endif
-          kernel_generic<D, E, S>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
+          kernel_generic<D, E, S, W>(slots, classes, p, over_break, kick_inverse_mass, half_dt);
         }
       });
 #ifdef PM_BOND_KERNEL_AVX512
     if (simd)
-      return kernel_avx512<D, MixedExponents, S>(slots, classes, p, over_break, kick_inverse_mass,
-                                                 half_dt);
+      return kernel_avx512<D, MixedExponents, S, W>(slots, classes, p, over_break,
+                                                    kick_inverse_mass, half_dt);
 #endif
     (void)simd;
-    kernel_generic<D, RuntimeExponents, S>(slots, classes, p, over_break, kick_inverse_mass,
-                                           half_dt);
+    kernel_generic<D, RuntimeExponents, S, W>(slots, classes, p, over_break, kick_inverse_mass,
+                                              half_dt);
   };
-  // Perturbed sites (per-bond rest lengths) get their own instantiation, so the regular
-  // lattice's kernel is the same code as before.
-  if (slots.rest_scale.empty())
-    go(std::false_type{});
+  // Perturbed sites (per-bond rest lengths) and per-bond stiffness weights get their own
+  // instantiations, so the regular lattice's kernel is the same code as before.
+  const bool scaled = !slots.rest_scale.empty(), weighted = !slots.stiffness_scale.empty();
+  if (!scaled && !weighted)
+    go(std::false_type{}, std::false_type{});
+  else if (!weighted)
+    go(std::true_type{}, std::false_type{});
+  else if (!scaled)
+    go(std::false_type{}, std::true_type{});
   else
-    go(std::true_type{});
+    go(std::true_type{}, std::true_type{});
 }
 
 // One parallel region around the team kernel.
@@ -653,10 +687,11 @@ double bond_energy(const BondSlots& slots, const BondClassTable& t, const Partic
           const double dx = p.x[d][i] - p.x[d][j];
           r2 += dx * dx;
         }
-        // Per-bond rest length (slots.rest_scale): U_b(r) - U_b(r_b) = s^2 (U_c(r/s) - U_c(r_c)).
+        // Per-bond rest length and stiffness (bond_slots.hpp):
+        // U_b(r) - U_b(s r_c) = w s^2 (U_c(r/s) - U_c(r_c)).
         const double sc = slots.scale(s);
         const double inv_r = sc / std::sqrt(r2);
-        e += sc * sc *
+        e += slots.weight(s) * sc * sc *
              (RuntimeExponents::potential(inv_r, t.G[c], t.H[c], t.p[c], t.q[c]) - t.u_rest[c]);
       }
     partial[blk] = e;

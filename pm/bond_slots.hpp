@@ -37,6 +37,15 @@ struct BondSlots {
   // kernel this is one multiply, F_b(r)/r = F_c(rho)/rho with 1/rho = s / r.
   std::vector<double> rest_scale;
   double scale(std::size_t s) const { return rest_scale.empty() ? 1.0 : rest_scale[s]; }
+  // Per-bond stiffness weight w, same layout (padding 1), for disordered networks whose bonds
+  // carry their own stiffness; empty: w = 1 for every bond. With s, the bond's law is
+  //   F_b(r) = w s F_c(r / s):
+  // zero at s r_c, stiffness w k_c at rest, peak force w s F_peak at s r_peak, break length
+  // s r_break (breaking is by length, so w does not move it), and
+  //   U_b(r) - U_b(s r_c) = w s^2 (U_c(r / s) - U_c(r_c)).
+  // In the kernel this is one more multiply: F_b(r)/r = w F_c(rho)/rho, 1/rho = s / r.
+  std::vector<double> stiffness_scale;
+  double weight(std::size_t s) const { return stiffness_scale.empty() ? 1.0 : stiffness_scale[s]; }
 
   std::size_t slot(std::size_t i, int k) const {
     return (i / kSlotBlock) * (kSlotBlock * stride) + std::size_t(k) * kSlotBlock + i % kSlotBlock;

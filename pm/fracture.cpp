@@ -95,10 +95,11 @@ double break_overstretched_bonds(BondSlots& slots, const BondClassTable& t, cons
         e.slot = std::uint32_t(k);
         e.bond_class = std::uint8_t(c);
         e.midpoint = 0.5 * (p.position(i) + p.position(j));
-        // The bond's own rest length s r_c and energy s^2 (U_c(r/s) - U_c(r_c)) (bond_slots.hpp).
+        // The bond's own rest length s r_c and energy w s^2 (U_c(r/s) - U_c(r_c))
+        // (bond_slots.hpp).
         const double sc = slots.scale(s);
         e.stretch = r / (sc * t.classes[c].rest_length);
-        e.energy = sc * sc * (t.classes[c].law.potential(r / sc) - t.u_rest[c]);
+        e.energy = slots.weight(s) * sc * sc * (t.classes[c].law.potential(r / sc) - t.u_rest[c]);
         released += e.energy;
         events.push_back(e);
       }

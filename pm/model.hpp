@@ -21,6 +21,11 @@ struct Model {
   std::vector<std::string> phase_names;
   BondClassTable classes;
   std::vector<MotionClass> motion;
+  // Per-particle mass factor: m_i = motion[motion_i].mass * mass_scale[i] (disordered
+  // networks, whose particles' masses come from their Voronoi cells); empty: every particle
+  // has its motion class's mass. The classes keep their roles (phase, prescribed components).
+  // Read masses through particle_mass() below.
+  std::vector<double> mass_scale;
   std::vector<Group> groups;
   std::vector<VelocityConstraint> constraints;
   std::vector<GroupForce> group_forces;
@@ -30,6 +35,12 @@ struct Model {
   double local_damping = 0;
   double dt = 0; // [s]
 };
+
+// The mass of particle i [kg].
+inline double particle_mass(const Model& m, const Particles& p, std::size_t i) {
+  const double mc = m.motion[p.motion[i]].mass;
+  return m.mass_scale.empty() ? mc : mc * m.mass_scale[i];
+}
 
 // The evolving state: everything a checkpoint must hold.
 struct State {

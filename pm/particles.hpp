@@ -48,12 +48,20 @@ struct MotionClass {
 // 1/m of every motion class per component, as flat arrays [1/kg]: hot loops vectorise with a
 // gather from a double array but not from the MotionClass structs (mc[m[i]].inv_mass[d]).
 // count = 0 (or mc = nullptr) gives empty tables.
+// With per-particle masses (Model::mass_scale) `particle` holds 1 / mass_scale[i], so
+// 1/m_i = table[d][motion[i]] * particle[i]; empty: every particle has its class's mass (the
+// regular lattices' path, no extra load).
 struct InverseMassTable {
   std::array<std::vector<double>, 3> table; // [component][motion class]
-  InverseMassTable(const MotionClass* mc, std::size_t count, int dim) {
+  std::vector<double> particle;             // [particle], 1 / mass_scale; empty: all 1
+  InverseMassTable(const MotionClass* mc, std::size_t count, int dim,
+                   const std::vector<double>& mass_scale = {}) {
     for (int d = 0; d < dim && mc; ++d)
       for (std::size_t c = 0; c < count; ++c)
         table[d].push_back(mc[c].inv_mass[d]);
+    particle.reserve(mass_scale.size());
+    for (double s : mass_scale)
+      particle.push_back(1.0 / s);
   }
 };
 

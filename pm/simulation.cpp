@@ -8,9 +8,26 @@
 
 namespace pm {
 
+namespace {
+// Model::mass_scale: empty, or one positive finite factor per particle.
+void check_mass_scale(const std::vector<double>& s, std::size_t n) {
+  if (s.empty())
+    return;
+  if (s.size() != n)
+    throw ModelError("mass_scale holds " + std::to_string(s.size()) + " values for " +
+                     std::to_string(n) + " particles");
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(std::isfinite(s[i]) && s[i] > 0))
+      throw ModelError("mass_scale of particle " + std::to_string(i) +
+                       " is not a positive finite number");
+}
+} // namespace
+
 Simulation::Simulation(Model model, State state)
     : model_(std::move(model)), state_(std::move(state)),
-      inverse_mass_(model_.motion.data(), model_.motion.size(), state_.particles.dim) {
+      inverse_mass_(model_.motion.data(), model_.motion.size(), state_.particles.dim,
+                    model_.mass_scale) {
+  check_mass_scale(model_.mass_scale, state_.particles.size());
   model_.classes.finalize();
   contacts_ = Contacts(model_.contacts, state_.particles, state_.slots);
   force_sources_.push_back(ForceSource::Bonds);
@@ -55,7 +72,7 @@ void Simulation::apply_prescribed_velocities(double t) {
   Particles& p = state_.particles;
   for_each_prescribed([&](const VelocityConstraint& c, std::uint32_t i, int d) {
     const double v_new = c.velocity[d](t);
-    const double m = model_.motion[p.motion[i]].mass;
+    const double m = particle_mass(model_, p, i);
     // The kinetic energy the constraint injects by changing the velocity.
     state_.boundary_work += 0.5 * m * (v_new * v_new - p.v[d][i] * p.v[d][i]);
     p.v[d][i] = v_new;
@@ -70,15 +87,25 @@ void Simulation::kick_and_drift_in_team() {
   const double dt = model_.dt, h = 0.5 * model_.dt;
   const std::size_t n = p.size();
   const std::uint8_t* m = p.motion.data();
+  const double* ip = inverse_mass_.particle.data(); // 1 / mass_scale, or empty
+  const bool per_particle = !inverse_mass_.particle.empty();
   for (int d = 0; d < p.dim; ++d) {
     const double* w = inverse_mass_.table[d].data();
     double* x = p.x[d].data();
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
+    if (per_particle) {
 #pragma omp for simd schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i) {
-      v[i] += h * f[i] * w[m[i]];
-      x[i] += dt * v[i];
+      for (std::size_t i = 0; i < n; ++i) {
+        v[i] += h * f[i] * (w[m[i]] * ip[i]);
+        x[i] += dt * v[i];
+      }
+    } else {
+#pragma omp for simd schedule(static) nowait
+      for (std::size_t i = 0; i < n; ++i) {
+        v[i] += h * f[i] * w[m[i]];
+        x[i] += dt * v[i];
+      }
     }
   }
 }
@@ -110,14 +137,22 @@ void Simulation::kick() {
   const double h = 0.5 * model_.dt;
   const std::size_t n = p.size();
   const std::uint8_t* m = p.motion.data();
+  const double* ip = inverse_mass_.particle.data(); // 1 / mass_scale, or empty
+  const bool per_particle = !inverse_mass_.particle.empty();
 #pragma omp parallel if (n >= kMinParallelItems)
   for (int d = 0; d < p.dim; ++d) {
     const double* w = inverse_mass_.table[d].data();
     double* v = p.v[d].data();
     const double* f = p.f[d].data();
+    if (per_particle) {
 #pragma omp for simd schedule(static) nowait
-    for (std::size_t i = 0; i < n; ++i)
-      v[i] += h * f[i] * w[m[i]];
+      for (std::size_t i = 0; i < n; ++i)
+        v[i] += h * f[i] * (w[m[i]] * ip[i]);
+    } else {
+#pragma omp for simd schedule(static) nowait
+      for (std::size_t i = 0; i < n; ++i)
+        v[i] += h * f[i] * w[m[i]];
+    }
   }
 }
 
@@ -288,7 +323,7 @@ double Simulation::kinetic_energy() const {
       double v2 = 0.0;
       for (int d = 0; d < p.dim; ++d)
         v2 += p.v[d][i] * p.v[d][i];
-      e += 0.5 * model_.motion[p.motion[i]].mass * v2;
+      e += 0.5 * particle_mass(model_, p, i) * v2;
     }
     partial[b] = e;
   }
@@ -346,6 +381,7 @@ SimulationSnapshot Simulation::snapshot() const {
   s.over_break = over_break_;
   s.contacts = contacts_.save();
   s.damping_force = damping_force_;
+  s.mass_scale = model_.mass_scale;
   return s;
 }
 
@@ -361,6 +397,7 @@ void Simulation::restore(SimulationSnapshot s) {
     if (p.motion[i] >= model_.motion.size() || p.phase[i] >= model_.phase_names.size())
       throw ModelError("the checkpoint's particle " + std::to_string(i) +
                        " has a motion class or phase this model does not have");
+  check_mass_scale(s.mass_scale, p.size());
   for (std::uint8_t c : s.state.slots.bond_class)
     if (c >= model_.classes.size())
       throw ModelError("the checkpoint holds a bond class this model does not have");
@@ -378,6 +415,13 @@ void Simulation::restore(SimulationSnapshot s) {
       s.damping_force.size() != std::size_t(state_.particles.dim) * state_.particles.size())
     throw ModelError("the checkpoint holds no local-damping forces, but this case damps");
   damping_force_ = std::move(s.damping_force);
+  // The checkpoint's masses replace the rebuilt model's: a model whose mass_scale was set
+  // after building (not from the case) restarts with the masses it ran with.
+  if (s.mass_scale != model_.mass_scale) {
+    model_.mass_scale = std::move(s.mass_scale);
+    inverse_mass_ = InverseMassTable(model_.motion.data(), model_.motion.size(),
+                                     state_.particles.dim, model_.mass_scale);
+  }
   events_.clear();
 }
 

@@ -23,6 +23,8 @@ struct SimulationSnapshot {
   // The local-damping force of the last evaluation, component-major (dim x n) [N]; empty
   // when damping is off.
   std::vector<double> damping_force;
+  // Model::mass_scale the run used (empty: class masses); restore() puts it back.
+  std::vector<double> mass_scale;
 };
 
 // The contributions to the interparticle force f, in the order they are added. The fused
@@ -62,7 +64,7 @@ public:
 private:
   Model model_;
   State state_;
-  InverseMassTable inverse_mass_; // from model_.motion, fixed after set-up
+  InverseMassTable inverse_mass_; // from model_.motion and mass_scale, fixed after set-up
   Contacts contacts_;
   std::vector<ForceSource> force_sources_;
   std::vector<std::uint8_t> over_break_;

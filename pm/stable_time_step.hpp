@@ -2,8 +2,9 @@
 // Gershgorin's theorem on the mass-weighted stiffness matrix of central springs,
 //   omega_max^2 <= max_i 2 sum_j k_ij / m_i,
 // with each bond's stiffness k = -F'(r) taken at the smallest expected length
-// r_min = (1 - max_compression) r_rest (the law stiffens steeply in compression), plus the
-// contact stiffness once per particle when contacts are on.
+// r_min = (1 - max_compression) r_rest (the law stiffens steeply in compression; a bond's
+// weight w multiplies it), plus the contact stiffness once per particle when contacts are on,
+// and m_i the particle's own mass (its class's times Model::mass_scale[i]; empty: 1).
 #pragma once
 
 #include <cstdint>
@@ -24,6 +25,7 @@ struct StableStep {
 
 StableStep stable_time_step(const BondSlots& slots, const BondClassTable& classes,
                             const Particles& p, const std::vector<MotionClass>& motion,
-                            double max_compression, double contact_stiffness);
+                            const std::vector<double>& mass_scale, double max_compression,
+                            double contact_stiffness);
 
 } // namespace pm

@@ -27,8 +27,8 @@ TimeStepChoice choose_time_step(const Model& model, const State& state, const Ti
                          " particle(s) and no bond: nothing bounds the time step (a specimen "
                          "needs at least two neighbouring particles)",
                      "specimen");
-  c.stable = stable_time_step(state.slots, model.classes, p, model.motion, spec.max_compression,
-                              c.contact_stiffness);
+  c.stable = stable_time_step(state.slots, model.classes, p, model.motion, model.mass_scale,
+                              spec.max_compression, c.contact_stiffness);
   if (!(std::isfinite(c.stable.bound) && c.stable.bound > 0)) {
     std::ostringstream s;
     s << "the stable time step bound is " << c.stable.bound

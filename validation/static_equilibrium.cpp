@@ -167,11 +167,18 @@ StaticResult solve_static(const pm::Model& model, const pm::State& state,
 
   // Round-off floor of the residual: a bond force is the difference of two terms of size
   // G / r^p = k r_rest / (q - p) <= k r_rest, each rounded to machine precision.
+  // A bond of scales (s, w) has w k_c s r_c (pm/bond_slots.hpp): the largest w s bounds it.
   double term = 0;
   for (std::size_t c = 1; c < model.classes.classes.size(); ++c) {
     const pm::BondClass& bc = model.classes.classes[c];
     term = std::max(term, bc.law.stiffness(bc.rest_length) * bc.rest_length);
   }
+  double ws_max = 1.0;
+  if (!state.slots.rest_scale.empty() || !state.slots.stiffness_scale.empty())
+    for (std::size_t s = 0; s < state.slots.bond_class.size(); ++s)
+      if (state.slots.bond_class[s] != 0)
+        ws_max = std::max(ws_max, state.slots.weight(s) * state.slots.scale(s));
+  term *= ws_max;
   out.round_off_floor = 4.0 * std::numeric_limits<double>::epsilon() * term *
                         std::sqrt(double(std::max<long>(nf, 1)));
 

@@ -559,7 +559,10 @@ StaticValidationResult run_static_validation(const pm::CaseFile& cf,
           r2 += dx[c] * dx[c];
         }
         const double r = std::sqrt(r2);
-        const double Tn = -model.classes.classes[std::size_t(bc)].law.force(r); // tension [N]
+        // The bond's own law w s F_c(r / s) (pm/bond_slots.hpp); tension [N].
+        const double sc = state.slots.scale(s);
+        const double Tn =
+            -state.slots.weight(s) * sc * model.classes.classes[std::size_t(bc)].law.force(r / sc);
         // Half of each bond to each end: this particle's slots hold every bond once.
         for (int a = 0; a < dim; ++a)
           for (int b = a; b < dim; ++b)

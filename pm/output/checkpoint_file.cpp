@@ -95,6 +95,10 @@ void write_all(const std::string& tmp, const std::string& path, const Checkpoint
     put(g.get(), "initial_bond_count", s.slots.initial_count, path);
     put(g.get(), "slot_break2", s.slots.break2, path);         // empty without strength disorder
     put(g.get(), "slot_rest_scale", s.slots.rest_scale, path); // empty without site jitter
+    put(g.get(), "slot_stiffness_scale", s.slots.stiffness_scale, path); // empty: every w = 1
+    // Model::mass_scale (empty: class masses). Part of the model, but stored so that a model
+    // whose masses were set after building restarts with them (Simulation::restore).
+    put(g.get(), "mass_scale", c.simulation.mass_scale, path);
   }
   {
     Handle g = h5::create_group(file.get(), "simulation", path);
@@ -232,6 +236,19 @@ CheckpointData read_checkpoint(const std::string& path) {
       s.slots.rest_scale = get<double>(g.get(), "slot_rest_scale", path);
       if (!s.slots.rest_scale.empty())
         expect(s.slots.rest_scale.size(), s.slots.storage_size(n), "/state/slot_rest_scale");
+    }
+    // Per-bond stiffness weights and per-particle masses: absent in files before random
+    // networks (every w = 1, class masses).
+    if (h5::link_exists(g.get(), "slot_stiffness_scale")) {
+      s.slots.stiffness_scale = get<double>(g.get(), "slot_stiffness_scale", path);
+      if (!s.slots.stiffness_scale.empty())
+        expect(s.slots.stiffness_scale.size(), s.slots.storage_size(n),
+               "/state/slot_stiffness_scale");
+    }
+    if (h5::link_exists(g.get(), "mass_scale")) {
+      c.simulation.mass_scale = get<double>(g.get(), "mass_scale", path);
+      if (!c.simulation.mass_scale.empty())
+        expect(c.simulation.mass_scale.size(), n, "/state/mass_scale");
     }
     for (std::uint32_t j : s.slots.neighbour)
       if (j >= n)

@@ -5,6 +5,7 @@
 #include "pm/regular_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "hdf5_support.hpp"
@@ -224,6 +225,14 @@ LatticeRecord RunReader::lattice() const {
   L.motion_class_phase = read_1d<std::uint8_t>(g, "motion_class_phase", motion_count, f);
   check_below(L.motion_class, L.motion_class_mass.size(), f, "/lattice/motion_class",
               "the number of motion classes");
+  // Per-particle mass factors: only in files of models that have them (random networks).
+  if (h5::link_exists(g, "mass_scale")) {
+    L.mass_scale = read_1d<double>(g, "mass_scale", count, f);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!(std::isfinite(L.mass_scale[i]) && L.mass_scale[i] > 0))
+        malformed(f, "/lattice/mass_scale",
+                  "entry " + std::to_string(i) + " is not a positive finite number");
+  }
 
   {
     h5::Handle cg = h5::open_group(g, "bond_classes", f);

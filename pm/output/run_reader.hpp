@@ -37,6 +37,12 @@ struct LatticeRecord {
   std::vector<std::string> phase_names;
   std::vector<double> motion_class_mass; // [kg]
   std::vector<std::uint8_t> motion_class_constrained_mask, motion_class_phase;
+  std::vector<double> mass_scale; // per particle (/lattice/mass_scale); empty: class masses
+  // The mass of particle i [kg] (Model's particle_mass, from the file).
+  double particle_mass(std::size_t i) const {
+    const double m = motion_class_mass[motion_class[i]];
+    return mass_scale.empty() ? m : m * mass_scale[i];
+  }
   std::vector<BondRecord> bonds;       // intact bonds at creation, i < j
   std::vector<BondClass> bond_classes; // index = class id; 0 is "none"
   std::vector<Group> groups;           // in model order

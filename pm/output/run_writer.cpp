@@ -402,6 +402,10 @@ void RunWriter::write_lattice(const Simulation& sim) {
   write_vector(g, "motion_class_mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, mass, f);
   write_vector(g, "motion_class_constrained_mask", H5T_STD_U8LE, H5T_NATIVE_UINT8, mask, f);
   write_vector(g, "motion_class_phase", H5T_STD_U8LE, H5T_NATIVE_UINT8, motion_phase, f);
+  // Per-particle mass factors (Model::mass_scale), only when the model has them: a
+  // particle's mass is motion_class_mass[motion_class[i]] * mass_scale[i].
+  if (!model.mass_scale.empty())
+    write_vector(g, "mass_scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, model.mass_scale, f);
 
   // Half bond list: each intact bond once, as (i, j, class) with i < j.
   std::vector<std::uint32_t> bonds;
@@ -552,7 +556,7 @@ void RunWriter::write_fragment_ids(std::int64_t frame_group, const Simulation& s
   }
   in.mass.resize(n);
   for (std::size_t i = 0; i < n; ++i)
-    in.mass[i] = sim.model().motion[p.motion[i]].mass;
+    in.mass[i] = particle_mass(sim.model(), p, i);
   in.bonds.resize(bond_scratch_.size() / 2);
   for (std::size_t b = 0; b < in.bonds.size(); ++b)
     in.bonds[b] = {bond_scratch_[2 * b], bond_scratch_[2 * b + 1]};

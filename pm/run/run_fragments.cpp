@@ -67,7 +67,7 @@ RunFragments fragments_of_run(const RunReader& run, std::optional<double> at,
   }
   in.mass.resize(n);
   for (std::size_t k = 0; k < n; ++k)
-    in.mass[k] = lat.motion_class_mass[lat.motion_class[out.particles[k]]];
+    in.mass[k] = lat.particle_mass(out.particles[k]);
   // Intact = initial minus broken by the frame's step (bonds only ever break).
   std::vector<std::pair<std::uint32_t, std::uint32_t>> broken;
   for (const BreakEvent& e : run.break_events())

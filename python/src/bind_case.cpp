@@ -243,10 +243,10 @@ py::dict groups(const Plan& p) {
 
 py::array_t<double> masses(const Plan& p) {
   const pm::Particles& x = p.particles();
-  const auto& motion = p.plan.simulation->model().motion;
+  const pm::Model& model = p.plan.simulation->model();
   py::array_t<double> a(static_cast<py::ssize_t>(x.size()));
   for (std::size_t i = 0; i < x.size(); ++i)
-    a.mutable_data()[i] = motion[x.motion[i]].mass;
+    a.mutable_data()[i] = pm::particle_mass(model, x, i);
   return a;
 }
 

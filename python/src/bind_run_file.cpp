@@ -70,6 +70,11 @@ py::dict lattice_to_dict(const pm::LatticeRecord& l) {
   d["motion_class"] = vector_to_array(l.motion_class);
   d["initial_bond_count"] = vector_to_array(l.initial_bond_count);
   d["motion_class_mass"] = vector_to_array(l.motion_class_mass);
+  // Per-particle masses [kg]: motion_class_mass[motion_class] times /lattice/mass_scale.
+  std::vector<double> mass(l.particle_count);
+  for (std::size_t i = 0; i < l.particle_count; ++i)
+    mass[i] = l.particle_mass(i);
+  d["particle_mass"] = vector_to_array(mass);
   py::array_t<std::uint32_t> bonds({static_cast<py::ssize_t>(l.bonds.size()), py::ssize_t(3)});
   for (std::size_t b = 0; b < l.bonds.size(); ++b) {
     bonds.mutable_data()[3 * b] = l.bonds[b].i;

@@ -16,7 +16,7 @@ double pm_bound(const bridge::LatticeMaterial& m, double compression) {
   pm::BuiltModel b = pm::build_model(
       bridge::single_phase_model_spec(m, pm::make_box(dim, {0, 0, 0}, {L, L, dim == 3 ? L : 0.0})));
   return pm::stable_time_step(b.state.slots, b.model.classes, b.state.particles, b.model.motion,
-                              compression, 0.0)
+                              b.model.mass_scale, compression, 0.0)
       .bound;
 }
 
