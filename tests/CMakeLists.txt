@@ -7,6 +7,8 @@ target_compile_definitions(test_pm_core PRIVATE PMFRAG_NATIVE_BUILD=$<BOOL:${PMF
 pmfrag_add_test(test_contact_pair_list SOURCES pm/test_contact_pair_list.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_force_boundary SOURCES pm/test_force_boundary.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_heterogeneity SOURCES pm/test_heterogeneity.cpp LIBS pmfrag::pm)
+# Per-bond stiffness weights and per-particle masses (random networks, issue 16).
+pmfrag_add_test(test_bond_weights SOURCES pm/test_bond_weights.cpp LIBS pmfrag::pm)
 pmfrag_add_test(test_physics_options SOURCES pm/test_physics_options.cpp LIBS pmfrag::pm)
 target_compile_definitions(test_physics_options PRIVATE PMFRAG_EXE="$<TARGET_FILE:pmfrag>")
 add_dependencies(test_physics_options pmfrag)
