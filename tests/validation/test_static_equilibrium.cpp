@@ -10,6 +10,7 @@
 
 #include "bridge/bond_tangent.hpp"
 #include "bridge/lattice_material.hpp"
+#include "pm/bond_forces.hpp"
 #include "pm/shapes.hpp"
 #include "validation/elastic_test.hpp"
 #include "validation/static_equilibrium.hpp"
@@ -78,6 +79,62 @@ TEST(StaticEquilibrium, TangentMatchesFiniteDifferences) {
   std::printf("tangent vs central differences: relative error %.2e\n", err);
   EXPECT_LT(err, 1e-6);
   // Energy: f = -dU/dx, so dU along du is -f . du.
+  const double dU = (fp.energy - fm.energy) / (2 * h);
+  EXPECT_NEAR(dU, -sys.force.dot(du), 1e-6 * std::abs(dU));
+}
+
+// Per-bond rest-length scales s and stiffness weights w (random networks; pm/bond_slots.hpp):
+// the tangent's force is pm's kernel's, F_b(r) = w s F_c(r / s), its K the derivative of that
+// force and its energy the potential of it.
+TEST(StaticEquilibrium, TangentWithBondScalesMatchesTheKernelAndFiniteDifferences) {
+  auto b = hex_model(7, 14, {8 * r0, 7 * r0, 0});
+  const std::size_t n = b.state.particles.size();
+  pm::BondSlots& sl = b.state.slots;
+  sl.rest_scale.assign(sl.neighbour.size(), 1.0);
+  sl.stiffness_scale.assign(sl.neighbour.size(), 1.0);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> us(0.8, 1.2), uw(0.5, 2.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < sl.stride; ++k) {
+      const std::size_t a = sl.slot(i, k);
+      if (!sl.intact(a) || sl.neighbour[a] < i)
+        continue;
+      const std::size_t pa = sl.partner_slot(i, sl.neighbour[a]);
+      sl.rest_scale[a] = sl.rest_scale[pa] = us(rng);
+      sl.stiffness_scale[a] = sl.stiffness_scale[pa] = uw(rng);
+    }
+  Eigen::VectorXd x(long(2 * n)), zero = Eigen::VectorXd::Zero(long(2 * n));
+  std::uniform_real_distribution<double> U(-0.02 * r0, 0.02 * r0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 2; ++c) {
+      x[long(2 * i) + c] = b.state.particles.x[std::size_t(c)][i] + U(rng);
+      b.state.particles.x[std::size_t(c)][i] = x[long(2 * i) + c];
+    }
+  const auto sys = bridge::assemble_bond_system(sl, b.model.classes, 2, n, x, zero);
+  std::vector<std::uint8_t> over;
+  pm::compute_bond_forces(sl, b.model.classes, b.state.particles, over);
+  double fmax = 0, ferr = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 2; ++c) {
+      fmax = std::max(fmax, std::abs(sys.force[long(2 * i) + c]));
+      ferr = std::max(ferr, std::abs(sys.force[long(2 * i) + c] -
+                                     b.state.particles.f[std::size_t(c)][i]));
+    }
+  EXPECT_LT(ferr, 1e-10 * fmax);
+  EXPECT_NEAR(sys.energy, pm::bond_energy(sl, b.model.classes, b.state.particles),
+              1e-10 * std::abs(sys.energy));
+  Eigen::VectorXd du(long(2 * n));
+  for (long d = 0; d < du.size(); ++d)
+    du[d] = U(rng);
+  const double h = 1e-4;
+  const auto fp = bridge::assemble_bond_system(sl, b.model.classes, 2, n, x, h * du, false);
+  const auto fm = bridge::assemble_bond_system(sl, b.model.classes, 2, n, x, -h * du, false);
+  const Eigen::VectorXd fd = -(fp.force - fm.force) / (2 * h);
+  const Eigen::VectorXd Kdu = sys.K * du;
+  const double err = (fd - Kdu).norm() / Kdu.norm();
+  std::printf("scaled bonds: tangent vs central differences %.2e, force vs kernel %.2e\n", err,
+              ferr / fmax);
+  EXPECT_LT(err, 1e-6);
   const double dU = (fp.energy - fm.energy) / (2 * h);
   EXPECT_NEAR(dU, -sys.force.dot(du), 1e-6 * std::abs(dU));
 }
