@@ -10,6 +10,7 @@
 #include "bridge/network_elasticity.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/case/case_file.hpp"
+#include "pm/errors.hpp"
 #include "pm/shapes.hpp"
 #include "test_support.hpp"
 
@@ -21,6 +22,8 @@ pm::ModelSpec network_spec(int dim, double edge, std::uint64_t seed) {
   pm::ModelSpec s = dim == 2 ? hex_spec(edge, edge) : bcc_spec(edge);
   s.specimen.lattice = dim == 2 ? pm::LatticeKind::Random2D : pm::LatticeKind::Random3D;
   s.specimen.network.seed = seed;
+  s.specimen.network.min_facet = 0;
+  s.specimen.network.max_bond_length = 3;
   s.bond_types[0].next.reset();
   return s;
 }
