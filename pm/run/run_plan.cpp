@@ -156,7 +156,12 @@ void warn_empty_specimen_parts(const CaseFile& cf, const Particles& p,
                          "thinner than r0)");
   if (sp.voids.empty())
     return;
-  const LatticeSites sites = generate_lattice(sp.lattice, sp.r0, *sp.shape);
+  // A random network's sites are made outside the voids: the regular lattice of the same
+  // dimension and r0 stands in for "would this void remove anything".
+  const LatticeKind probe = !is_random_network(sp.lattice) ? sp.lattice
+                            : lattice_dim(sp.lattice) == 2 ? LatticeKind::Hex2D
+                                                           : LatticeKind::Bcc3D;
+  const LatticeSites sites = generate_lattice(probe, sp.r0, *sp.shape);
   for (std::size_t k = 0; k < sp.voids.size(); ++k)
     if (!any_inside(
             *sp.voids[k], [&](std::size_t i) { return sites.position[i]; }, sites.size()))
@@ -185,7 +190,10 @@ RunPlan make_run_plan(const CaseFile& cf) {
   // Groups: empty ones are errors, near misses warnings (both name the nearest particle).
   for (std::size_t k = 0; k < built.model.groups.size(); ++k) {
     const GroupSpec& g = cf.model.groups[k];
-    const std::string miss = near_miss(g, built.state.particles, r0);
+    // A random network has no rows for a region's edge to be a hair off: no near misses.
+    const std::string miss = is_random_network(cf.model.specimen.lattice)
+                                 ? std::string()
+                                 : near_miss(g, built.state.particles, r0);
     if (built.model.groups[k].particles.empty())
       problems.add("group." + g.name, "[[group]] '" + g.name + "' selects no particle" +
                                           (miss.empty() ? std::string() : "; " + miss));
