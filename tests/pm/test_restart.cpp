@@ -40,32 +40,34 @@ void expect_same_frame(const pm::FrameRecord& a, const pm::FrameRecord& b) {
   EXPECT_EQ(a.damage, b.damage);
 }
 
-TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
-  // golden_impact: three phases, dynamic contacts, 80+ break events, end_time 2e-5 s.
-  const std::string c = kData + "/cases/golden_impact.toml";
-  std::filesystem::remove_all(kOut + "/a");
-  std::filesystem::remove_all(kOut + "/b");
-  std::filesystem::remove_all(kOut + "/c");
-  ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/a --threads 2 --no-progress", "a"), 0)
-      << log_of("a");
-  // Checkpoints at 1.1e-5 and 2.2e-5 s; the file holds the last, 0.73 of the way.
-  ASSERT_EQ(pmfrag("run " + c + " --out " + kOut + "/b --threads 2 --no-progress " +
-                       "--checkpoint-every 1.1e-5",
-                   "b"),
+// Runs `name` (a case of tests/data/cases) uninterrupted on 2 threads and with checkpoints
+// every `every` seconds, restarts the last checkpoint on 1 thread and compares.
+void expect_bitwise_restart(const std::string& name, const std::string& every) {
+  const std::string c = kData + "/cases/" + name + ".toml";
+  const std::string a_dir = kOut + "/" + name + "_a", b_dir = kOut + "/" + name + "_b",
+                    c_dir = kOut + "/" + name + "_c";
+  for (const std::string& d : {a_dir, b_dir, c_dir})
+    std::filesystem::remove_all(d);
+  ASSERT_EQ(pmfrag("run " + c + " --out " + a_dir + " --threads 2 --no-progress", name + "_a"), 0)
+      << log_of(name + "_a");
+  ASSERT_EQ(pmfrag("run " + c + " --out " + b_dir + " --threads 2 --no-progress " +
+                       "--checkpoint-every " + every,
+                   name + "_b"),
             0)
-      << log_of("b");
-  const std::string ck = kOut + "/b/golden_impact.checkpoint.h5";
-  ASSERT_TRUE(std::filesystem::exists(ck)) << log_of("b");
+      << log_of(name + "_b");
+  const std::string ck = b_dir + "/" + name + ".checkpoint.h5";
+  ASSERT_TRUE(std::filesystem::exists(ck)) << log_of(name + "_b");
   const pm::CheckpointData data = pm::read_checkpoint(ck);
   const std::uint64_t k = data.simulation.state.step;
   const double tk = data.simulation.state.time;
   ASSERT_GT(k, 0u);
   // Restart on one thread into its own folder.
-  ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + kOut + "/c --threads 1 --no-progress", "c"),
+  ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + c_dir + " --threads 1 --no-progress",
+                   name + "_c"),
             0)
-      << log_of("c");
-  const pm::RunReader a(kOut + "/a/golden_impact.h5");
-  const pm::RunReader r(kOut + "/c/golden_impact_from_step" + std::to_string(k) + ".h5");
+      << log_of(name + "_c");
+  const pm::RunReader a(a_dir + "/" + name + ".h5");
+  const pm::RunReader r(c_dir + "/" + name + "_from_step" + std::to_string(k) + ".h5");
   ASSERT_FALSE(r.frames().empty());
   expect_same_frame(a.frame(a.frames().size() - 1), r.frame(r.frames().size() - 1));
 
@@ -96,6 +98,18 @@ TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
           << "row " << row << " column " << sa.columns[col];
   // The restarted file says where it comes from.
   EXPECT_NE(r.meta().case_toml.find("restarted_from"), std::string::npos);
+}
+
+TEST(Restart, FromAMidRunCheckpointIsBitwiseTheUninterruptedRun) {
+  // golden_impact: three phases, dynamic contacts, 80+ break events, end_time 2e-5 s.
+  // Checkpoints at 1.1e-5 and 2.2e-5 s; the file holds the last, 0.73 of the way.
+  expect_bitwise_restart("golden_impact", "1.1e-5");
+}
+
+TEST(Restart, RandomNetworkRestartsBitwise) {
+  // golden_random2d: a random network (rebuilt from its seed on restart) with Weibull
+  // strengths, dynamic contacts, 300+ break events, end_time 4e-5 s; checkpoint at 3e-5 s.
+  expect_bitwise_restart("golden_random2d", "1.5e-5");
 }
 
 // A run whose bonds are given by targets (E, sigma_t): `run --restart` once exited 2 ("cannot
