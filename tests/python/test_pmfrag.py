@@ -217,6 +217,45 @@ class PlanInspection(unittest.TestCase):
         np.testing.assert_allclose(plan.positions()[left, 0], 0.0, atol=1e-15)
 
 
+def random_plate(seed=7, velocity=(5.0, -2.0)):
+    """free_plate's material on a random network (random2d) in a 30 r0 x 20 r0 rectangle."""
+    d = free_plate(velocity=velocity)
+    d["lattice"] = {"kind": "random2d", "r0": R0, "thickness": R0, "seed": seed}
+    d["specimen"]["shape"]["hi"] = [30 * R0, 20 * R0]
+    d["group"][0]["region"]["hi"] = [1.5 * R0, 20 * R0]
+    d["group"][0]["region"]["lo"] = [-R0, -R0]
+    return d
+
+
+class RandomNetwork(unittest.TestCase):
+    def test_masses_tile_the_specimen_and_bonds_start_at_rest(self):
+        plan = pmfrag.load_case(random_plate()).plan()
+        m = plan.masses()
+        # Voronoi masses: each its own, all together rho t A.
+        self.assertGreater(m.max() / m.min(), 1.2)
+        self.assertAlmostEqual(m.sum() / (2700 * R0 * 30 * R0 * 20 * R0), 1.0, delta=1e-12)
+        e = plan.energy()
+        self.assertLess(e["bond"], 1e-20)  # every bond at its own rest length
+
+    def test_same_seed_same_network_and_threads_agree(self):
+        a = pmfrag.load_case(random_plate(seed=7)).plan()
+        b = pmfrag.load_case(random_plate(seed=8)).plan()
+        self.assertNotEqual(a.positions().shape, (0, 2))
+        self.assertFalse(a.positions().shape == b.positions().shape and
+                         np.array_equal(a.positions(), b.positions()))
+        results = []
+        for n in (1, 2):
+            pmfrag.set_threads(n)
+            plan = pmfrag.load_case(random_plate(seed=7)).plan()
+            m = plan.masses()[:, None]
+            p0 = (m * plan.velocities()).sum(axis=0)
+            plan.step(300)
+            p = (m * plan.velocities()).sum(axis=0)
+            np.testing.assert_allclose(p, p0, rtol=0, atol=1e-12 * np.abs(p0).max())
+            results.append(plan.positions())
+        np.testing.assert_array_equal(results[0], results[1])
+
+
 class Stepping(unittest.TestCase):
     def test_momentum_and_energy_balance(self):
         plan = pmfrag.load_case(free_plate(velocity=(5.0, -2.0))).plan()
