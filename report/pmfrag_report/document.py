@@ -62,12 +62,18 @@ def _try(doc, what, make):
         return None
 
 
-def _run_pictures(doc, figs, path, label, time, group, all_frames):
+def _run_pictures(doc, figs, path, shots, group, all_frames):
+    """The pictures of one run file: a snapshot per (label, time) of shots (or, with
+    all_frames, a spread of frames), its facts and histories once (a workflow may list one
+    run at several times: calibrate pictures a strength run at its peak and after the
+    drop)."""
+    label = shots[0][0] if len(shots) == 1 else os.path.splitext(os.path.basename(path))[0]
+
     def make():
         run = RunFile(path)
         try:
             doc.run_facts.append((label, run_pictures.run_facts(run)))
-            doc.add_figures(group, run_pictures.pictures(figs, run, label, time, all_frames))
+            doc.add_figures(group, run_pictures.pictures(figs, run, label, shots, all_frames))
             return run
         finally:
             run.close()
@@ -97,12 +103,15 @@ def from_summary(rec, directory, report_dir, figs):
             os.path.join(directory, t["file"])))
         if tab:
             doc.tables.append((t["title"] or t["name"], tab[0], tab[1]))
+    by_file = {}  # file -> (group, [(label, time)]), in first-listed order
     for r in rec["runs"]:
-        path = os.path.join(directory, r["file"])
+        by_file.setdefault(r["file"], (r["group"], []))[1].append((r["label"], r["time"]))
+    for name, (group, shots) in by_file.items():
+        path = os.path.join(directory, name)
         if not os.path.exists(path):
-            doc.problems.append(f"run {r['label']}: {r['file']} does not exist")
+            doc.problems.append(f"run {shots[0][0]}: {name} does not exist")
             continue
-        _run_pictures(doc, figs, path, r["label"], r["time"], r["group"], all_frames=False)
+        _run_pictures(doc, figs, path, shots, group, all_frames=False)
     doc.set_files(["summary.json"] + rec["files"] + [s["file"] for s in rec["series"]]
                   + [f["file"] for f in rec["fields"]] + [t["file"] for t in rec["tables"]]
                   + [r["file"] for r in rec["runs"]])
@@ -124,7 +133,7 @@ def from_run_directory(directory, report_dir, figs, runs):
     doc.title = "Run report: " + ", ".join(stems)
     doc.kind = "run"
     for name, stem in zip(runs, stems):
-        run = _run_pictures(doc, figs, os.path.join(directory, name), stem, None, stem,
+        run = _run_pictures(doc, figs, os.path.join(directory, name), [(stem, None)], stem,
                             all_frames=True)
         if run is not None:
             doc.inputs.append((run.case_path or name, run.case_toml))

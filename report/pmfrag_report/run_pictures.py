@@ -243,19 +243,25 @@ def run_facts(run):
     return rows
 
 
-def pictures(figs, run, label, time=None, all_frames=False):
-    """The figures of one run: the snapshot at `time` (or, when all_frames, a spread of up
-    to 6 frames (2-D) or 4 (3-D: nine panels each) including the first and last), then the
-    histories."""
+def pictures(figs, run, label, shots, all_frames=False):
+    """The figures of one run: a snapshot per (snapshot label, time) of shots, or, when
+    all_frames, a spread of up to 6 frames (2-D) or 4 (3-D: nine panels each) including the
+    first and last; then the histories once, under label. Two shots of the same frame
+    give one snapshot."""
     out = []
     max_frames = 6 if run.dim == 2 else 4
     nf = len(run.frame_names)
     if nf:
         if all_frames:
             ks = np.unique(np.round(np.linspace(0, nf - 1, min(nf, max_frames))).astype(int))
+            out += [snapshot_figure(figs, run, int(k), label) for k in ks]
         else:
-            ks = [run.frame_at(time)]
-        out += [snapshot_figure(figs, run, int(k), label) for k in ks]
+            done = set()
+            for shot_label, time in shots:
+                k = run.frame_at(time)
+                if k not in done:
+                    done.add(k)
+                    out.append(snapshot_figure(figs, run, k, shot_label))
     for make in (probe_figure, energy_figure, breaks_figure):
         f = make(figs, run, label)
         if f is not None:

@@ -103,8 +103,12 @@ def make(d, run_file=None):
     runs = []
     if run_file:
         stem = os.path.splitext(run_file)[0]
+        # two pictures of one run (as calibrate lists a strength run at its peak and after
+        # the drop): two snapshots, its histories once
         runs = [{"label": "tiny notched strip", "file": run_file, "group": "runs",
-                 "time": 1.2e-5}]
+                 "time": 1.2e-5},
+                {"label": "tiny notched strip at the end", "file": run_file, "group": "runs",
+                 "time": None}]
         files += [run_file, stem + ".xmf", stem + "_series.csv"]
     j = {
         "schema": "pmfrag-report-1",

@@ -12,6 +12,7 @@ gives exit 4 with the problem listed in the report.
 
 Exit 77 (ctest SKIP_RETURN_CODE) only when chromium is not installed.
 """
+import hashlib
 import json
 import os
 import shutil
@@ -93,7 +94,17 @@ def main():
 
     parser, problems = check_page.static_links(out)
     srcs = [i["src"] for i in parser.imgs]
-    expect(len(srcs) == 3 + 2 + 4, f"{len(srcs)} figures == 3 series + 2 fields + 4 run pictures")
+    expect(len(srcs) == 3 + 2 + 2 + 3,
+           f"{len(srcs)} figures == 3 series + 2 fields + 2 snapshots + 3 histories of the run")
+    # each figure once: no two images with the same PNG bytes (a run listed twice must not
+    # repeat its probe, energy and break histories)
+    digests = {}
+    for s in srcs:
+        with open(os.path.join(os.path.dirname(out), s), "rb") as f:
+            digests.setdefault(hashlib.sha256(f.read()).hexdigest(), []).append(s)
+    dups = [v for v in digests.values() if len(v) > 1]
+    expect(len(set(srcs)) == len(srcs) and not dups, f"no figure shown twice {dups[:3]}")
+    expect(page.count("<h3>Run ") == 1, "the run's facts table once")
     expect("stress_3d.csv: s_yy (slice z = 0.005 m, 81 of 405 points)" in page,
            "3-D field drawn as its mid layer (81 of 405 grid points)")
     expect(not problems, f"every href/src resolves ({len(parser.refs)} links) {problems}")
