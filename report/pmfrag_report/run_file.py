@@ -46,6 +46,11 @@ class RunFile:
             self.phase = lat["phase"][...]
             self.phase_names = _names(lat["phase_names"])
             self.bonds = lat["bonds"][...] if "bonds" in lat else np.zeros((0, 3), np.uint32)
+            bc = lat["bond_classes"] if "bond_classes" in lat else None
+            get = (lambda k: bc[k][...].astype(float) if bc is not None and k in bc
+                   else np.zeros(0))
+            self.bond_G, self.bond_H = get("G"), get("H")
+            self.bond_p, self.bond_q, self.bond_break = get("p"), get("q"), get("break_length")
             meta = f["meta"]
             self.case_toml = _text(meta["case_toml"]) if "case_toml" in meta else ""
             self.case_path = _text(meta["case_path"]) if "case_path" in meta else ""
@@ -78,6 +83,17 @@ class RunFile:
         for key in ("positions", "velocities", "forces", "damage", "intact_bonds"):
             out[key] = g[key][...] if key in g else None
         return out
+
+    def max_force(self):
+        """The largest particle force magnitude of any frame [N] (0 without forces)."""
+        top = 0.0
+        for name in self.frame_names:
+            g = self.f["frames"][name]
+            if "forces" in g:
+                f = g["forces"][...]
+                if len(f):
+                    top = max(top, float(np.sqrt((f * f).sum(axis=1)).max()))
+        return top
 
     def frame_at(self, t):
         """Index of the last frame at or before t (+ half a step), else the first frame."""

@@ -7,6 +7,7 @@ import os
 
 import numpy as np
 from matplotlib.collections import LineCollection
+from matplotlib.cm import ScalarMappable
 from matplotlib.colors import BoundaryNorm, ListedColormap
 
 from .plotting import plt
@@ -42,26 +43,62 @@ def _marker_area(ax, fig, xy, r0, dim):
     return max(((0.9 if dim == 2 else 0.55) * r0 * scale) ** 2, 0.3), lo - pad, hi + pad
 
 
-def _colouring(run, fr, kind, idx):
+ROUND_OFF = 1e-9  # forces below this fraction of the bond force scale are round-off
+
+
+def bond_force_scale(run):
+    """The largest force a bond of the run can carry [N]: over the bond classes with G, H
+    > 0, |F(r)| of F(r) = -G/r^p + H/r^q at the attractive peak r* = (q H / (p G))^(1/(q-p))
+    or at the break length if that comes first. 0 when the file has no such class."""
+    best = 0.0
+    for G, H, p, q, rb in zip(run.bond_G, run.bond_H, run.bond_p, run.bond_q, run.bond_break):
+        if not (G > 0 and H > 0 and q > p):
+            continue
+        r = (q * H / (p * G)) ** (1.0 / (q - p))
+        if np.isfinite(rb) and 0 < rb < r:
+            r = rb
+        best = max(best, abs(-G / r ** p + H / r ** q))
+    return best
+
+
+def force_round_off(run, fr):
+    """(at round-off, max |F| of the frame, scale): the frame's forces are round-off when
+    the largest |F| is below ROUND_OFF x the bond force scale (bond_force_scale; without
+    bond classes, the largest |F| of any frame of the run)."""
+    f = np.linalg.norm(fr["forces"], axis=1)
+    top = float(f.max()) if len(f) else 0.0
+    scale = bond_force_scale(run)
+    if scale <= 0:
+        scale = run.max_force()
+    return top < ROUND_OFF * scale, top, scale
+
+
+def _colouring(run, fr, kind, idx, round_off=False):
     if kind == "phase":
         m = max(len(run.phase_names), 1)
         cmap = ListedColormap(plt.get_cmap("tab10").colors[:max(m, 2)])
         return run.phase[idx], {"cmap": cmap, "norm": BoundaryNorm(np.arange(-0.5, m + 0.5), cmap.N)}
     if kind == "damage":
         return fr["damage"][idx], {"cmap": "inferno_r", "vmin": 0.0, "vmax": 1.0}
+    if round_off:  # one colour: a colour map of 1e-9 N noise would show a pattern of nothing
+        return None, {"color": "0.72"}
     f = np.linalg.norm(fr["forces"][idx], axis=1)
     top = float(np.percentile(f, 99)) if len(f) else 1.0
     return f, {"cmap": "viridis", "vmin": 0.0, "vmax": top if top > 0 else 1.0}
 
 
-def _draw(ax, fig, run, fr, kind, idx, axes2, broken):
-    """One panel: particles idx projected on axes2 = (a, b), bonds between them."""
+def _draw(ax, fig, run, fr, kind, idx, axes2, broken, round_off=False):
+    """One panel: particles idx projected on axes2 = (a, b), bonds between them. Returns
+    the particles' scatter and their points, whose disc size is set once the figure's
+    layout is final (_size_discs)."""
     x = fr["positions"]
     xy = x[idx][:, axes2]
     s, lo, hi = _marker_area(ax, fig, xy, run.r0, run.dim)
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
-    ax.set_aspect("equal")
+    # equal scales by widening the data limits, not shrinking the box: constrained layout
+    # (snapshot_figure) then places the labels of the box it laid out
+    ax.set_aspect("equal", adjustable="datalim")
     inside = np.zeros(run.n, bool)
     inside[idx] = True
     bonds = fr["intact_bonds"]
@@ -69,8 +106,11 @@ def _draw(ax, fig, run, fr, kind, idx, axes2, broken):
         b = bonds[inside[bonds[:, 0]] & inside[bonds[:, 1]]]
         segs = np.stack([x[b[:, 0]][:, axes2], x[b[:, 1]][:, axes2]], axis=1)
         ax.add_collection(LineCollection(segs, colors="0.55", linewidths=0.25, zorder=1))
-    c, kw = _colouring(run, fr, kind, idx)
-    sc = ax.scatter(xy[:, 0], xy[:, 1], c=c, s=s, linewidths=0, zorder=2, **kw)
+    c, kw = _colouring(run, fr, kind, idx, round_off)
+    if c is None:
+        sc = ax.scatter(xy[:, 0], xy[:, 1], s=s, linewidths=0, zorder=2, **kw)
+    else:
+        sc = ax.scatter(xy[:, 0], xy[:, 1], c=c, s=s, linewidths=0, zorder=2, **kw)
     if kind == "damage" and len(broken):
         b = broken[inside[broken[:, 0]] & inside[broken[:, 1]]]
         mid = 0.5 * (x[b[:, 0]] + x[b[:, 1]])[:, axes2]
@@ -78,15 +118,30 @@ def _draw(ax, fig, run, fr, kind, idx, axes2, broken):
     if kind == "phase":
         cb = fig.colorbar(sc, ax=ax, shrink=0.75, ticks=np.arange(len(run.phase_names)))
         cb.ax.set_yticklabels(run.phase_names, fontsize=7)
-    else:
+    elif c is not None:
         cb = fig.colorbar(sc, ax=ax, shrink=0.75)
         cb.ax.tick_params(labelsize=7)
+    else:  # a one-colour bar keeps this panel as wide as the others
+        cb = fig.colorbar(ScalarMappable(cmap=ListedColormap([kw["color"]])), ax=ax,
+                          shrink=0.75, ticks=[])
+        cb.set_label("round-off", fontsize=7)
+        ax.text(0.5, 0.5, "forces at round-off", transform=ax.transAxes, ha="center",
+                va="center", fontsize=9, zorder=4,
+                bbox={"boxstyle": "round", "fc": "white", "ec": "0.5", "alpha": 0.9})
     ax.tick_params(labelsize=7)
-    # the colour bar took space from the axes: size the discs for the final box
-    ax.apply_aspect()
-    s2, _, _ = _marker_area(ax, fig, xy, run.r0, run.dim)
-    sc.set_sizes([s2])
-    return len(idx)
+    return sc, xy
+
+
+def _size_discs(fig, panels, run):
+    """Disc sizes for the final axes boxes (the layout and the colour bars moved them). Two
+    layout passes: the first widens the data limits to equal scales, which can lengthen
+    the tick labels the layout made room for; the second lays out those."""
+    fig.draw_without_rendering()
+    fig.draw_without_rendering()
+    for ax, sc, xy in panels:
+        ax.apply_aspect()
+        s2, _, _ = _marker_area(ax, fig, xy, run.r0, run.dim)
+        sc.set_sizes([s2])
 
 
 KINDS = (("phase", "phase"), ("damage", "damage [-] (red: broken bonds)"),
@@ -96,6 +151,8 @@ KINDS = (("phase", "phase"), ("damage", "damage [-] (red: broken bonds)"),
 def snapshot_figure(figs, run, k, label):
     fr = run.frame(k)
     kinds = [kd for kd in KINDS if kd[0] != "force" or fr["forces"] is not None]
+    round_off, f_top, f_scale = (force_round_off(run, fr) if fr["forces"] is not None
+                                 else (False, 0.0, 0.0))
     broken = _broken_pairs(run, fr["intact_bonds"])
     lo, hi = run.x0.min(axis=0), run.x0.max(axis=0)
     ext = np.maximum(hi - lo, run.r0)
@@ -120,28 +177,38 @@ def snapshot_figure(figs, run, k, label):
     else:
         h = [min(max(0.85 * pw * a, 1.6), 8.0) + 0.5 for a in aspects]
     nr, nc = (len(kinds), 1) if stacked else (len(rows), len(kinds))
-    fig, axes = plt.subplots(nr, nc, figsize=(pw * nc, sum(h)), squeeze=False,
-                             gridspec_kw={"height_ratios": h})
-    fig.subplots_adjust(left=0.06 if nc > 1 else 0.1, right=0.97,
-                        top=1 - (0.45 if run.dim == 2 else 0.9) / sum(h),
-                        bottom=0.3 / sum(h), wspace=0.25, hspace=0.35 if nc > 1 else 0.25)
+    # constrained layout places the suptitle, panel titles, colour bars and the axis labels
+    # inside the canvas without overlaps (fixed margins cut the bottom label and put the
+    # suptitle on the first panel's title)
+    fig, axes = plt.subplots(nr, nc, figsize=(pw * nc, sum(h) + 0.4), squeeze=False,
+                             gridspec_kw={"height_ratios": h}, layout="constrained")
+    fig.get_layout_engine().set(w_pad=0.04, h_pad=0.06, wspace=0.02, hspace=0.04)
+    panels = []
     for r, (ax2, idx, where) in enumerate(rows):
         for c, (kind, ktitle) in enumerate(kinds):
             ax = axes[c][0] if stacked else axes[r][c]
             if len(idx) == 0:
                 ax.set_axis_off()
                 continue
-            _draw(ax, fig, run, fr, kind, idx, list(ax2), broken)
+            ro = kind == "force" and round_off
+            sc, xy = _draw(ax, fig, run, fr, kind, idx, list(ax2), broken, ro)
+            panels.append((ax, sc, xy))
             names = "xyz"
             ax.set_xlabel(f"{names[ax2[0]]} [m]", fontsize=8)
             ax.set_ylabel(f"{names[ax2[1]]} [m]", fontsize=8)
+            if ro:
+                ktitle = f"|F| [N]: forces at round-off (max {f_top:.2g} N)"
             ax.set_title(ktitle + (f"\n{where}" if where else ""), fontsize=8.5)
     intact = len(fr["intact_bonds"]) if fr["intact_bonds"] is not None else None
     fig.suptitle(f"{label}: t = {fr['time']:.4g} s (step {fr['step']}, frame {fr['name']})",
                  fontsize=11)
+    _size_discs(fig, panels, run)
     cap = (f"{label}, t = {fr['time']:.6g} s: {run.n} particles"
            + (f", {intact} intact bonds, {len(broken)} broken" if intact is not None else "")
            + ("; 3-D: mid-plane slices of the initial positions" if run.dim == 3 else ""))
+    if round_off:
+        cap += (f"; forces at round-off: max |F| = {f_top:.3g} N is below {ROUND_OFF:g} x "
+                f"the bond force scale {f_scale:.3g} N, drawn in one colour")
     return figs.save(fig, f"{label}_frame{fr['name']}", f"{label} at t = {fr['time']:.4g} s", cap)
 
 
