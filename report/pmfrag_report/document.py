@@ -10,6 +10,7 @@ from . import figures as fig_mod
 from . import run_pictures
 from .errors import ReportError
 from .run_file import RunFile, is_run_file
+from .text_format import tidy_toml_numbers
 
 
 def _unique(seq):
@@ -136,7 +137,8 @@ def from_run_directory(directory, report_dir, figs, runs):
         run = _run_pictures(doc, figs, os.path.join(directory, name), [(stem, None)], stem,
                             all_frames=True)
         if run is not None:
-            doc.inputs.append((run.case_path or name, run.case_toml))
+            # the resolved case as the run file stores it (%.17g), numbers shortest-repr
+            doc.inputs.append((run.case_path or name, tidy_toml_numbers(run.case_toml)))
             doc.versions += [(f"{stem}: pmfrag", run.version), (f"{stem}: created", run.created),
                              (f"{stem}: build", run.build_info)]
     doc.machine = [("rendered on", f"{platform.node()} ({platform.machine()}); the run file "

@@ -2,7 +2,7 @@
 (relative links), no scripts and nothing from the network."""
 from html import escape
 
-from .text_format import kind_title, num, verdict_line
+from .text_format import kind_title, num, split_note, verdict_line
 
 CSS = """
 body { font-family: sans-serif; margin: 1.5em auto; max-width: 1200px; color: #222;
@@ -61,6 +61,11 @@ def _checks(checks):
     return "\n".join(out)
 
 
+def _note(note):
+    text, block = split_note(note)
+    return f"<li>{escape(text)}" + (f"<pre>{escape(block)}</pre>" if block else "") + "</li>"
+
+
 def render(doc):
     h = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
          f"<title>{escape(doc.title)}</title><style>{CSS}</style></head><body>",
@@ -85,8 +90,7 @@ def render(doc):
         h += ['<h2 id="limits">Limits</h2>', "<ul>"
               + "".join(f"<li>{escape(s)}</li>" for s in doc.limits) + "</ul>"]
     if doc.notes:
-        h += ["<h2>Notes</h2>", "<ul>" + "".join(f"<li>{escape(s)}</li>" for s in doc.notes)
-              + "</ul>"]
+        h += ["<h2>Notes</h2>", "<ul>" + "".join(_note(s) for s in doc.notes) + "</ul>"]
     if doc.result_toml:
         h += ['<h2 id="result">Result (TOML)</h2>', f"<pre>{escape(doc.result_toml)}</pre>"]
     if doc.inputs:

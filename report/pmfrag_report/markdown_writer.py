@@ -1,5 +1,5 @@
 """The Markdown twin of the HTML report: the same sections, the same PNGs (relative links)."""
-from .text_format import kind_title, num, verdict_line
+from .text_format import kind_title, num, split_note, verdict_line
 
 
 def _cell(s):
@@ -50,7 +50,13 @@ def render(doc):
     if doc.limits:
         m += ["## Limits", ""] + [f"- {s}" for s in doc.limits] + [""]
     if doc.notes:
-        m += ["## Notes", ""] + [f"- {s}" for s in doc.notes] + [""]
+        m += ["## Notes", ""]
+        for s in doc.notes:
+            text, block = split_note(s)
+            m.append(f"- {text}")
+            if block:  # a fenced block inside the list item: indented by two spaces
+                m += [""] + ["  " + line if line else "" for line in _fence(block, "toml")] + [""]
+        m.append("")
     if doc.result_toml:
         m += ["## Result (TOML)", ""] + _fence(doc.result_toml, "toml") + [""]
     if doc.inputs:

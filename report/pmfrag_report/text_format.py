@@ -1,5 +1,33 @@
 """Number and verdict formatting shared by the HTML and Markdown writers."""
 import math
+import re
+
+# a TOML float outside strings and comments: digits with a fraction and/or an exponent
+_TOML_TOKEN = re.compile(r"""("(?:[^"\\\n]|\\.)*"|'[^'\n]*'|#[^\n]*)"""
+                         r"|(?<![\w.+-])([-+]?\d[\d_]*(?:\.\d[\d_]*)?(?:[eE][-+]?\d+)?)(?![\w.:-])")
+
+
+def _shortest(m):
+    if m.group(1) is not None or m.group(2) is None:
+        return m.group(0)
+    tok = m.group(2)
+    if "." not in tok and "e" not in tok.lower():
+        return tok  # an integer stays an integer
+    return repr(float(tok.replace("_", "")))
+
+
+def tidy_toml_numbers(text):
+    """TOML text with every float in the shortest form that reads back to the same double
+    (Python's repr: 0.00020000000000000001 -> 0.0002, 3.9999999999999998e-06 -> 4e-06);
+    strings, comments and integers untouched."""
+    return _TOML_TOKEN.sub(_shortest, text)
+
+
+def split_note(note):
+    """(text, block): a note whose later lines are a TOML block (calibrate's notes carry the
+    bridge's [[bond]]) splits at its first line break; block is "" for a one-line note."""
+    head, sep, rest = note.partition("\n")
+    return (head, rest.rstrip("\n")) if sep and rest.strip() else (note.rstrip("\n"), "")
 
 
 def num(x, digits=6):

@@ -131,7 +131,10 @@ def make(d, run_file=None):
         ],
         "limits": ["A 2-D hex lattice of central nearest-neighbour bonds has nu = 1/3 "
                    "whatever k is: a target nu != 1/3 cannot be met."],
-        "notes": ["This directory is a renderer fixture built from analytic curves."],
+        "notes": ["This directory is a renderer fixture built from analytic curves.",
+                  # a note carrying a TOML block, as calibrate writes the bridge's bond
+                  "The bond before the strength tests:\n[[bond]]\nname = \"ore\"\np = 3\n"
+                  "critical_stretch = 0.01\n"],
         "series": [
             {"name": "stress_strain", "title": "Stress-strain", "file": "stress_strain.csv",
              "x": "strain", "y": ["stress_pm", "stress_linear"], "xlabel": "strain [-]",

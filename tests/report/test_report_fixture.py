@@ -80,6 +80,10 @@ def main():
            "the log-log series says it left out the nan row")
     for group in ("elastic", "waves", "sweeps", "runs"):
         expect(f"Figures: {group}" in page, f"figure group {group}")
+    # a note's TOML block line by line (preformatted), not run into one line
+    expect("<pre>[[bond]]\nname = &quot;ore&quot;\np = 3\ncritical_stretch = 0.01</pre>" in page
+           and "```toml\n[[bond]]\n" in mdtext,
+           "the note's TOML shown preformatted, line by line, in HTML and Markdown")
     for text in (rec["limits"][0], "[[bond]]", "fixture_spec.toml", rec["machine"]["cpu"]):
         expect(text.replace('"', "&quot;") in page or text in page,
                f"page shows {text[:40]!r}")

@@ -7,12 +7,14 @@ the Markdown's images resolve to the same existing, non-blank PNGs, `pmfrag repo
 
     test_report_runs.py PMFRAG_EXE CASES_DIR WORK_DIR
 """
+import html
 import os
 import re
 import shutil
 import subprocess
 import sys
 import time
+import tomllib
 
 import h5py
 import matplotlib.image as mpimg
@@ -77,6 +79,16 @@ def check_run_report(pmfrag, case, work):
     if dim == 3:
         expect("mid-plane slices" in page, f"{name}: 3-D drawn as mid-plane slices")
     expect(not problems, f"{name}: every href/src resolves {problems}")
+    # the inputs: the resolved case with numbers in their shortest round-trip form (no
+    # 0.00020000000000000001), reading back to exactly the values stored in the run file
+    with h5py.File(os.path.join(d, name + ".h5"), "r") as f:
+        stored = f["meta/case_toml"][()].decode()
+    shown = html.unescape(re.search(r'<h2 id="inputs">.*?<pre>(.*?)</pre>', page, re.S).group(1))
+    noisy = re.findall(r"\d*\.\d*(?:0{8,}|9{8,})\d+(?:e[-+]?\d+)?", shown)
+    expect(not noisy and re.findall(r"\d*\.\d*(?:0{8,}|9{8,})\d+", stored) != [],
+           f"{name}: inputs without float noise (stored text has it; shown: {noisy[:3]})")
+    expect(tomllib.loads(shown) == tomllib.loads(stored),
+           f"{name}: the inputs shown read back to exactly the stored case")
     md_srcs, missing = check_page.markdown_images(md_path)
     expect(md_srcs == srcs and not missing, f"{name}: Markdown references the same PNGs")
     for s in srcs:
