@@ -49,6 +49,7 @@ def _write(path, text):
 def make_report(directory, out=None):
     """Renders the report; returns (html path, markdown path, document)."""
     runs = None
+    command = document.report_command(directory, out)
     if os.path.isfile(directory) and directory.endswith(".h5"):
         if not is_run_file(directory):
             raise ReportError(f"{directory}: not a pmfrag run file (expected a run file NAME.h5 "
@@ -71,7 +72,7 @@ def make_report(directory, out=None):
         rec = load_summary(summary)
         link = os.path.relpath(os.path.abspath(fig_dir), report_dir).replace(os.sep, "/")
         figs = Figures(fig_dir, link)
-        doc = document.from_summary(rec, directory, report_dir, figs)
+        doc = document.from_summary(rec, directory, report_dir, figs, command)
     else:
         runs = runs or document.run_files_of(directory)
         if not runs:
@@ -79,7 +80,7 @@ def make_report(directory, out=None):
                               "pmfrag run file NAME.h5 (a plain run directory)")
         link = os.path.relpath(os.path.abspath(fig_dir), report_dir).replace(os.sep, "/")
         figs = Figures(fig_dir, link)
-        doc = document.from_run_directory(directory, report_dir, figs, runs)
+        doc = document.from_run_directory(directory, report_dir, figs, runs, command)
     figs.remove_stale()
     _write(html_path, html_writer.render(doc))
     _write(md_path, markdown_writer.render(doc))

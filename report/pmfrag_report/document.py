@@ -3,6 +3,9 @@
 into the figure folder. html_writer and markdown_writer only lay it out."""
 import os
 import platform
+import re
+import shlex
+import sys
 import urllib.parse
 
 from . import csv_table
@@ -40,6 +43,9 @@ class Document:
         self.machine = []       # [(name, value)]
         self.files = []         # [(name, href, exists)]
         self.problems = []      # what could not be rendered, shown in the report
+        self.reproduce = []     # command lines that remake the directory and this report
+        self.reproduce_note = ""
+        self.tool_versions = []  # [(name, version)]: pmfrag and the renderer's Python stack
 
     def add_figures(self, group, figs):
         self.groups.setdefault(group or "Figures", []).extend(figs)
@@ -81,7 +87,49 @@ def _run_pictures(doc, figs, path, shots, group, all_frames):
     return _try(doc, f"run {label}", make)
 
 
-def from_summary(rec, directory, report_dir, figs):
+WORKFLOW_COMMAND = {"calibration": "pmfrag calibrate", "wave_validation": "pmfrag validate waves",
+                    "static_validation": "pmfrag validate static"}
+
+
+def revision(build_info):
+    """The source revision in pm::build_info() ("...; revision 77dbc6e; ..."), or ""."""
+    m = re.search(r"revision ([^;\s]+)", build_info or "")
+    return m.group(1) if m else ""
+
+
+def _python_versions():
+    import h5py
+    import matplotlib
+    import numpy
+    return [("Python", f"{platform.python_version()} ({sys.executable})"),
+            ("numpy", numpy.__version__), ("matplotlib", matplotlib.__version__),
+            ("h5py", f"{h5py.__version__} (HDF5 {h5py.version.hdf5_version})")]
+
+
+def report_command(target, out):
+    """The command line of this report as given (target and --out)."""
+    return "pmfrag report " + shlex.quote(target) + (f" --out {shlex.quote(out)}" if out else "")
+
+
+def set_reproduce_summary(doc, rec, directory, command):
+    wf = WORKFLOW_COMMAND.get(rec["kind"])
+    if wf and rec["input"]["file"]:
+        doc.reproduce.append(f"{wf} {shlex.quote(rec['input']['file'])} --out "
+                             f"{shlex.quote(directory)}")
+        doc.reproduce_note = ("The workflow's command is rebuilt from summary.json (its kind and "
+                              "input file, as given, relative to where it was run); options of the "
+                              "original command line (--threads, tolerances) are not recorded. "
+                              "The input's text is under Inputs.")
+    else:
+        doc.reproduce_note = (f"summary.json records no command for kind {rec['kind']!r} "
+                              "and input " + repr(rec["input"]["file"]) + ".")
+    doc.reproduce.append(command)
+    rev = revision(rec["build_info"])
+    doc.tool_versions = [("pmfrag", rec["pmfrag_version"] + (f", revision {rev}" if rev else ""))]
+    doc.tool_versions += _python_versions()
+
+
+def from_summary(rec, directory, report_dir, figs, command=""):
     doc = Document(directory, report_dir)
     doc.title, doc.kind, doc.written = rec["title"], rec["kind"], rec["written"]
     doc.checks = rec["checks"]
@@ -113,6 +161,7 @@ def from_summary(rec, directory, report_dir, figs):
             doc.problems.append(f"run {shots[0][0]}: {name} does not exist")
             continue
         _run_pictures(doc, figs, path, shots, group, all_frames=False)
+    set_reproduce_summary(doc, rec, directory, command or report_command(directory, None))
     doc.set_files(["summary.json"] + rec["files"] + [s["file"] for s in rec["series"]]
                   + [f["file"] for f in rec["fields"]] + [t["file"] for t in rec["tables"]]
                   + [r["file"] for r in rec["runs"]])
@@ -128,7 +177,7 @@ def run_files_of(directory):
     return [n for n in names if is_run_file(os.path.join(directory, n))]
 
 
-def from_run_directory(directory, report_dir, figs, runs):
+def from_run_directory(directory, report_dir, figs, runs, command=""):
     doc = Document(directory, report_dir)
     stems = [os.path.splitext(n)[0] for n in runs]
     doc.title = "Run report: " + ", ".join(stems)
@@ -141,6 +190,16 @@ def from_run_directory(directory, report_dir, figs, runs):
             doc.inputs.append((run.case_path or name, tidy_toml_numbers(run.case_toml)))
             doc.versions += [(f"{stem}: pmfrag", run.version), (f"{stem}: created", run.created),
                              (f"{stem}: build", run.build_info)]
+            if run.case_path:
+                doc.reproduce.append(f"pmfrag run {shlex.quote(run.case_path)} --out "
+                                     f"{shlex.quote(directory)}")
+            rev = revision(run.build_info)
+            doc.tool_versions.append((f"pmfrag ({stem})", run.version
+                                      + (f", revision {rev}" if rev else "")))
+    doc.reproduce.append(command or report_command(directory, None))
+    doc.reproduce_note = ("The case path is as the run was given it (relative to where pmfrag run "
+                          "was started); the run file stores the resolved case (under Inputs).")
+    doc.tool_versions += _python_versions()
     doc.machine = [("rendered on", f"{platform.node()} ({platform.machine()}); the run file "
                     "records no machine")]
     skip = os.path.relpath(doc.report_dir, doc.directory)

@@ -97,6 +97,10 @@ def render(doc):
         h.append('<h2 id="inputs">Inputs</h2>')
         for name, text in doc.inputs:
             h += [f"<p><code>{escape(name)}</code></p>", f"<pre>{escape(text)}</pre>"]
+    if doc.reproduce:
+        h += ['<h2 id="reproduce">Reproduce</h2>',
+              "<pre>" + escape("\n".join(doc.reproduce)) + "</pre>",
+              f"<p>{escape(doc.reproduce_note)}</p>", _table(doc.tool_versions, ["tool", "version"])]
     h += ['<h2 id="versions">Versions, build and machine</h2>',
           _table([(k, v) for k, v in doc.versions + doc.machine if v])]
     h.append('<h2 id="files">Files</h2><ul>')

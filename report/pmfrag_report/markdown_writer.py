@@ -63,6 +63,9 @@ def render(doc):
         m += ["## Inputs", ""]
         for name, text in doc.inputs:
             m += [f"`{name}`", ""] + _fence(text, "toml") + [""]
+    if doc.reproduce:
+        m += ["## Reproduce", ""] + _fence("\n".join(doc.reproduce), "sh") + [""]
+        m += [doc.reproduce_note, ""] + _table(doc.tool_versions, ["tool", "version"]) + [""]
     m += ["## Versions, build and machine", ""]
     m += _table([(k, v) for k, v in doc.versions + doc.machine if v], ["", ""]) + [""]
     m += ["## Files", ""]

@@ -15,6 +15,7 @@ Exit 77 (ctest SKIP_RETURN_CODE) only when chromium is not installed.
 import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -84,6 +85,12 @@ def main():
     expect("<pre>[[bond]]\nname = &quot;ore&quot;\np = 3\ncritical_stretch = 0.01</pre>" in page
            and "```toml\n[[bond]]\n" in mdtext,
            "the note's TOML shown preformatted, line by line, in HTML and Markdown")
+    # the reproduce block: the workflow's command rebuilt from the record, this report's own
+    rep = re.search(r'<h2 id="reproduce">Reproduce</h2>\s*<pre>(.*?)</pre>', page, re.S)
+    expect(rep is not None and rep.group(1).split("\n")
+           == [f"pmfrag calibrate {rec['input']['file']} --out {d}", f"pmfrag report {d} --out {out}"]
+           and "not recorded" in page and "## Reproduce" in mdtext,
+           f"reproduce block: calibrate and report command lines {rep.group(1) if rep else None!r}")
     for text in (rec["limits"][0], "[[bond]]", "fixture_spec.toml", rec["machine"]["cpu"]):
         expect(text.replace('"', "&quot;") in page or text in page,
                f"page shows {text[:40]!r}")

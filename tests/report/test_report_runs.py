@@ -9,6 +9,7 @@ the Markdown's images resolve to the same existing, non-blank PNGs, `pmfrag repo
 """
 import html
 import os
+import platform
 import re
 import shutil
 import subprocess
@@ -17,6 +18,7 @@ import time
 import tomllib
 
 import h5py
+import matplotlib
 import matplotlib.image as mpimg
 import numpy as np
 
@@ -87,6 +89,25 @@ def check_run_report(pmfrag, case, work):
     noisy = re.findall(r"\d*\.\d*(?:0{8,}|9{8,})\d+(?:e[-+]?\d+)?", shown)
     expect(not noisy and re.findall(r"\d*\.\d*(?:0{8,}|9{8,})\d+", stored) != [],
            f"{name}: inputs without float noise (stored text has it; shown: {noisy[:3]})")
+    # the reproduce block: the run's and the report's command lines, the revision and the
+    # renderer's library versions
+    with h5py.File(os.path.join(d, name + ".h5"), "r") as f:
+        case_path = f["meta/case_path"][()].decode()
+        build = f["meta/build_info"][()].decode()
+    rev = re.search(r"revision ([^;\s]+)", build).group(1)
+    block = re.search(r'<h2 id="reproduce">Reproduce</h2>\s*<pre>(.*?)</pre>(.*?)</table>',
+                      page, re.S)
+    expect(block is not None and html.unescape(block.group(1)).split("\n")
+           == [f"pmfrag run {case_path} --out {d}", f"pmfrag report {d}"]
+           and f"revision {rev}" in block.group(2)
+           and f"<td>numpy</td><td>{np.__version__}</td>" in block.group(2)
+           and f"<td>matplotlib</td><td>{matplotlib.__version__}</td>" in block.group(2)
+           and f"<td>h5py</td><td>{h5py.__version__} (HDF5 {h5py.version.hdf5_version})" in block.group(2)
+           and f"<td>Python</td><td>{platform.python_version()} (" in block.group(2),
+           f"{name}: reproduce block with the run and report commands, revision {rev}, "
+           "Python, numpy, matplotlib and h5py versions")
+    with open(md_path) as f:
+        expect("## Reproduce\n\n```sh\npmfrag run " in f.read(), f"{name}: Markdown reproduce block")
     expect(tomllib.loads(shown) == tomllib.loads(stored),
            f"{name}: the inputs shown read back to exactly the stored case")
     md_srcs, missing = check_page.markdown_images(md_path)
