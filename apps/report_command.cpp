@@ -125,6 +125,10 @@ int run_report_command(const std::vector<std::string>& args) {
     argv.push_back(s.data());
   argv.push_back(nullptr);
 
+  // The renderer runs `pmfrag fragments` for the run report's fragment section: this binary.
+  std::error_code exe_ec;
+  const std::string self = fs::read_symlink("/proc/self/exe", exe_ec).string();
+
   const pid_t pid = fork();
   if (pid < 0)
     throw pm::ResourceError(std::string("cannot start the report renderer: ") +
@@ -135,6 +139,8 @@ int run_report_command(const std::vector<std::string>& args) {
     setenv("PYTHONPATH", path.c_str(), 1);
     setenv("PYTHONDONTWRITEBYTECODE", "1", 1); // no __pycache__ in the source tree
     setenv("MPLBACKEND", "Agg", 1);            // never a display
+    if (!exe_ec && !self.empty())
+      setenv("PMFRAG_EXE", self.c_str(), 0); // a PMFRAG_EXE given by the caller wins
     execv(py.c_str(), argv.data());
     const std::string msg = "pmfrag: cannot run " + py + ": " + std::strerror(errno) + "\n";
     [[maybe_unused]] const auto n = write(STDERR_FILENO, msg.data(), msg.size());

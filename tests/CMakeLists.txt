@@ -70,7 +70,7 @@ endif()
 # their run files (report.runs), and a calibration-like renderer fixture loaded in headless
 # Chromium (report.chromium; skipped, exit 77, only when chromium is not installed).
 if(PMFRAG_SYSTEM_PYTHON)
-  foreach(_t runs fixture layout)
+  foreach(_t runs fixture layout fragments)
     set(_name report.${_t})
     if(_t STREQUAL "fixture")
       set(_name report.chromium)

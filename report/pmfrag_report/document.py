@@ -10,6 +10,7 @@ import urllib.parse
 
 from . import csv_table
 from . import figures as fig_mod
+from . import fragments
 from . import run_pictures
 from .errors import ReportError
 from .run_file import RunFile, is_run_file
@@ -186,6 +187,15 @@ def from_run_directory(directory, report_dir, figs, runs, command=""):
         run = _run_pictures(doc, figs, os.path.join(directory, name), [(stem, None)], stem,
                             all_frames=True)
         if run is not None:
+            def frags(name=name, stem=stem):
+                r = RunFile(os.path.join(directory, name))
+                try:
+                    return fragments.section(doc, figs, r, stem, stem)
+                finally:
+                    r.close()
+            note = _try(doc, f"fragments of {stem}", frags)
+            if note:
+                doc.notes.append(f"{stem}: {note}")
             # the resolved case as the run file stores it (%.17g), numbers shortest-repr
             doc.inputs.append((run.case_path or name, tidy_toml_numbers(run.case_toml)))
             doc.versions += [(f"{stem}: pmfrag", run.version), (f"{stem}: created", run.created),
