@@ -131,15 +131,28 @@ void print_fragment_summary(const RunFragments& f, std::ostream& out) {
       << " m, P80 " << a.p80 << " m; t10 = " << a.t10 << " %\n"
       << "  specific input energy Ecs = " << f.specific_energy << " J/kg ("
       << f.specific_energy / 3600 << " kWh/t)\n";
-  if (a.rosin_rammler.points)
-    out << "  Rosin-Rammler: d63 = " << a.rosin_rammler.scale
-        << " m, n = " << a.rosin_rammler.exponent << " (r^2 " << a.rosin_rammler.r2 << ", "
-        << a.rosin_rammler.points << " points)\n"
-        << "  Gates-Gaudin-Schuhmann: dmax = " << a.gates_gaudin_schuhmann.scale
-        << " m, m = " << a.gates_gaudin_schuhmann.exponent << " (r^2 "
-        << a.gates_gaudin_schuhmann.r2 << ")\n";
-  else
-    out << "  (too few distinct fragment sizes to fit a distribution)\n";
+  // Fits are printed only with kFitMinSizes distinct sizes between 5 % and 95 % passing:
+  // through a few steps of a coarse lattice they extrapolate (d63 = 0.87 m for the demo's
+  // 0.2 m block from 3 points) and say nothing about the distribution.
+  std::size_t sizes = 0;
+  for (const auto& [d, p] : a.passing)
+    if (p > kFitPassingLow && p < kFitPassingHigh)
+      ++sizes;
+  if (!a.rosin_rammler.points || sizes < kFitMinSizes) {
+    out << "  Rosin-Rammler, Gates-Gaudin-Schuhmann: not fitted: only " << sizes << " size"
+        << (sizes == 1 ? "" : "s") << " with 5 % < passing < 95 % (a fit needs " << kFitMinSizes
+        << ")\n";
+    return;
+  }
+  const auto beyond = [&](double scale) {
+    return scale > a.original_size ? " (WARNING: beyond the specimen size; an extrapolation)" : "";
+  };
+  out << "  Rosin-Rammler: d63 = " << a.rosin_rammler.scale << " m" << beyond(a.rosin_rammler.scale)
+      << ", n = " << a.rosin_rammler.exponent << " (r^2 " << a.rosin_rammler.r2 << ", "
+      << a.rosin_rammler.points << " points)\n"
+      << "  Gates-Gaudin-Schuhmann: dmax = " << a.gates_gaudin_schuhmann.scale << " m"
+      << beyond(a.gates_gaudin_schuhmann.scale) << ", m = " << a.gates_gaudin_schuhmann.exponent
+      << " (r^2 " << a.gates_gaudin_schuhmann.r2 << ")\n";
 }
 
 } // namespace pm

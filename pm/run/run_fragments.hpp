@@ -37,7 +37,12 @@ RunFragments fragments_of_run(const RunReader& run, std::optional<double> at,
 void write_fragments_csv(const RunFragments& f, int dim, std::ostream& out);
 // The distribution: passing curve (size, fraction) rows.
 void write_passing_csv(const RunFragments& f, std::ostream& out);
-// The summary table printed by `pmfrag fragments`.
+// The summary table printed by `pmfrag fragments`. The Rosin-Rammler and GGS fits are
+// printed only with at least kFitMinSizes distinct sizes whose passing fraction is strictly
+// between kFitPassingLow and kFitPassingHigh (else "not fitted: only k sizes"), and a d63 or
+// dmax beyond the original size is flagged; the report's fragment section uses the same rule.
+inline constexpr std::size_t kFitMinSizes = 6;
+inline constexpr double kFitPassingLow = 0.05, kFitPassingHigh = 0.95;
 void print_fragment_summary(const RunFragments& f, std::ostream& out);
 
 } // namespace pm

@@ -154,6 +154,33 @@ TEST(Fragments, FitsRecoverRosinRammlerAndGatesGaudinSchuhmann) {
   EXPECT_LT(g.rosin_rammler.r2, 1.0 - 1e-6); // the other law does not fit exactly
 }
 
+// The printed summary shows the fits only with 6 sizes between 5 % and 95 % passing, and
+// flags a characteristic size beyond the specimen.
+TEST(Fragments, SummaryPrintsFitsOnlyWithEnoughSizes) {
+  pm::RunFragments f;
+  f.analysis = split_following({0.1, 0.3, 0.45, 0.7, 1.0}); // 4 sizes in (5 %, 95 %)
+  ASSERT_EQ(f.analysis.rosin_rammler.points, 4u);           // the analysis fits them
+  std::ostringstream few;
+  pm::print_fragment_summary(f, few);
+  EXPECT_NE(few.str().find("not fitted: only 4 sizes with 5 % < passing < 95 % (a fit needs 6)"),
+            std::string::npos)
+      << few.str();
+  EXPECT_EQ(few.str().find("d63 ="), std::string::npos) << few.str();
+  // Seven sizes in range and a d63 ten times the specimen: printed, with the warning.
+  f.analysis.passing.clear();
+  for (int k = 1; k <= 7; ++k)
+    f.analysis.passing.emplace_back(0.001 * k, 0.1 * k);
+  f.analysis.passing.emplace_back(0.01, 1.0);
+  f.analysis.original_size = 0.01;
+  f.analysis.rosin_rammler = {0.1, 1.2, 0.99, 7};
+  f.analysis.gates_gaudin_schuhmann = {0.009, 0.9, 0.98, 7};
+  std::ostringstream many;
+  pm::print_fragment_summary(f, many);
+  EXPECT_NE(many.str().find("d63 = 0.1 m (WARNING: beyond the specimen size"), std::string::npos)
+      << many.str();
+  EXPECT_NE(many.str().find("dmax = 0.009 m, m = 0.9"), std::string::npos) << many.str();
+}
+
 TEST(Fragments, AStripPulledApartEndsInSeveralFragments) {
   pm::RunPlan plan = pm::make_run_plan(
       pm::read_case_file(std::string(PMFRAG_TEST_DATA_DIR) + "/cases/paraview_2d.toml"));
