@@ -4,7 +4,9 @@
 Usage: pictures_3d.py RUN.h5 [--out DIR] [--at T ...]
 
 Writes DIR/NAME_<frame>_fracture.png and DIR/NAME_<frame>_clip.png for each time T (default:
-every frame); see scripts/render_3d.py for what they show. DIR defaults to the run's folder.
+every frame); see scripts/render_3d.py for what they show. Each has a title (the case name,
+what is shown, the time in microseconds, the frame) and a labelled colour bar (damage [-],
+0 to 1). DIR defaults to the run's folder.
 """
 import argparse
 import os

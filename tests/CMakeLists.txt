@@ -64,6 +64,14 @@ if(PMFRAG_SYSTEM_PYTHON)
                    ${CMAKE_CURRENT_BINARY_DIR}/paraview_runs)
   set_tests_properties(paraview.xdmf PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900
                        ENVIRONMENT "OMP_NUM_THREADS=1")
+  # scripts/pictures_3d.py: every 3-D picture has a title (case, time in us) and a colour bar
+  # with visible labels (dark text pixels in the title band and beside the bar).
+  add_test(NAME paraview.pictures_3d
+           COMMAND ${PMFRAG_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/test_pictures_3d.py
+                   $<TARGET_FILE:pmfrag> ${CMAKE_CURRENT_SOURCE_DIR}/report/cases/report_3d.toml
+                   ${CMAKE_BINARY_DIR}/test_scratch/pictures_3d)
+  set_tests_properties(paraview.pictures_3d PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
 endif()
 
 # pmfrag report (report/, doc/report.md): tiny 2-D and 3-D runs reported and checked against
