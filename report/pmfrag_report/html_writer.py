@@ -47,13 +47,13 @@ def _checks(checks):
     out = [f'<p><span class="badge {cls}">{"PASS" if failed == 0 else "FAIL"}</span> '
            f"{passed} of {len(checks)} checks pass"
            + (f", <b>{failed} fail</b>" if failed else "") + ".</p>",
-           '<table class="checks"><tr><th>quantity</th><th>value</th><th>reference</th>'
-           "<th>unit</th><th>error</th><th>tolerance</th><th>result</th><th>note</th></tr>"]
+           '<table class="checks"><tr><th>quantity</th><th>target</th><th>measured</th>'
+           "<th>unit</th><th>error</th><th>tolerance</th><th>PASS/FAIL</th><th>note</th></tr>"]
     for c in checks:
         res = "pass" if c["pass"] else "fail"
         out.append(f'<tr class="{res}"><td>{escape(c["quantity"])}</td>'
-                   f'<td class="num">{num(c["value"])}</td>'
-                   f'<td class="num">{num(c["reference"])}</td><td>{escape(c["unit"])}</td>'
+                   f'<td class="num">{num(c["reference"])}</td>'
+                   f'<td class="num">{num(c["value"])}</td><td>{escape(c["unit"])}</td>'
                    f'<td class="num">{num(c["error"], 3)}</td>'
                    f'<td class="num">{num(c["tolerance"], 3)}</td>'
                    f'<td class="res">{res.upper()}</td><td>{escape(c["note"])}</td></tr>')

@@ -34,11 +34,11 @@ def render(doc):
         passed, failed = verdict_line(doc.checks)
         m += [f"**{'PASS' if failed == 0 else 'FAIL'}**: {passed} of {len(doc.checks)} checks "
               "pass" + (f", **{failed} fail**" if failed else "") + ".", ""]
-        m += _table([(c["quantity"], num(c["value"]), num(c["reference"]), c["unit"],
+        m += _table([(c["quantity"], num(c["reference"]), num(c["value"]), c["unit"],
                       num(c["error"], 3), num(c["tolerance"], 3),
-                      "pass" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
-                    ["quantity", "value", "reference", "unit", "error", "tolerance", "result",
-                     "note"]) + [""]
+                      "PASS" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
+                    ["quantity", "target", "measured", "unit", "error", "tolerance",
+                     "PASS/FAIL", "note"]) + [""]
     for title, header, rows in doc.tables:
         m += [f"### {title}", ""] + _table(rows, header) + [""]
     for label, rows in doc.run_facts:

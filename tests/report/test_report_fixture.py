@@ -75,6 +75,19 @@ def main():
            "two rows coloured fail, two pass")
     expect('<span class="badge fail">FAIL</span>' in page, "overall FAIL badge")
     expect('<td class="num">inf</td>' in page, "the non-finite value is shown as inf")
+    # the verdict table first (before any table, run or figure): target, measured, tolerance,
+    # PASS/FAIL per check, in both layouts
+    expect("<tr><th>quantity</th><th>target</th><th>measured</th><th>unit</th><th>error</th>"
+           "<th>tolerance</th><th>PASS/FAIL</th><th>note</th></tr>" in page
+           and "| quantity | target | measured | unit | error | tolerance | PASS/FAIL | note |"
+           in mdtext, "verdict columns: target, measured, tolerance, PASS/FAIL")
+    first = min(page.find(t) for t in ("<h3>", "<figure>", "<h2>Figures"))
+    expect(0 < page.find('<h2 id="verdict">') < first
+           and page.find('<table class="checks">') < first, "the verdict table comes first")
+    c0 = rec["checks"][0]
+    row = (f'<td>{c0["quantity"]}</td><td class="num">{c0["reference"]:.6g}</td>'
+           f'<td class="num">{c0["value"]:.6g}</td>')
+    expect(row in page, f"the first check's target then measured value ({row})")
     nu = next(c for c in rec["checks"] if c["quantity"].startswith("Poisson"))
     expect(f"{nu['error']:.3g}" in page, f"the failing check's error {nu['error']:.3g} shown")
     expect("1 non-finite or non-positive-on-log point(s) not drawn" in page,
