@@ -13,6 +13,7 @@ not blank.
 
 Exit 77 (ctest SKIP_RETURN_CODE) only when chromium is not installed.
 """
+import hashlib
 import json
 import os
 import shutil
@@ -62,6 +63,22 @@ def check_workflow(exe, label, command, out, scratch):
     expect(len(parser.imgs) >= figures,
            f"{label}: {len(parser.imgs)} images for {len(summary['series'])} series, "
            f"{len(summary['fields'])} fields and {len(summary['runs'])} run pictures")
+    # each figure once: a run file listed at several times (the strength runs at the peak and
+    # after the drop) has its energy history once, and no two PNGs are the same picture
+    run_files = {r["file"] for r in summary["runs"]}
+    energy = [i["src"] for i in parser.imgs if i["src"].endswith("_energy.png")]
+    expect(len(energy) == len(run_files),
+           f"{label}: {len(energy)} energy figures for {len(run_files)} run files")
+    digests = {}
+    for i in parser.imgs:
+        with open(os.path.join(out, "report", i["src"]), "rb") as f:
+            digests.setdefault(hashlib.sha256(f.read()).hexdigest(), []).append(i["src"])
+    dups = [v for v in digests.values() if len(v) > 1]
+    expect(not dups, f"{label}: no figure shown twice {dups[:2]}")
+    with open(html) as f:
+        page = f.read()
+    expect(page.find('<table class="checks">') < page.find("<figure>"),
+           f"{label}: the verdict table before the figures")
     srcs, missing = check_page.markdown_images(md)
     expect(srcs and not missing, f"{label}: the Markdown shows {len(srcs)} existing PNGs")
     expect({s for s in srcs} == {i["src"] for i in parser.imgs},
