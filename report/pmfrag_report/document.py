@@ -43,6 +43,7 @@ class Document:
         self.versions = []      # [(name, value)]
         self.machine = []       # [(name, value)]
         self.files = []         # [(name, href, exists)]
+        self.extra_files = []   # absolute paths the report wrote (fragment CSVs), listed too
         self.problems = []      # what could not be rendered, shown in the report
         self.reproduce = []     # command lines that remake the directory and this report
         self.reproduce_note = ""
@@ -215,4 +216,8 @@ def from_run_directory(directory, report_dir, figs, runs, command=""):
     skip = os.path.relpath(doc.report_dir, doc.directory)
     doc.set_files(n for n in sorted(os.listdir(directory))
                   if os.path.isfile(os.path.join(directory, n)) and n != skip)
+    for p in doc.extra_files:  # written into the report folder: linked from there
+        rel = os.path.relpath(p, doc.report_dir).replace(os.sep, "/")
+        doc.files.append((os.path.relpath(p, doc.directory).replace(os.sep, "/"),
+                          urllib.parse.quote(rel), os.path.exists(p)))
     return doc

@@ -185,7 +185,8 @@ def section(doc, figs, run, label, group):
              ("P50 [m]", f"{last['p50']:.4g}"), ("P80 [m]", f"{last['p80']:.4g}"),
              ("t10 [%] (mass passing original size / 10)", f"{last['t10']:.4g}")] + rows
     table.append(("tables", f"{rel}/{os.path.basename(last['frag_csv'])}, "
-                  f"{rel}/{os.path.basename(last['pass_csv'])}"))
+                  f"{rel}/{os.path.basename(last['pass_csv'])} (in the Files list)"))
+    doc.extra_files += [last["frag_csv"], last["pass_csv"]]
     doc.tables.append((f"Fragments of {label} (pmfrag fragments: two-edge rule, all phases)",
                        ["quantity", "value"], table))
     doc.add_figures(group, [passing_figure(figs, label, last, fitted),

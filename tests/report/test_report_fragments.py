@@ -119,7 +119,9 @@ def main():
     for png in ("fragments_2d_passing.png", "fragments_2d_fragments_time.png"):
         expect(f"figures/{png}" in page and os.path.exists(os.path.join(d, "report", "figures", png)),
                f"figure {png}")
-    expect("fragments/fragments_2d_passing.csv" in page, "the passing table is linked")
+    expect('<a href="fragments/fragments_2d_passing.csv">' in page
+           and '<a href="fragments/fragments_2d_fragments.csv">' in page,
+           "the fragment and passing tables are linked")
 
     # the figures' axes, drawn in process from the CSVs pmfrag fragments wrote
     frag = os.path.join(work, "direct", "fragments_2d_fragments.csv")
