@@ -55,7 +55,8 @@ def render(doc):
             text, block = split_note(s)
             m.append(f"- {text}")
             if block:  # a fenced block inside the list item: indented by two spaces
-                m += [""] + ["  " + line if line else "" for line in _fence(block, "toml")] + [""]
+                lines = "\n".join(_fence(block, "toml")).split("\n")
+                m += [""] + ["  " + line if line else "" for line in lines] + [""]
         m.append("")
     if doc.result_toml:
         m += ["## Result (TOML)", ""] + _fence(doc.result_toml, "toml") + [""]

@@ -96,7 +96,8 @@ def main():
         expect(f"Figures: {group}" in page, f"figure group {group}")
     # a note's TOML block line by line (preformatted), not run into one line
     expect("<pre>[[bond]]\nname = &quot;ore&quot;\np = 3\ncritical_stretch = 0.01</pre>" in page
-           and "```toml\n[[bond]]\n" in mdtext,
+           and "- The bond before the strength tests:\n\n  ```toml\n  [[bond]]\n  name = \"ore\"\n"
+           "  p = 3\n  critical_stretch = 0.01\n  ```\n" in mdtext,
            "the note's TOML shown preformatted, line by line, in HTML and Markdown")
     # the reproduce block: the workflow's command rebuilt from the record, this report's own
     rep = re.search(r'<h2 id="reproduce">Reproduce</h2>\s*<pre>(.*?)</pre>', page, re.S)
