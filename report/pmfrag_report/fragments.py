@@ -135,8 +135,8 @@ def passing_figure(figs, label, last, fitted):
     ax.set_title(f"{label}: passing curve at t = {last['time']:.4g} s", fontsize=11)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8, loc="lower right")
-    cap = (f"cumulative mass fraction in pieces of at most a size (pmfrag fragments, two-edge "
-           f"rule, all phases, debris included) at the last frame; "
+    cap = ("cumulative mass fraction in pieces of at most a size (pmfrag fragments, two-edge "
+           "rule, all phases, debris included) at the last frame; "
            + ("fits drawn" if rr is not None else
               f"no fit drawn: only {k} sizes with {FIT_LO:.0%} < passing < {FIT_HI:.0%} "
               f"(a fit needs {FIT_MIN_SIZES})"))
