@@ -2,7 +2,7 @@
 (relative links), no scripts and nothing from the network."""
 from html import escape
 
-from .text_format import kind_title, num, verdict_line
+from .text_format import kind_title, num, split_note, verdict_line
 
 CSS = """
 body { font-family: sans-serif; margin: 1.5em auto; max-width: 1200px; color: #222;
@@ -47,18 +47,23 @@ def _checks(checks):
     out = [f'<p><span class="badge {cls}">{"PASS" if failed == 0 else "FAIL"}</span> '
            f"{passed} of {len(checks)} checks pass"
            + (f", <b>{failed} fail</b>" if failed else "") + ".</p>",
-           '<table class="checks"><tr><th>quantity</th><th>value</th><th>reference</th>'
-           "<th>unit</th><th>error</th><th>tolerance</th><th>result</th><th>note</th></tr>"]
+           '<table class="checks"><tr><th>quantity</th><th>target</th><th>measured</th>'
+           "<th>unit</th><th>error</th><th>tolerance</th><th>PASS/FAIL</th><th>note</th></tr>"]
     for c in checks:
         res = "pass" if c["pass"] else "fail"
         out.append(f'<tr class="{res}"><td>{escape(c["quantity"])}</td>'
-                   f'<td class="num">{num(c["value"])}</td>'
-                   f'<td class="num">{num(c["reference"])}</td><td>{escape(c["unit"])}</td>'
+                   f'<td class="num">{num(c["reference"])}</td>'
+                   f'<td class="num">{num(c["value"])}</td><td>{escape(c["unit"])}</td>'
                    f'<td class="num">{num(c["error"], 3)}</td>'
                    f'<td class="num">{num(c["tolerance"], 3)}</td>'
                    f'<td class="res">{res.upper()}</td><td>{escape(c["note"])}</td></tr>')
     out.append("</table>")
     return "\n".join(out)
+
+
+def _note(note):
+    text, block = split_note(note)
+    return f"<li>{escape(text)}" + (f"<pre>{escape(block)}</pre>" if block else "") + "</li>"
 
 
 def render(doc):
@@ -85,14 +90,17 @@ def render(doc):
         h += ['<h2 id="limits">Limits</h2>', "<ul>"
               + "".join(f"<li>{escape(s)}</li>" for s in doc.limits) + "</ul>"]
     if doc.notes:
-        h += ["<h2>Notes</h2>", "<ul>" + "".join(f"<li>{escape(s)}</li>" for s in doc.notes)
-              + "</ul>"]
+        h += ["<h2>Notes</h2>", "<ul>" + "".join(_note(s) for s in doc.notes) + "</ul>"]
     if doc.result_toml:
         h += ['<h2 id="result">Result (TOML)</h2>', f"<pre>{escape(doc.result_toml)}</pre>"]
     if doc.inputs:
         h.append('<h2 id="inputs">Inputs</h2>')
         for name, text in doc.inputs:
             h += [f"<p><code>{escape(name)}</code></p>", f"<pre>{escape(text)}</pre>"]
+    if doc.reproduce:
+        h += ['<h2 id="reproduce">Reproduce</h2>',
+              "<pre>" + escape("\n".join(doc.reproduce)) + "</pre>",
+              f"<p>{escape(doc.reproduce_note)}</p>", _table(doc.tool_versions, ["tool", "version"])]
     h += ['<h2 id="versions">Versions, build and machine</h2>',
           _table([(k, v) for k, v in doc.versions + doc.machine if v])]
     h.append('<h2 id="files">Files</h2><ul>')

@@ -1,5 +1,5 @@
 """The Markdown twin of the HTML report: the same sections, the same PNGs (relative links)."""
-from .text_format import kind_title, num, verdict_line
+from .text_format import kind_title, num, split_note, verdict_line
 
 
 def _cell(s):
@@ -34,11 +34,11 @@ def render(doc):
         passed, failed = verdict_line(doc.checks)
         m += [f"**{'PASS' if failed == 0 else 'FAIL'}**: {passed} of {len(doc.checks)} checks "
               "pass" + (f", **{failed} fail**" if failed else "") + ".", ""]
-        m += _table([(c["quantity"], num(c["value"]), num(c["reference"]), c["unit"],
+        m += _table([(c["quantity"], num(c["reference"]), num(c["value"]), c["unit"],
                       num(c["error"], 3), num(c["tolerance"], 3),
-                      "pass" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
-                    ["quantity", "value", "reference", "unit", "error", "tolerance", "result",
-                     "note"]) + [""]
+                      "PASS" if c["pass"] else "**FAIL**", c["note"]) for c in doc.checks],
+                    ["quantity", "target", "measured", "unit", "error", "tolerance",
+                     "PASS/FAIL", "note"]) + [""]
     for title, header, rows in doc.tables:
         m += [f"### {title}", ""] + _table(rows, header) + [""]
     for label, rows in doc.run_facts:
@@ -50,13 +50,23 @@ def render(doc):
     if doc.limits:
         m += ["## Limits", ""] + [f"- {s}" for s in doc.limits] + [""]
     if doc.notes:
-        m += ["## Notes", ""] + [f"- {s}" for s in doc.notes] + [""]
+        m += ["## Notes", ""]
+        for s in doc.notes:
+            text, block = split_note(s)
+            m.append(f"- {text}")
+            if block:  # a fenced block inside the list item: indented by two spaces
+                lines = "\n".join(_fence(block, "toml")).split("\n")
+                m += [""] + ["  " + line if line else "" for line in lines] + [""]
+        m.append("")
     if doc.result_toml:
         m += ["## Result (TOML)", ""] + _fence(doc.result_toml, "toml") + [""]
     if doc.inputs:
         m += ["## Inputs", ""]
         for name, text in doc.inputs:
             m += [f"`{name}`", ""] + _fence(text, "toml") + [""]
+    if doc.reproduce:
+        m += ["## Reproduce", ""] + _fence("\n".join(doc.reproduce), "sh") + [""]
+        m += [doc.reproduce_note, ""] + _table(doc.tool_versions, ["tool", "version"]) + [""]
     m += ["## Versions, build and machine", ""]
     m += _table([(k, v) for k, v in doc.versions + doc.machine if v], ["", ""]) + [""]
     m += ["## Files", ""]

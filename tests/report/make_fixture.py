@@ -103,8 +103,12 @@ def make(d, run_file=None):
     runs = []
     if run_file:
         stem = os.path.splitext(run_file)[0]
+        # two pictures of one run (as calibrate lists a strength run at its peak and after
+        # the drop): two snapshots, its histories once
         runs = [{"label": "tiny notched strip", "file": run_file, "group": "runs",
-                 "time": 1.2e-5}]
+                 "time": 1.2e-5},
+                {"label": "tiny notched strip at the end", "file": run_file, "group": "runs",
+                 "time": None}]
         files += [run_file, stem + ".xmf", stem + "_series.csv"]
     j = {
         "schema": "pmfrag-report-1",
@@ -127,7 +131,10 @@ def make(d, run_file=None):
         ],
         "limits": ["A 2-D hex lattice of central nearest-neighbour bonds has nu = 1/3 "
                    "whatever k is: a target nu != 1/3 cannot be met."],
-        "notes": ["This directory is a renderer fixture built from analytic curves."],
+        "notes": ["This directory is a renderer fixture built from analytic curves.",
+                  # a note carrying a TOML block, as calibrate writes the bridge's bond
+                  "The bond before the strength tests:\n[[bond]]\nname = \"ore\"\np = 3\n"
+                  "critical_stretch = 0.01\n"],
         "series": [
             {"name": "stress_strain", "title": "Stress-strain", "file": "stress_strain.csv",
              "x": "strain", "y": ["stress_pm", "stress_linear"], "xlabel": "strain [-]",

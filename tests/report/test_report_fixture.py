@@ -12,8 +12,10 @@ gives exit 4 with the problem listed in the report.
 
 Exit 77 (ctest SKIP_RETURN_CODE) only when chromium is not installed.
 """
+import hashlib
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -73,12 +75,36 @@ def main():
            "two rows coloured fail, two pass")
     expect('<span class="badge fail">FAIL</span>' in page, "overall FAIL badge")
     expect('<td class="num">inf</td>' in page, "the non-finite value is shown as inf")
+    # the verdict table first (before any table, run or figure): target, measured, tolerance,
+    # PASS/FAIL per check, in both layouts
+    expect("<tr><th>quantity</th><th>target</th><th>measured</th><th>unit</th><th>error</th>"
+           "<th>tolerance</th><th>PASS/FAIL</th><th>note</th></tr>" in page
+           and "| quantity | target | measured | unit | error | tolerance | PASS/FAIL | note |"
+           in mdtext, "verdict columns: target, measured, tolerance, PASS/FAIL")
+    first = min(page.find(t) for t in ("<h3>", "<figure>", "<h2>Figures"))
+    expect(0 < page.find('<h2 id="verdict">') < first
+           and page.find('<table class="checks">') < first, "the verdict table comes first")
+    c0 = rec["checks"][0]
+    row = (f'<td>{c0["quantity"]}</td><td class="num">{c0["reference"]:.6g}</td>'
+           f'<td class="num">{c0["value"]:.6g}</td>')
+    expect(row in page, f"the first check's target then measured value ({row})")
     nu = next(c for c in rec["checks"] if c["quantity"].startswith("Poisson"))
     expect(f"{nu['error']:.3g}" in page, f"the failing check's error {nu['error']:.3g} shown")
     expect("1 non-finite or non-positive-on-log point(s) not drawn" in page,
            "the log-log series says it left out the nan row")
     for group in ("elastic", "waves", "sweeps", "runs"):
         expect(f"Figures: {group}" in page, f"figure group {group}")
+    # a note's TOML block line by line (preformatted), not run into one line
+    expect("<pre>[[bond]]\nname = &quot;ore&quot;\np = 3\ncritical_stretch = 0.01</pre>" in page
+           and "- The bond before the strength tests:\n\n  ```toml\n  [[bond]]\n  name = \"ore\"\n"
+           "  p = 3\n  critical_stretch = 0.01\n  ```\n" in mdtext,
+           "the note's TOML shown preformatted, line by line, in HTML and Markdown")
+    # the reproduce block: the workflow's command rebuilt from the record, this report's own
+    rep = re.search(r'<h2 id="reproduce">Reproduce</h2>\s*<pre>(.*?)</pre>', page, re.S)
+    expect(rep is not None and rep.group(1).split("\n")
+           == [f"pmfrag calibrate {rec['input']['file']} --out {d}", f"pmfrag report {d} --out {out}"]
+           and "not recorded" in page and "## Reproduce" in mdtext,
+           f"reproduce block: calibrate and report command lines {rep.group(1) if rep else None!r}")
     for text in (rec["limits"][0], "[[bond]]", "fixture_spec.toml", rec["machine"]["cpu"]):
         expect(text.replace('"', "&quot;") in page or text in page,
                f"page shows {text[:40]!r}")
@@ -93,7 +119,17 @@ def main():
 
     parser, problems = check_page.static_links(out)
     srcs = [i["src"] for i in parser.imgs]
-    expect(len(srcs) == 3 + 2 + 4, f"{len(srcs)} figures == 3 series + 2 fields + 4 run pictures")
+    expect(len(srcs) == 3 + 2 + 2 + 3,
+           f"{len(srcs)} figures == 3 series + 2 fields + 2 snapshots + 3 histories of the run")
+    # each figure once: no two images with the same PNG bytes (a run listed twice must not
+    # repeat its probe, energy and break histories)
+    digests = {}
+    for s in srcs:
+        with open(os.path.join(os.path.dirname(out), s), "rb") as f:
+            digests.setdefault(hashlib.sha256(f.read()).hexdigest(), []).append(s)
+    dups = [v for v in digests.values() if len(v) > 1]
+    expect(len(set(srcs)) == len(srcs) and not dups, f"no figure shown twice {dups[:3]}")
+    expect(page.count("<h3>Run ") == 1, "the run's facts table once")
     expect("stress_3d.csv: s_yy (slice z = 0.005 m, 81 of 405 points)" in page,
            "3-D field drawn as its mid layer (81 of 405 grid points)")
     expect(not problems, f"every href/src resolves ({len(parser.refs)} links) {problems}")
