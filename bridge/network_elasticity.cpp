@@ -8,7 +8,8 @@
 
 namespace bridge {
 
-BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double volume) {
+BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double volume,
+                         const std::vector<char>* include) {
   if (!(volume > 0))
     throw std::invalid_argument("network bond sum: the volume must be positive");
   const pm::Particles& p = state.particles;
@@ -20,7 +21,7 @@ BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double 
     for (int k = 0; k < s.stride; ++k) {
       const std::size_t at = s.slot(i, k);
       const int c = s.bond_class[at];
-      if (c == 0)
+      if (c == 0 || (include && !(*include)[i]))
         continue;
       const pm::BondClass& bc = model.classes.classes[c];
       const std::uint32_t j = s.neighbour[at];
@@ -60,8 +61,8 @@ std::vector<Eigen::Vector3d> loading_directions(int dim) {
 }
 
 NetworkElasticity affine_network_elasticity(const pm::Model& model, const pm::State& state,
-                                            double volume) {
-  const BondSum sum = network_bond_sum(model, state, volume);
+                                            double volume, const std::vector<char>* include) {
+  const BondSum sum = network_bond_sum(model, state, volume, include);
   if (sum.R.empty())
     throw std::invalid_argument("network elasticity: the model has no intact bond");
   NetworkElasticity out;

@@ -28,7 +28,10 @@
 namespace bridge {
 
 // Every intact bond of the state, from both ends, with its scaled law, over volume V [m^3].
-BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double volume);
+// With `include` (one flag per particle) only the slots of included particles are listed:
+// a bond with one end inside counts half, so V is then the included particles' volume.
+BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double volume,
+                         const std::vector<char>* include = nullptr);
 
 // Six loading directions: 2-D every 30 degrees from +x; 3-D the six axes of a regular
 // icosahedron (the most even spread of six directions).
@@ -45,8 +48,10 @@ struct NetworkElasticity {
                                          // 3-D lambda / (2 (lambda + mu)) from the mean C11, C12
 };
 
-// The affine constants of a built model over the given volume [m^3].
+// The affine constants of a built model over the given volume [m^3] (of the included
+// particles, as network_bond_sum).
 NetworkElasticity affine_network_elasticity(const pm::Model& model, const pm::State& state,
-                                            double volume);
+                                            double volume,
+                                            const std::vector<char>* include = nullptr);
 
 } // namespace bridge

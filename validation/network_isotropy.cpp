@@ -56,16 +56,17 @@ IsotropyResult measure_isotropy(const IsotropySpecimen& s, const StaticOptions& 
   out.dim = dim;
   out.particles = n;
   std::vector<std::size_t> window;
-  double V_window = 0, V_total = 0;
+  std::vector<char> in_window(n, 0);
+  double V_window = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const pm::Vec3 X = p.position(i);
     double r2 = 0;
     for (int d = 0; d < dim; ++d)
       r2 += std::pow(X[d] - centre[d], 2);
     const double v = pm::particle_mass(b.model, p, i) / s.spec.phases[p.phase[i]].density;
-    V_total += v;
     if (r2 <= std::pow(s.window * R, 2)) {
       window.push_back(i);
+      in_window[i] = 1;
       V_window += v;
     }
   }
@@ -151,7 +152,7 @@ IsotropyResult measure_isotropy(const IsotropySpecimen& s, const StaticOptions& 
     const double c12 = (out.C(0, 1) + out.C(0, 2) + out.C(1, 2)) / 3.0;
     out.nu = c12 / (c11 + c12);
   }
-  out.affine = bridge::affine_network_elasticity(b.model, b.state, V_total);
+  out.affine = bridge::affine_network_elasticity(b.model, b.state, V_window, &in_window);
   return out;
 }
 

@@ -42,7 +42,7 @@ struct IsotropyResult {
   std::vector<Eigen::Vector3d> direction;    // the six loading directions
   std::vector<double> E;                     // measured E along each [Pa]
   double E_mean = 0, E_spread = 0, nu = 0;   // spread: max |E - mean| / mean
-  bridge::NetworkElasticity affine;          // the affine estimate of the same specimen
+  bridge::NetworkElasticity affine;          // the affine estimate of the same window
   int newton_iterations = 0;                 // summed over the loadings
 };
 
