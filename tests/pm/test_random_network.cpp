@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -118,6 +119,17 @@ TEST(random_network, same_seed_same_network_other_seed_differs) {
   omp_set_num_threads(threads);
   expect_equal(a, a1);
   expect_equal(g1, g2);
+  // A fingerprint of the sites: the same in every build (release -march=native, portable,
+  // asan), as the stream and the arithmetic are fixed; a change here changes every network.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const pm::Vec3& x : a.position)
+    for (int k = 0; k < 2; ++k) {
+      std::uint64_t bits;
+      std::memcpy(&bits, &x.c[k], sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+    }
+  std::printf("2-D sites of seed 7: FNV-1a %016llx\n", static_cast<unsigned long long>(h));
+  EXPECT_EQ(h, 0x094ddc1ca5bf1319ull);
 }
 
 TEST(random_network, min_distance_and_site_count) {
