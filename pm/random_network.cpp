@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <random>
@@ -20,6 +21,14 @@ namespace pm {
 namespace {
 
 constexpr std::size_t kMaxConsecutiveRejections = std::size_t{1} << 22;
+// And at most this many darts per site in all (measured: about 170 at the default 0.7 r0 in
+// 2-D, 1 800 at 0.76 r0, 96 % of the jamming coverage), so a spec just below jamming fails
+// in seconds instead of creeping on.
+constexpr double kMaxDartsPerSite = 8192;
+// Random sequential addition's jamming coverage (fraction of the measure covered by the
+// discs / balls of diameter d): 0.547 in 2-D (Feder 1980), 0.3841 in 3-D (Talbot et al.
+// 1991). A target above it is refused at once.
+constexpr double kJammingCoverage[2] = {0.547, 0.3841};
 // Background grids larger than this are refused (a region tiny compared with its box).
 constexpr std::size_t kMaxGridCells = std::size_t{1} << 31;
 
@@ -136,15 +145,17 @@ std::vector<Vec3> poisson_disc_sites(const RandomNetworkSpec& spec, const Region
   sites.reserve(count);
   std::mt19937_64 rng(spec.seed);
   const double ext[3] = {b.hi[0] - b.lo[0], b.hi[1] - b.lo[1], dim == 3 ? b.hi[2] - b.lo[2] : 0.0};
-  std::size_t rejected = 0;
+  std::size_t rejected = 0, darts = 0;
+  const double budget = std::max(static_cast<double>(kMaxConsecutiveRejections),
+                                 kMaxDartsPerSite * static_cast<double>(count));
   while (sites.size() < count) {
-    if (rejected >= kMaxConsecutiveRejections)
+    if (rejected >= kMaxConsecutiveRejections || static_cast<double>(darts) > budget)
       throw std::invalid_argument(
           "random network: only " + std::to_string(sites.size()) + " of " + std::to_string(count) +
           " sites placed at min_distance " + num(spec.min_distance) + " r0 (" +
-          std::to_string(kMaxConsecutiveRejections) +
-          " darts in a row rejected); lower min_distance (random sequential addition jams at "
-          "a coverage of about 0.547 in 2-D, 0.38 in 3-D; the default 0.7 gives 0.444 and 0.233)");
+          std::to_string(rejected) + " darts in a row rejected, " + std::to_string(darts) +
+          " in all); lower min_distance (random sequential addition jams at a coverage of "
+          "about 0.547 in 2-D, 0.384 in 3-D; the default 0.7 gives 0.444 and 0.233)");
     Vec3 p{0, 0, 0};
     std::size_t c[3] = {0, 0, 0};
     bool in_box = true;
@@ -155,6 +166,7 @@ std::vector<Vec3> poisson_disc_sites(const RandomNetworkSpec& spec, const Region
       in_box = in_box && p[a] < b.hi[a] && c[a] < n[a];
     }
     ++rejected;
+    ++darts;
     if (!in_box)
       continue;
     const std::size_t cell = c[0] + n[0] * (c[1] + n[1] * c[2]);
@@ -242,6 +254,20 @@ RandomNetwork generate_random_network(const RandomNetworkSpec& spec, const Regio
     measure = detail::estimated_volume(region, r0);
   }
   const std::size_t count = detail::target_site_count(dim, r0, measure);
+  {
+    const double half = 0.5 * spec.min_distance * r0;
+    const double ball =
+        dim == 2 ? std::numbers::pi * half * half : 4.0 / 3 * std::numbers::pi * half * half * half;
+    const double coverage = static_cast<double>(count) * ball / measure;
+    if (coverage > kJammingCoverage[dim - 2])
+      throw std::invalid_argument(
+          "random network: min_distance " + num(spec.min_distance) +
+          " r0 at the lattice's density covers " + num(coverage) +
+          " of the region with discs of that diameter, above the jamming coverage " +
+          num(kJammingCoverage[dim - 2]) +
+          " of random sequential addition (lower min_distance; the default 0.7 covers " +
+          (dim == 2 ? "0.444" : "0.233") + ")");
+  }
   std::vector<Vec3> placed = detail::poisson_disc_sites(spec, region, count);
   const Bounds box = region.bounds();
   const std::vector<std::uint32_t> order = detail::hilbert_order(placed, dim, box.lo, r0);

@@ -23,20 +23,21 @@
 //    bounding box's low corner (ties: the order they were placed), then numbered.
 // 4. Cells. 2-D: the site's Voronoi polygon (the large bounding box clipped by the bisector
 //    half-planes of its Delaunay neighbours) intersected with pm::outline(region)
-//    (Boost.Geometry). Curved boundaries are the outline's inscribed polygon (chord error
+//    (Boost.Geometry) when its bounding box meets an outline segment (then it is "clipped").
+//    Curved boundaries are the outline's inscribed polygon (chord error
 //    outline_chord_error = 1e-4 of the radius), so the cells tile the outline, not the curve.
 //    3-D: voro++ cells in a non-periodic container over the bounding box (they tile the box
-//    exactly). A cell is "clipped" if one of its vertices (tolerance 1e-9 r0) or one of the
-//    4x4x4 midpoints of its bounding box that lie in the cell is outside the region; its
-//    measure is then V_cell * (samples in cell and region) / (samples in cell) over the first
-//    4096 points of the R3 Kronecker sequence frac(1/2 + k alpha) on its bounding box (a grid
-//    would line up with flat boundaries), and each face's measure
-//    sum over fan triangles of A_tri * (share of 64 R2 Kronecker points in the region), the
-//    fan and the points taken the same way from both cells. The region's volume comes out
-//    within 1e-3 (measured: 1e-4, 3.5e-4 and 2e-5 for a sphere of radius 8 r0, a cylinder and a box
-//    with a spherical void; doc/model.md). Cells on the container's walls are exact and
-//    count as clipped too. Region features smaller than a quarter of a cell (a void inside
-//    one cell) may be missed by the test.
+//    exactly). A cell is cut if one of its vertices (tolerance 1e-9 r0) or one of the 4x4x4
+//    midpoints of its bounding box that lie in the cell is outside the region; its measure is
+//    then V_cell * (samples in cell and region) / (samples in cell) over the first 4096
+//    points of the R3 Kronecker sequence frac(1/2 + k alpha) on its bounding box (a grid would
+//    line up with flat boundaries), and each face's measure is the sum over its fan triangles
+//    of A_tri * (share of 64 R2 Kronecker points in the region), the fan and the points taken
+//    the same way from both cells. The region's volume comes out within 1e-3 (measured: 1e-4,
+//    3.5e-4 and 2e-5 for a sphere of radius 8 r0, a cylinder and a box with a spherical void;
+//    doc/model.md). Cut cells and cells on the container's walls (exact) are "clipped".
+//    Region features smaller than a quarter of a cell (a void inside one cell) may be missed
+//    by the cut test.
 // 5. Bonds. Delaunay edges (CGAL, Exact_predicates_inexact_constructions_kernel) kept iff
 //      |x_j - x_i| <= max_bond_length * r0,
 //      region.contains(x_i + (k/8)(x_j - x_i), 0) for k = 1..7 (the midpoint and six more

@@ -145,6 +145,10 @@ TEST(random_network, min_distance_and_site_count) {
         dim == 2 ? 40 * 30 * r0 * r0 - pi * 36 * r0 * r0 : 4.0 / 3 * pi * 343 * r0 * r0 * r0;
     const double expected = std::round((dim == 2 ? n.region_measure : analytic) / v0);
     EXPECT_NEAR(static_cast<double>(n.size()), expected, dim == 2 ? 0.0 : 0.01 * expected);
+    if (dim == 3) { // exactly the count of the volume estimate
+      EXPECT_EQ(n.size(),
+                pm::detail::target_site_count(3, r0, pm::detail::estimated_volume(*region, r0)));
+    }
     // Every pair (brute force) at least min_distance apart, every site in the region.
     double closest = 1e300;
     for (std::size_t i = 0; i < n.size(); ++i) {
@@ -498,7 +502,22 @@ TEST(random_network, clear_errors) {
   expect_throw(spec2(), NoOutline(), "needs a polygonal outline");
   s = spec2();
   s.min_distance = 0.95; // coverage 0.82 > the jamming limit 0.547
-  expect_throw(s, *plate, "sites placed at min_distance 0.95");
+  expect_throw(s, *plate, "above the jamming coverage 0.547");
+  s = spec3();
+  s.min_distance = 0.85; // 0.418 > 0.3841
+  expect_throw(s, *pm::make_box(3, {0, 0, 0}, {8 * r0, 8 * r0, 8 * r0}),
+               "above the jamming coverage 0.3841");
+  // Below the jamming limit the dart budget ends it: twice the sites a region can hold
+  // (the jamming check is generate_random_network's, not this stage's).
+  try {
+    (void)pm::detail::poisson_disc_sites(spec2(), *pm::make_rectangle({0, 0}, {20 * r0, 20 * r0}),
+                                         924);
+    ADD_FAILURE() << "no error for 924 sites in 20 x 20 r0 at 0.7 r0";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("of 924 sites placed at min_distance 0.7"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 } // namespace
