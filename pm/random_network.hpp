@@ -63,8 +63,14 @@ struct RandomNetworkSpec {
   int dim = 2;                  // 2 or 3
   double r0 = 0;                // nominal spacing [m]; sets the site count (rule 1)
   double min_distance = 0.7;    // Poisson-disc minimum site distance [r0]
-  double max_bond_length = 2.0; // longer Delaunay edges are not bonds [r0]
-  double min_facet = 0.02;      // smaller clipped facets are not bonds [r0 (2-D), r0^2 (3-D)]
+  // Defaults keep every Delaunay edge that crosses a facet inside the region, so that every
+  // closed cell keeps its closure (rule 6, the Voronoi rule's patch test) to round-off: a
+  // dropped interior facet leaves its cell out of balance under dilation (measured: 1.3 % of
+  // a bond force at min_facet 0.02 and max_bond_length 2, where 10 % of the 3-D edges are
+  // slivers and some interior 3-D edges exceed 2 r0). Raise min_facet to trade that closure
+  // for fewer (near-zero stiffness) bonds.
+  double max_bond_length = 3.0; // longer Delaunay edges are not bonds [r0]
+  double min_facet = 0.0;       // smaller clipped facets are not bonds [r0 (2-D), r0^2 (3-D)]
   std::uint64_t seed = 0;
 };
 

@@ -22,8 +22,6 @@ pm::ModelSpec network_spec(int dim, double edge, std::uint64_t seed) {
   pm::ModelSpec s = dim == 2 ? hex_spec(edge, edge) : bcc_spec(edge);
   s.specimen.lattice = dim == 2 ? pm::LatticeKind::Random2D : pm::LatticeKind::Random3D;
   s.specimen.network.seed = seed;
-  s.specimen.network.min_facet = 0;
-  s.specimen.network.max_bond_length = 3;
   s.bond_types[0].next.reset();
   return s;
 }

@@ -356,9 +356,10 @@ TEST(random_network, degrees_and_bond_lengths) {
       EXPECT_GE(*lo, 2);
       EXPECT_LE(*hi, 12);
     } else {
-      // Below the Poisson-Delaunay 2 + 48 pi^2 / 35 = 15.54: the hard core and the slivers
-      // (about 10 % of the edges have a facet below min_facet) take some.
-      EXPECT_NEAR(inner, 13.5, 1.0);
+      // Below the Poisson-Delaunay 2 + 48 pi^2 / 35 = 15.54: the hard core takes some
+      // (measured 15.16 with every facet kept, the default; 13.4 with min_facet = 0.02 r0^2,
+      // where about 10 % of the edges are slivers).
+      EXPECT_NEAR(inner, 15.2, 0.6);
       EXPECT_LE(*hi, 30);
     }
     EXPECT_GT(len, 1.0);
