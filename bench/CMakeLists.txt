@@ -17,3 +17,6 @@ target_compile_definitions(bench_friction PRIVATE PMFRAG_SOURCE_DIR="${PROJECT_S
 # Random networks' geometry: sites, Delaunay, clipped Voronoi cells at 1e5 / 1e6 sites.
 add_executable(bench_random_network bench_random_network.cpp)
 target_link_libraries(bench_random_network PRIVATE pmfrag::pm_core pmfrag_options)
+# The bond kernel on random networks against the regular lattices (rate per bond, issue 16).
+add_executable(bench_network_kernel bench_network_kernel.cpp)
+target_link_libraries(bench_network_kernel PRIVATE pmfrag::pm pmfrag_options)
