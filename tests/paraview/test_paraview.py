@@ -22,7 +22,7 @@ import pv_display  # noqa: E402  (scripts/pv_display.py: pvbatch under a private
 
 SKIP = 77
 HERE = os.path.dirname(os.path.abspath(__file__))
-CASES = ("paraview_2d", "paraview_3d", "golden_random2d")  # the last: a random network
+CASES = ("paraview_2d", "paraview_3d", "golden_random2d", "golden_random3d")  # the last two: random networks
 
 
 def expectations(h5_path):

@@ -112,6 +112,11 @@ TEST(Restart, RandomNetworkRestartsBitwise) {
   expect_bitwise_restart("golden_random2d", "1.5e-5");
 }
 
+TEST(Restart, RandomNetwork3dRestartsBitwise) {
+  // golden_random3d: a random3d cube (voro++ cells), Weibull strengths, dynamic contacts.
+  expect_bitwise_restart("golden_random3d", "5e-6");
+}
+
 // A run whose bonds are given by targets (E, sigma_t): `run --restart` once exited 2 ("cannot
 // redefine existing table 'bonds'") because the stored case was not TOML. Now the restart is
 // bitwise, and the run file's stored case, written out as it is, is a case `run` accepts and
