@@ -31,7 +31,7 @@
 // evaluations/s); the table gives both as ratios to "single" at the same thread count.
 //
 // Usage: bench_lattice [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5]
-//                      [--threads 1,2,2t] [--loaded] [--jitter F]
+//                      [--threads 1,2,2t] [--loaded] [--jitter F] [--weights]
 //                      [--laws single,regions,composite,checker]
 // "2t" is 2 threads with the runner's adaptive thread count (pm::ThreadTuner, fresh for each
 // timing, as in a new run): what `pmfrag run` does by default.
@@ -174,6 +174,32 @@ pm::ModelSpec make_spec(const Case& c, const std::string& layout) {
 // --jitter F: sites perturbed by F r0 ([heterogeneity] site_jitter), which times the bond
 // kernel's per-bond rest-length path; 0 (default): the regular lattice.
 double g_jitter = 0.0;
+// --weights: every bond gets a stiffness weight w in [0.5, 2] (BondSlots::stiffness_scale) and
+// every particle a mass factor in [0.5, 2] (Model::mass_scale), seeded: the random networks'
+// path (with --jitter: rest scales too). dt stays the regular lattice's (0.05 of the period,
+// far inside the bound at w <= 2).
+bool g_weights = false;
+
+// Rebuilds the plan's simulation with random weights and masses (--weights).
+void add_weights(std::unique_ptr<pm::Simulation>& sim) {
+  pm::Model m = sim->model();
+  pm::State s = sim->state();
+  std::mt19937_64 g(kSeed ^ 0x5717);
+  std::uniform_real_distribution<double> u(0.5, 2.0);
+  const std::size_t n = s.particles.size();
+  pm::BondSlots& sl = s.slots;
+  sl.stiffness_scale.assign(sl.neighbour.size(), 1.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < sl.stride; ++k) {
+      const std::size_t a = sl.slot(i, k);
+      if (sl.intact(a) && sl.neighbour[a] > i)
+        sl.stiffness_scale[a] = sl.stiffness_scale[sl.partner_slot(i, sl.neighbour[a])] = u(g);
+    }
+  m.mass_scale.resize(n);
+  for (double& x : m.mass_scale)
+    x = u(g);
+  sim = std::make_unique<pm::Simulation>(std::move(m), std::move(s));
+}
 
 pm::CaseFile make_case(const Case& c, const std::string& layout) {
   pm::CaseFile cf;
@@ -407,12 +433,14 @@ int main(int argc, char** argv) {
       with_load = true;
     else if (arg == "--jitter")
       g_jitter = std::stod(next());
+    else if (arg == "--weights")
+      g_weights = true;
     else if (arg == "--laws")
       layouts = split(next());
     else {
       std::fprintf(stderr,
                    "usage: %s [--reps R] [--seconds S] [--cases hex1e4,hex1e5,hex1e6,bcc1e5] "
-                   "[--threads 1,2,2t] [--loaded] [--jitter F] "
+                   "[--threads 1,2,2t] [--loaded] [--jitter F] [--weights] "
                    "[--laws single,regions,composite,checker]\n",
                    argv[0]);
       return 2;
@@ -435,6 +463,8 @@ int main(int argc, char** argv) {
                         : "");
   const std::string load_before = loadavg();
   std::printf("# /proc/loadavg before: %s\n", load_before.c_str());
+  std::printf("# site jitter %g r0, bond weights and particle masses %s\n", g_jitter,
+              g_weights ? "random in [0.5, 2] (--weights)" : "off");
   std::vector<bool> scenarios = {false};
   if (with_load)
     scenarios.push_back(true);
@@ -458,6 +488,8 @@ int main(int argc, char** argv) {
     for (const std::string& layout : layouts)
       lays.push_back({layout, pm::make_run_plan(make_case(c, layout))});
     for (Layout& lay : lays) {
+      if (g_weights)
+        add_weights(lay.plan.simulation);
       pm::Simulation& sim = *lay.plan.simulation;
       const pm::StableStep st = lay.plan.time_step.stable;
       // Forces at t = 0 do not depend on v, so setting v after the plan is built gives the

@@ -521,6 +521,7 @@ TEST(BondWeights, RunFileCarriesParticleMasses) {
     pm::RunMetadata meta;
     meta.case_toml = "# test";
     meta.series_columns = {"time"};
+    meta.overwrite = true; // a rerun of the test replaces its own file
     pm::RunWriter w(path, sim, meta);
     w.write_frame(sim);
     w.close();

@@ -142,6 +142,8 @@ std::string digest(const pm::CheckpointData& c) {
   d.add(s.slots.initial_count);
   d.add(s.slots.break2);
   d.add(s.slots.rest_scale);
+  d.add(s.slots.stiffness_scale);
+  d.add(sn.mass_scale);
   d.add(sn.initial_energy);
   d.add(sn.constrained_force_before);
   d.add(sn.over_break);
@@ -186,6 +188,7 @@ std::string digest_run_file(const std::string& path) {
   d.add(L.motion_class_mass);
   d.add(L.motion_class_constrained_mask);
   d.add(L.motion_class_phase);
+  d.add(L.mass_scale);
   for (const pm::BondRecord& b : L.bonds) {
     d.add(b.i);
     d.add(b.j);
