@@ -33,8 +33,7 @@ BondSystem assemble_bond_system(const pm::BondSlots& slots, const pm::BondClassT
       // w k_c(r / s), energy w s^2 (U_c(r / s) - U_c(r_c)); s = w = 1 on regular lattices.
       const double sc = slots.scale(s), w = slots.weight(s);
       const double F = w * sc * bc.law.force(r / sc); // > 0 repulsive [N]
-      out.energy +=
-          w * sc * sc * (bc.law.potential(r / sc) - bc.law.potential(bc.rest_length));
+      out.energy += w * sc * sc * (bc.law.potential(r / sc) - bc.law.potential(bc.rest_length));
       ++out.bonds;
       double nv[3];
       for (int a = 0; a < dim; ++a) {
@@ -45,7 +44,7 @@ BondSystem assemble_bond_system(const pm::BondSlots& slots, const pm::BondClassT
       if (!with_tangent)
         continue;
       const double kt = w * bc.law.stiffness(r / sc); // dT/dr, T = -F
-      const double geo = -F / r;             // T / r
+      const double geo = -F / r;                      // T / r
       for (int a = 0; a < dim; ++a)
         for (int b = 0; b < dim; ++b) {
           const double v = kt * nv[a] * nv[b] + geo * ((a == b ? 1.0 : 0.0) - nv[a] * nv[b]);

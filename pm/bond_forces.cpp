@@ -113,9 +113,9 @@ inline int row_group(const std::uint8_t* cn, std::size_t m, const std::int64_t* 
 }
 
 template <int D, class Exponents, bool Uniform, bool Scaled, bool Weighted>
-int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc,
-               const double* wt, std::size_t i0, std::size_t m, const BondClassTable& t,
-               int c_row, const double* const x[3], double* const f[3]) {
+int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, const double* wt,
+               std::size_t i0, std::size_t m, const BondClassTable& t, int c_row,
+               const double* const x[3], double* const f[3]) {
   const double* x0 = x[0];
   const double* x1 = x[1];
   const double* x2 = x[2];
@@ -226,8 +226,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
           continue;
         }
       }
-      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled, Weighted>(nbr + r, cls + r, sr,
-                                                                           wr, i0, m, t, c_row, x, f)
+      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled, Weighted>(nbr + r, cls + r, sr, wr,
+                                                                           i0, m, t, c_row, x, f)
                         : row_forces<D, Exponents, false, Scaled, Weighted>(
                               nbr + r, cls + r, sr, wr, i0, m, t, c_row, x, f);
     }

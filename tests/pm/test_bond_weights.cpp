@@ -144,8 +144,8 @@ TEST(BondWeights, ForcesAreMinusTheEnergyGradient) {
         p.x[d][i] = x0;
         const double fd = -(ep - em) / (2 * h);
         worst = std::max(worst, std::abs(f.f[d][i] - fd) / scale);
-        ASSERT_NEAR(f.f[d][i], fd, 1e-6 * scale) << "dim " << p.dim << " particle " << i << " c "
-                                                  << d;
+        ASSERT_NEAR(f.f[d][i], fd, 1e-6 * scale)
+            << "dim " << p.dim << " particle " << i << " c " << d;
       }
     }
     std::printf("dim %d: max |f + dU/dx| / |f| = %.2e\n", p.dim, worst);
@@ -224,7 +224,8 @@ TEST(BondWeights, OneBondHasTheScaledLaw) {
       const double kfd = (ob.tension(rest + dr) - ob.tension(rest - dr)) / (2 * dr);
       EXPECT_NEAR(kfd, w * kc, 1e-6 * w * kc) << "stiffness at rest, s " << sc << " w " << w;
       const double rp = sc * cl.law.peak_distance();
-      EXPECT_NEAR(ob.tension(rp), w * sc * cl.law.peak_force(), 1e-12 * w * sc * cl.law.peak_force());
+      EXPECT_NEAR(ob.tension(rp), w * sc * cl.law.peak_force(),
+                  1e-12 * w * sc * cl.law.peak_force());
       // Energy of the bond at 1.05 s r_c: the closed form, and what fracture books for it.
       const double r = 1.05 * rest;
       ob.place(r);
@@ -431,8 +432,8 @@ TEST(BondWeights, UnitScalesAreBitwiseTheRegularLattice) {
         for (int s = 0; s < 400; ++s)
           sim.step();
         const pm::EnergyLedger e = sim.energy();
-        return std::make_tuple(sim.state().particles.x, sim.state().particles.v, e.kinetic,
-                               e.bond, e.broken, sim.model().dt, sim.state().broken_bonds);
+        return std::make_tuple(sim.state().particles.x, sim.state().particles.v, e.kinetic, e.bond,
+                               e.broken, sim.model().dt, sim.state().broken_bonds);
       };
       const auto a = run(false), b = run(true);
       EXPECT_GT(std::get<6>(a), 0u) << "the run should break bonds";

@@ -117,8 +117,8 @@ TEST(StaticEquilibrium, TangentWithBondScalesMatchesTheKernelAndFiniteDifference
   for (std::size_t i = 0; i < n; ++i)
     for (int c = 0; c < 2; ++c) {
       fmax = std::max(fmax, std::abs(sys.force[long(2 * i) + c]));
-      ferr = std::max(ferr, std::abs(sys.force[long(2 * i) + c] -
-                                     b.state.particles.f[std::size_t(c)][i]));
+      ferr = std::max(
+          ferr, std::abs(sys.force[long(2 * i) + c] - b.state.particles.f[std::size_t(c)][i]));
     }
   EXPECT_LT(ferr, 1e-10 * fmax);
   EXPECT_NEAR(sys.energy, pm::bond_energy(sl, b.model.classes, b.state.particles),
