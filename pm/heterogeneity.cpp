@@ -60,7 +60,8 @@ void apply_strength_disorder(const StrengthDisorder& d, Model& model, State& sta
                   if (b.break_length >= 1e150)
                     return; // never breaks
                   // The class's stretch eps = r_break / r_rest - 1 of the bond's own rest length
-                  // (s r_rest with site jitter, whose classes keep their lengths).
+                  // (s r_rest with site jitter, whose classes keep their lengths). Breaking is
+                  // by length, so a stiffness weight w (stiffness_scale) does not enter.
                   const double eps = b.break_length / b.rest_length - 1.0;
                   const double rest = s.scale(slot) * b.rest_length;
                   const double r = rest * (1.0 + eps * factor());

@@ -15,6 +15,7 @@
 #include "pm/bond_forces.hpp"
 #include "pm/errors.hpp"
 #include "pm/fracture.hpp"
+#include "pm/heterogeneity.hpp"
 #include "pm/output/checkpoint_file.hpp"
 #include "pm/output/run_reader.hpp"
 #include "pm/output/run_writer.hpp"
@@ -251,6 +252,56 @@ TEST(BondWeights, OneBondHasTheScaledLaw) {
       EXPECT_NEAR(events[0].stretch, 1.05, 1e-12);
       EXPECT_EQ(pm::bond_energy(s, t, p), 0.0);
     }
+  }
+}
+
+// Strength disorder on a network with s and w: the break lengths are by length, s r_rest
+// (1 + eps f), the same with and without w; the class's pre-filter length stays the smallest
+// r_break / s, so a bond stretched past its own length is found and broken with w present.
+TEST(BondWeights, StrengthDisorderIsByLengthWithWeights) {
+  for (pm::ModelSpec spec : small_models()) {
+    spec.bond_types[0].rule = pm::BreakRule::PeakForce;
+    pm::BuiltModel plain = pm::build_model(spec);
+    stress_free_disorder(plain, 0.05, 71);
+    pm::BuiltModel weighted = plain;
+    plain.state.slots.stiffness_scale.clear();
+    const pm::StrengthDisorder d{pm::StrengthDisorder::Kind::Weibull, 4.0, 0.0, 72};
+    pm::apply_strength_disorder(d, plain.model, plain.state);
+    pm::apply_strength_disorder(d, weighted.model, weighted.state);
+    ASSERT_FALSE(weighted.state.slots.stiffness_scale.empty());
+    EXPECT_EQ(weighted.state.slots.break2, plain.state.slots.break2);
+    const pm::BondSlots& s = weighted.state.slots;
+    auto& t = weighted.model.classes;
+    t.finalize();
+    for (std::size_t a = 0; a < s.bond_class.size(); ++a)
+      if (s.intact(a)) {
+        ASSERT_LE(t.break2[s.bond_class[a]], s.break2[a] / (s.scale(a) * s.scale(a)) * (1 + 1e-12));
+      }
+    // Pull one bond to 1.001 of its own break length: the step's check breaks exactly it.
+    pm::Particles& p = weighted.state.particles;
+    const std::size_t i = p.size() / 2;
+    int kk = 0;
+    while (!s.intact(s.slot(i, kk)))
+      ++kk;
+    const std::size_t a = s.slot(i, kk), j = s.neighbour[a];
+    ASSERT_LT(s.break2[a], 1e200);
+    double e[3] = {0, 0, 0}, r = 0;
+    for (int c = 0; c < p.dim; ++c) {
+      e[c] = p.x[c][j] - p.x[c][i];
+      r += e[c] * e[c];
+    }
+    r = std::sqrt(r);
+    const double target = 1.001 * std::sqrt(s.break2[a]);
+    for (int c = 0; c < p.dim; ++c)
+      p.x[c][j] = p.x[c][i] + e[c] / r * target;
+    std::vector<std::uint8_t> over;
+    pm::compute_bond_forces(s, t, p, over);
+    std::vector<pm::BreakEvent> events;
+    pm::break_overstretched_bonds(weighted.state.slots, t, p, over, 0.0, 1, events);
+    bool found = false;
+    for (const pm::BreakEvent& ev : events)
+      found |= (ev.i == std::min(i, j) && ev.j == std::max(i, j));
+    EXPECT_TRUE(found) << "the bond pulled past its own break length breaks";
   }
 }
 
