@@ -188,7 +188,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
   const double* const x[3] = {p.x[0].data(), p.x[1].data(), D == 3 ? p.x[2].data() : nullptr};
   double* const f[3] = {p.f[0].data(), p.f[1].data(), D == 3 ? p.f[2].data() : nullptr};
   const bool kick = kick_inverse_mass != nullptr;
-  const InverseMassTable no_kick(nullptr, 0, D);
+  const InverseMassTable no_kick; // empty tables, no constructor call in the kernel
   const InverseMassTable& im = kick ? *kick_inverse_mass : no_kick;
 
 #pragma omp for schedule(static) nowait
@@ -380,7 +380,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
                    double half_dt) {
   const std::size_t n = p.size();
   const std::size_t nblocks = (n + kBlock - 1) / kBlock;
-  const InverseMassTable no_kick(nullptr, 0, D);
+  const InverseMassTable no_kick; // empty tables, no constructor call in the kernel
   const InverseMassTable& inv_mass = kick_inverse_mass ? *kick_inverse_mass : no_kick;
 
   {
@@ -393,7 +393,6 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
     const double* const scl = slots.rest_scale.data();      // read only when Scaled
     const double* const wgt = slots.stiffness_scale.data(); // read only when Weighted
     const std::uint8_t* const mo = p.motion.data();
-    const double* const ip = inv_mass.particle.empty() ? nullptr : inv_mass.particle.data();
     std::uint8_t* const over_flags = over_break.data();
     const double* x[D];
     double* f[D];
@@ -536,17 +535,9 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
         if (kick) {
           const __m512i mc = _mm512_cvtepu8_epi64(_mm_maskz_loadu_epi8(live, mo + i));
-          if (ip) { // per-particle masses: 1/m = table * (1 / mass_scale), kick_block's order
-            const __m512d ipi = _mm512_maskz_loadu_pd(live, ip + i);
-            for (int d = 0; d < D; ++d) {
-              const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
-              _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * (lookup(im[d], mc) * ipi));
-            }
-          } else {
-            for (int d = 0; d < D; ++d) {
-              const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
-              _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * lookup(im[d], mc));
-            }
+          for (int d = 0; d < D; ++d) {
+            const __m512d vi = _mm512_maskz_loadu_pd(live, v[d] + i);
+            _mm512_mask_storeu_pd(v[d] + i, live, vi + h * acc[d] * lookup(im[d], mc));
           }
         }
       }
@@ -567,6 +558,14 @@ template <int D>
 void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
          std::vector<std::uint8_t>& over_break, const InverseMassTable* kick_inverse_mass,
          double half_dt) {
+  // Per-particle masses (InverseMassTable::particle): the kernels compute forces only and the
+  // half-kick follows as a second pass over the same blocks (kick_block). Fusing it cost the
+  // regular lattice's AVX-512 kernel 4-6 % in bcc (its code and frame changed; measured,
+  // doc/benchmarks.md), and a random network's kernel gathers anyway.
+  const InverseMassTable* const after =
+      kick_inverse_mass && !kick_inverse_mass->particle.empty() ? kick_inverse_mass : nullptr;
+  if (after)
+    kick_inverse_mass = nullptr;
   auto go = [&](auto scaled, auto weighted) {
     constexpr bool S = decltype(scaled)::value;
     constexpr bool W = decltype(weighted)::value;
@@ -609,6 +608,16 @@ void run(const BondSlots& slots, const BondClassTable& classes, Particles& p,
     go(std::false_type{}, std::true_type{});
   else
     go(std::true_type{}, std::true_type{});
+  if (after) {
+    // The kernels' static schedule over the same blocks: each thread kicks the blocks whose
+    // forces it has just written, so no barrier is needed.
+    const std::size_t n = p.size();
+#pragma omp for schedule(static) nowait
+    for (std::size_t blk = 0; blk < (n + kBlock - 1) / kBlock; ++blk) {
+      const std::size_t i0 = blk * kBlock;
+      kick_block<D>(p, i0, std::min(kBlock, n - i0), *after, half_dt);
+    }
+  }
 }
 
 // One parallel region around the team kernel.

@@ -54,6 +54,7 @@ struct MotionClass {
 struct InverseMassTable {
   std::array<std::vector<double>, 3> table; // [component][motion class]
   std::vector<double> particle;             // [particle], 1 / mass_scale; empty: all 1
+  InverseMassTable() = default;             // empty (the kernels' "no kick")
   InverseMassTable(const MotionClass* mc, std::size_t count, int dim,
                    const std::vector<double>& mass_scale = {}) {
     for (int d = 0; d < dim && mc; ++d)
