@@ -497,6 +497,8 @@ TEST(BondWeights, UnitScalesAreBitwiseTheRegularLattice) {
         const auto &xa = std::get<0>(a)[d], &xb = std::get<0>(b)[d];
         const auto &va = std::get<1>(a)[d], &vb = std::get<1>(b)[d];
         ASSERT_EQ(xa.size(), xb.size());
+        if (xa.empty())
+          continue; // z in 2-D (memcmp of null pointers is undefined even for 0 bytes)
         EXPECT_EQ(0, std::memcmp(xa.data(), xb.data(), xa.size() * sizeof(double)));
         EXPECT_EQ(0, std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)));
       }

@@ -397,6 +397,11 @@ class RunFiles(unittest.TestCase):
             np.testing.assert_array_equal(last["forces"], stepped.forces())
             np.testing.assert_array_equal(last["damage"], stepped.damage())
             self.assertEqual(lat["bonds"].shape, (plan.counts["bonds"], 3))
+            # Per-particle masses: the class masses here (no /lattice/mass_scale), and the
+            # plan's masses() bitwise.
+            np.testing.assert_array_equal(
+                lat["particle_mass"], lat["motion_class_mass"][lat["motion_class"]])
+            np.testing.assert_array_equal(lat["particle_mass"], stepped.masses())
             series = r.series()
             self.assertEqual(list(series)[0], "time")
             self.assertIn("support_fx", series)
