@@ -22,8 +22,8 @@
 #if PMFRAG_WITH_FEM
 #include "fem_reference/fem_cli.hpp"
 #include "validation/calibrate_command.hpp"
-#include "validation/validate_cli.hpp"
 #include "validation/isotropy_cli.hpp"
+#include "validation/validate_cli.hpp"
 #include "validation/validate_static_cli.hpp"
 #endif
 #include "pm/errors.hpp"

@@ -73,8 +73,8 @@ Eigen::MatrixXd isotropic_network_stiffness(const LatticeMaterial& m) {
   const std::vector<ShellLaw> shells = resolve_shells(m);
   const double k = shells[0].law.stiffness(shells[0].rest_length);
   const int dim = pm::lattice_dim(m.lattice);
-  const double lame = dim == 2 ? std::sqrt(3.0) * k / (4.0 * m.thickness)
-                               : 4.0 * k / (5.0 * std::sqrt(3.0) * m.r0);
+  const double lame =
+      dim == 2 ? std::sqrt(3.0) * k / (4.0 * m.thickness) : 4.0 * k / (5.0 * std::sqrt(3.0) * m.r0);
   const int n = voigt_size(dim);
   Eigen::MatrixXd C = Eigen::MatrixXd::Zero(n, n);
   for (int I = 0; I < dim; ++I) {

@@ -38,14 +38,14 @@ BondSum network_bond_sum(const pm::Model& model, const pm::State& state, double 
 std::vector<Eigen::Vector3d> loading_directions(int dim);
 
 struct NetworkElasticity {
-  Eigen::MatrixXd C;                     // affine stiffness, Voigt [Pa] (2-D: 3-D reading)
-  double volume = 0;                     // [m^3]
+  Eigen::MatrixXd C;                      // affine stiffness, Voigt [Pa] (2-D: 3-D reading)
+  double volume = 0;                      // [m^3]
   std::vector<Eigen::Vector3d> direction; // loading_directions(dim)
-  std::vector<double> E;                 // Young's modulus along each (2-D: plane stress) [Pa]
-  double E_mean = 0;                     // [Pa]
-  double E_spread = 0;                   // max |E - E_mean| / E_mean [-]
-  double nu = 0;                         // isotropic reading: 2-D plane stress C12 / C11,
-                                         // 3-D lambda / (2 (lambda + mu)) from the mean C11, C12
+  std::vector<double> E;                  // Young's modulus along each (2-D: plane stress) [Pa]
+  double E_mean = 0;                      // [Pa]
+  double E_spread = 0;                    // max |E - E_mean| / E_mean [-]
+  double nu = 0;                          // isotropic reading: 2-D plane stress C12 / C11,
+                                          // 3-D lambda / (2 (lambda + mu)) from the mean C11, C12
 };
 
 // The affine constants of a built model over the given volume [m^3] (of the included

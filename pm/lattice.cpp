@@ -253,7 +253,8 @@ LatticeSites generate_lattice(LatticeKind kind, double r0, const Region& region,
   if (!(r0 > 0))
     throw std::invalid_argument("lattice spacing r0 must be positive");
   if (is_random_network(kind))
-    throw std::invalid_argument(to_string(kind) + " is a random network: build it with "
+    throw std::invalid_argument(to_string(kind) +
+                                " is a random network: build it with "
                                 "generate_random_network (pm/random_network.hpp)");
   if (region.dim() != lattice_dim(kind))
     throw std::invalid_argument("a " + std::to_string(region.dim()) + "-D region cannot cut the " +

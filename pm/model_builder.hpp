@@ -58,9 +58,9 @@ struct PhaseRegionSpec {
 
 struct SpecimenSpec {
   LatticeKind lattice = LatticeKind::Hex2D;
-  double r0 = 0;                           // [m]
-  double thickness = 0;                    // [m], 2-D only
-  double rotation_deg = 0;                 // lattice turned about z (lattice.hpp) [degrees]
+  double r0 = 0;           // [m]
+  double thickness = 0;    // [m], 2-D only
+  double rotation_deg = 0; // lattice turned about z (lattice.hpp) [degrees]
   // random2d / random3d: seed and rules of the network (dim and r0 are filled from the
   // lattice); unused on regular lattices.
   RandomNetworkSpec network;

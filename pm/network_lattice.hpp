@@ -32,11 +32,11 @@
 namespace pm {
 
 struct NetworkLattice {
-  LatticeSites sites;              // shell 1 (index 0) for every bond; the site itself where empty
-  std::vector<double> rest_scale;  // per site slot (i * stride + k): L_b / r0
-  std::vector<double> weight;      // per site slot: w_b
-  std::vector<double> mass_scale;  // per site: V_i / site_measure(kind, r0)
-  double region_measure = 0;       // the specimen's measure the cells tile [m^2] or [m^3]
+  LatticeSites sites;             // shell 1 (index 0) for every bond; the site itself where empty
+  std::vector<double> rest_scale; // per site slot (i * stride + k): L_b / r0
+  std::vector<double> weight;     // per site slot: w_b
+  std::vector<double> mass_scale; // per site: V_i / site_measure(kind, r0)
+  double region_measure = 0;      // the specimen's measure the cells tile [m^2] or [m^3]
 };
 
 // A_ref / L_ref of the rule above: 1 / sqrt(3) in 2-D, sqrt(3) r0 / 4 [m] in 3-D.

@@ -60,9 +60,9 @@
 namespace pm {
 
 struct RandomNetworkSpec {
-  int dim = 2;                  // 2 or 3
-  double r0 = 0;                // nominal spacing [m]; sets the site count (rule 1)
-  double min_distance = 0.7;    // Poisson-disc minimum site distance [r0]
+  int dim = 2;               // 2 or 3
+  double r0 = 0;             // nominal spacing [m]; sets the site count (rule 1)
+  double min_distance = 0.7; // Poisson-disc minimum site distance [r0]
   // Defaults keep every Delaunay edge that crosses a facet inside the region, so that every
   // closed cell keeps its closure (rule 6, the Voronoi rule's patch test) to round-off: a
   // dropped interior facet leaves its cell out of balance under dilation (measured: 1.3 % of

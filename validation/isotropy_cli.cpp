@@ -27,8 +27,7 @@ const char* const kValidateIsotropyUsage =
     "  --strain EPS    strain of each unit loading (default 1e-4)\n"
     "  --tolerance X   on the directional spread (default 0.02)\n";
 
-int run_validate_isotropy(const std::vector<std::string>& args, std::ostream& out,
-                          std::ostream&) {
+int run_validate_isotropy(const std::vector<std::string>& args, std::ostream& out, std::ostream&) {
   std::string case_path;
   int seeds = 4;
   double radius = 0, strain = 1e-4, tolerance = 0.02;
@@ -76,11 +75,11 @@ int run_validate_isotropy(const std::vector<std::string>& args, std::ostream& ou
   spec.radius_r0 = radius > 0 ? radius : (dim == 2 ? 30 : 10);
   spec.strain = strain;
 
-  out << std::setprecision(4) << "pmfrag validate isotropy: case '" << cf.name << "' ("
-      << cf.path << "), lattice " << pm::to_string(sp.lattice) << ", phase '" << sp.base_phase
+  out << std::setprecision(4) << "pmfrag validate isotropy: case '" << cf.name << "' (" << cf.path
+      << "), lattice " << pm::to_string(sp.lattice) << ", phase '" << sp.base_phase
       << "'\n  specimen: " << (dim == 2 ? "disc" : "ball") << " of radius " << spec.radius_r0
-      << " r0, outer " << spec.shell_r0 << " r0 prescribed, window " << spec.window
-      << " R, strain " << strain << "\n";
+      << " r0, outer " << spec.shell_r0 << " r0 prescribed, window " << spec.window << " R, strain "
+      << strain << "\n";
   const std::vector<Eigen::Vector3d> dirs = bridge::loading_directions(dim);
   out << "  seed   particles   E along the six directions [GPa]";
   out << std::string(std::max(0, 6 * 9 - 36), ' ') << "spread   nu      affine E  E/affine\n";
@@ -108,15 +107,15 @@ int run_validate_isotropy(const std::vector<std::string>& args, std::ostream& ou
   for (double e : mean_E)
     spread = std::max(spread, std::abs(e - mean) / mean);
   const double nu_mean = nu_sum / seeds;
-  const double nu_sd = seeds > 1 ? std::sqrt(std::max(0.0, (nu_sq - seeds * nu_mean * nu_mean) /
-                                                               (seeds - 1)))
-                                 : 0.0;
-  out << "  mean " << std::setw(13) << "" << "";
+  const double nu_sd =
+      seeds > 1 ? std::sqrt(std::max(0.0, (nu_sq - seeds * nu_mean * nu_mean) / (seeds - 1))) : 0.0;
+  out << "  mean " << std::setw(13) << ""
+      << "";
   for (double e : mean_E)
     out << std::setw(9) << e / 1e9;
   out << std::setw(8) << 100 * spread << "%\n";
-  out << "  E (mean of directions and seeds) = " << mean / 1e9 << " GPa, "
-      << ratio_sum / seeds << " of the affine estimate; nu = " << nu_mean;
+  out << "  E (mean of directions and seeds) = " << mean / 1e9 << " GPa, " << ratio_sum / seeds
+      << " of the affine estimate; nu = " << nu_mean;
   if (seeds > 1)
     out << " +- " << nu_sd << " (seed-to-seed sd)";
   out << "\n";

@@ -104,7 +104,7 @@ IsotropyResult measure_isotropy(const IsotropySpecimen& s, const StaticOptions& 
       }
     }
     const Eigen::MatrixXd coef = A.colPivHouseholderQr().solve(U); // (dim + 1) x dim
-    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();                    // G(a, c) = du_a / dX_c
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();                   // G(a, c) = du_a / dX_c
     for (int a = 0; a < dim; ++a)
       for (int c = 0; c < dim; ++c)
         G(a, c) = coef(c + 1, a) / R;

@@ -38,12 +38,12 @@ struct IsotropySpecimen {
 struct IsotropyResult {
   int dim = 2;
   std::size_t particles = 0, window_particles = 0;
-  Eigen::MatrixXd C;                         // measured apparent stiffness, Voigt [Pa]
-  std::vector<Eigen::Vector3d> direction;    // the six loading directions
-  std::vector<double> E;                     // measured E along each [Pa]
-  double E_mean = 0, E_spread = 0, nu = 0;   // spread: max |E - mean| / mean
-  bridge::NetworkElasticity affine;          // the affine estimate of the same window
-  int newton_iterations = 0;                 // summed over the loadings
+  Eigen::MatrixXd C;                       // measured apparent stiffness, Voigt [Pa]
+  std::vector<Eigen::Vector3d> direction;  // the six loading directions
+  std::vector<double> E;                   // measured E along each [Pa]
+  double E_mean = 0, E_spread = 0, nu = 0; // spread: max |E - mean| / mean
+  bridge::NetworkElasticity affine;        // the affine estimate of the same window
+  int newton_iterations = 0;               // summed over the loadings
 };
 
 // Throws pm::ModelError (the material cannot be built), pm::Error (a solve fails).

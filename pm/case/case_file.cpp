@@ -219,8 +219,9 @@ void read_network_keys(TomlReader& lat, SpecimenSpec& sp, CaseFile& cf) {
   if (!is_random_network(sp.lattice)) {
     for (const char* k : keys)
       if (lat.has(k))
-        lat.fail(k, std::string("no '") + k + "': only a random network (kind = \"random2d\" or "
-                    "\"random3d\") has it");
+        lat.fail(k, std::string("no '") + k +
+                        "': only a random network (kind = \"random2d\" or "
+                        "\"random3d\") has it");
     return;
   }
   if (lat.has("rotation"))

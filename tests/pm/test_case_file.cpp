@@ -101,8 +101,9 @@ TEST(CaseFile, BadValuesSayWhatWasExpected) {
   p = variant("density = 2700", "density = \"heavy\"", "string_density");
   expect_error(p, line_of(p, "density"), "density: expected a number");
   p = variant("kind = \"hex2d\"", "kind = \"square\"", "bad_kind");
-  expect_error(p, line_of(p, "kind"),
-               "expected one of 'hex2d', 'bcc3d', 'bcc3d_nearest', 'random2d' or 'random3d', got 'square'");
+  expect_error(
+      p, line_of(p, "kind"),
+      "expected one of 'hex2d', 'bcc3d', 'bcc3d_nearest', 'random2d' or 'random3d', got 'square'");
   p = variant("k = 8.66e7", "k = 8.66e7\nG = 1.0", "k_and_G");
   expect_error(p, line_of(p, "[[bond]]"), "exactly one of 'k'");
   p = variant("q = 14", "q = 5", "q_below_p");

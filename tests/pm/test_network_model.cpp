@@ -55,7 +55,8 @@ Forces forces(const pm::BuiltModel& b, const pm::Particles& p) {
         r2 += std::pow(q.x[d][i] - q.x[d][j], 2);
       const auto& law = b.model.classes.classes[s.bond_class[at]].law;
       const double sc = s.scale(at);
-      f.bond_scale = std::max(f.bond_scale, std::abs(s.weight(at) * sc * law.force(std::sqrt(r2) / sc)));
+      f.bond_scale =
+          std::max(f.bond_scale, std::abs(s.weight(at) * sc * law.force(std::sqrt(r2) / sc)));
     }
   return f;
 }
@@ -178,11 +179,13 @@ TEST(NetworkModel, SameSeedSameNetworkAndAHoleIsNotBridged) {
 TEST(NetworkModel, CaseFileReadsTheNetworkKeysAndRefusesThemOnRegularLattices) {
   const std::string head = "[run]\nname = \"n\"\nend_time = 1e-6\n[lattice]\nkind = \"random2d\"\n"
                            "r0 = 0.002\nthickness = 0.002\n";
-  const std::string rest = "[[phase]]\nname = \"rock\"\ndensity = 2600\n[[bond]]\nname = \"rr\"\n"
-                           "phases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = 1e8\nbreak = \"peak\"\n"
-                           "[specimen]\nphase = \"rock\"\n[specimen.shape]\ntype = \"rectangle\"\n"
-                           "lo = [0, 0]\nhi = [0.04, 0.02]\n";
-  const pm::CaseFile cf = pm::read_case_text(head + "seed = 4\nmin_distance = 0.65\n" + rest, "a.toml");
+  const std::string rest =
+      "[[phase]]\nname = \"rock\"\ndensity = 2600\n[[bond]]\nname = \"rr\"\n"
+      "phases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = 1e8\nbreak = \"peak\"\n"
+      "[specimen]\nphase = \"rock\"\n[specimen.shape]\ntype = \"rectangle\"\n"
+      "lo = [0, 0]\nhi = [0.04, 0.02]\n";
+  const pm::CaseFile cf =
+      pm::read_case_text(head + "seed = 4\nmin_distance = 0.65\n" + rest, "a.toml");
   EXPECT_EQ(cf.model.specimen.lattice, pm::LatticeKind::Random2D);
   EXPECT_EQ(cf.model.specimen.network.seed, 4u);
   EXPECT_DOUBLE_EQ(cf.model.specimen.network.min_distance, 0.65);

@@ -62,9 +62,9 @@ void expect_bitwise_restart(const std::string& name, const std::string& every) {
   const double tk = data.simulation.state.time;
   ASSERT_GT(k, 0u);
   // Restart on one thread into its own folder.
-  ASSERT_EQ(pmfrag("run --restart " + ck + " --out " + c_dir + " --threads 1 --no-progress",
-                   name + "_c"),
-            0)
+  ASSERT_EQ(
+      pmfrag("run --restart " + ck + " --out " + c_dir + " --threads 1 --no-progress", name + "_c"),
+      0)
       << log_of(name + "_c");
   const pm::RunReader a(a_dir + "/" + name + ".h5");
   const pm::RunReader r(c_dir + "/" + name + "_from_step" + std::to_string(k) + ".h5");
