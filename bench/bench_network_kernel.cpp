@@ -13,6 +13,10 @@
 // lattice's at the same N, dimension and threads. Also checked: the forces are bitwise the
 // same on 1 and 2 threads. /proc/loadavg before and after is printed.
 //
+// Profiling: PM_BENCH_DROP=s (w, sw) drops the random networks' per-bond rest-length scales
+// (stiffness weights, both) before timing, to see what their loads cost (the forces are then
+// not the model's).
+//
 // Usage: bench_network_kernel [--reps R] [--seconds S] [--sizes 1e5,1e6] [--dims 2,3]
 //                             [--threads 1,2]
 #include <omp.h>
@@ -21,6 +25,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <random>
 #include <sstream>
 #include <string>
@@ -72,6 +78,12 @@ template <class T> double bytes(const std::vector<T>& v) {
 Specimen make_specimen(const std::string& name, pm::LatticeKind kind, double n_target) {
   Specimen sp{name, kind, n_target, pm::build_model(spec_of(kind, n_target))};
   pm::State& st = sp.built.state;
+  if (const char* v = std::getenv("PM_BENCH_DROP")) { // profiling variant (header)
+    if (std::strchr(v, 's'))
+      st.slots.rest_scale.clear();
+    if (std::strchr(v, 'w'))
+      st.slots.stiffness_scale.clear();
+  }
   pm::Particles& p = st.particles;
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> u(-1e-3 * kR0, 1e-3 * kR0);

@@ -113,9 +113,9 @@ inline int row_group(const std::uint8_t* cn, std::size_t m, const std::int64_t* 
 }
 
 template <int D, class Exponents, bool Uniform, bool Scaled, bool Weighted>
-int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc,
-               const double* wt, std::size_t i0, std::size_t m, const BondClassTable& t,
-               int c_row, const double* const x[3], double* const f[3]) {
+int row_forces(const std::uint32_t* jn, const std::uint8_t* cn, const double* sc, const double* wt,
+               std::size_t i0, std::size_t m, const BondClassTable& t, int c_row,
+               const double* const x[3], double* const f[3]) {
   const double* x0 = x[0];
   const double* x1 = x[1];
   const double* x2 = x[2];
@@ -226,8 +226,8 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
           continue;
         }
       }
-      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled, Weighted>(nbr + r, cls + r, sr,
-                                                                           wr, i0, m, t, c_row, x, f)
+      over |= c_row > 0 ? row_forces<D, Exponents, true, Scaled, Weighted>(nbr + r, cls + r, sr, wr,
+                                                                           i0, m, t, c_row, x, f)
                         : row_forces<D, Exponents, false, Scaled, Weighted>(
                               nbr + r, cls + r, sr, wr, i0, m, t, c_row, x, f);
     }
@@ -425,34 +425,46 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       const double* const scl_b = Scaled ? scl + blk * block_slots : nullptr;
       const double* const wgt_b = Weighted ? wgt + blk * block_slots : nullptr;
       unsigned over = 0;
+      int pf_rows = S; // rows to prefetch: the previous chunk's
       for (std::size_t l0 = 0; l0 < m; l0 += 8) {
         const std::size_t i = i0 + l0;
         // Lanes past the last particle are masked out of every load and store of particle
         // data. Slot rows are padded to 256 entries, so the slot loads need no mask.
         const __mmask8 live = m - l0 >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l0)) - 1);
         // Prefetch the same chunk of the next block (256 particles, ~1.5 us ahead): one
-        // line of each of x, v, f per component, and of every slot row of neighbour and
-        // class data. The kernel walks ~20 streams at once (S rows of each slot array, x,
-        // v, f), more than the hardware prefetcher keeps ahead of; +30% at N = 1e6.
-        // Prefetches past the end of an array are harmless (a prefetch never faults).
+        // line of each of x, v, f per component, and of every slot row of neighbour, class
+        // and (random networks) s and w data. Distances of 64 and 128 particles were no
+        // faster on random3d, whose next block's rows (~100 KB) exceed L1. The kernel walks ~20
+        // streams at once (S rows of each slot array, x, v, f), more than the hardware prefetcher
+        // keeps ahead of; +30% at N = 1e6. Prefetches past the end of an array are harmless (a
+        // prefetch never faults).
+        const std::size_t pf = (blk + 1) * block_slots + l0; // slot(i + kBlock, 0)
         for (int d = 0; d < D; ++d) {
           _mm_prefetch(reinterpret_cast<const char*>(x[d] + i + kBlock), _MM_HINT_T0);
           _mm_prefetch(reinterpret_cast<const char*>(v[d] + i + kBlock), _MM_HINT_T0);
           _mm_prefetch(reinterpret_cast<const char*>(f[d] + i + kBlock), _MM_HINT_T0);
         }
-        for (int k = 0; k < S && (l0 & 15) == 0; ++k) // 16 neighbours per 64 B line
-          _mm_prefetch(
-              reinterpret_cast<const char*>(nbr_b + block_slots + std::size_t(k) * kBlock + l0),
-              _MM_HINT_T0);
+        // Slot rows: only as many as the previous chunk used (random networks: a chunk's
+        // rows past its largest degree are empty and never read, and their prefetch would
+        // only cost bandwidth), the per-bond s and w rows too (one 64 B line per chunk).
+        for (int k = 0; k < pf_rows && (l0 & 15) == 0; ++k) // 16 neighbours per 64 B line
+          _mm_prefetch(reinterpret_cast<const char*>(nbr + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
         for (int k = 0; k < S && (l0 & 63) == 0; ++k) // 64 classes per line
-          _mm_prefetch(
-              reinterpret_cast<const char*>(cls_b + block_slots + std::size_t(k) * kBlock + l0),
-              _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(cls + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
+        for (int k = 0; k < pf_rows && Scaled; ++k)
+          _mm_prefetch(reinterpret_cast<const char*>(scl + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
+        for (int k = 0; k < pf_rows && Weighted; ++k)
+          _mm_prefetch(reinterpret_cast<const char*>(wgt + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
         __m512d xi[D], acc[D];
         for (int d = 0; d < D; ++d) {
           xi[d] = _mm512_maskz_loadu_pd(live, x[d] + i);
           acc[d] = zero;
         }
+        int rows_used = 0; // 1 + the chunk's last row with a bond
         // All S slots of the chunk with one law policy: an exponent type (every bonded lane
         // has that law) or SeveralGroups.
         auto chunk = [&](auto law) __attribute__((always_inline)) {
@@ -463,6 +475,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
             const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
             if (!bonded)
               continue; // an all-empty row segment adds nothing
+            rows_used = k + 1;
             const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
             const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
             // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
@@ -532,6 +545,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           else
             chunk(SeveralGroups{}); // also a chunk without bonds: every segment is skipped
         }
+        pf_rows = std::min(S, rows_used + 1);
         for (int d = 0; d < D; ++d)
           _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
         if (kick) {
