@@ -1,7 +1,9 @@
 // A random network (random_network.hpp) in the form the model builder cuts and bonds:
 // LatticeSites with the network's largest bond count as the slot stride (one shell), plus
 // each bond's rest-length scale and Voronoi stiffness weight per site slot and each site's
-// mass scale.
+// mass scale. Sites are numbered in the network's Hilbert order, and inside each slot block
+// of kSlotBlock = 256 sites by bond count, largest first (stable): the bond kernel's
+// 8-particle chunks then hold nearly equal counts and skip their empty rows.
 //
 // Stiffness rule (doc/model.md, "Random networks"): bond b between sites i and j, of length
 // L_b, crossing the Voronoi facet of measure A_b (2-D: a length [m], 3-D: an area [m^2]),
@@ -32,11 +34,11 @@
 namespace pm {
 
 struct NetworkLattice {
-  LatticeSites sites;              // shell 1 (index 0) for every bond; the site itself where empty
-  std::vector<double> rest_scale;  // per site slot (i * stride + k): L_b / r0
-  std::vector<double> weight;      // per site slot: w_b
-  std::vector<double> mass_scale;  // per site: V_i / site_measure(kind, r0)
-  double region_measure = 0;       // the specimen's measure the cells tile [m^2] or [m^3]
+  LatticeSites sites;             // shell 1 (index 0) for every bond; the site itself where empty
+  std::vector<double> rest_scale; // per site slot (i * stride + k): L_b / r0
+  std::vector<double> weight;     // per site slot: w_b
+  std::vector<double> mass_scale; // per site: V_i / site_measure(kind, r0)
+  double region_measure = 0;      // the specimen's measure the cells tile [m^2] or [m^3]
 };
 
 // A_ref / L_ref of the rule above: 1 / sqrt(3) in 2-D, sqrt(3) r0 / 4 [m] in 3-D.
