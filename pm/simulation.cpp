@@ -397,6 +397,18 @@ void Simulation::restore(SimulationSnapshot s) {
     if (p.motion[i] >= model_.motion.size() || p.phase[i] >= model_.phase_names.size())
       throw ModelError("the checkpoint's particle " + std::to_string(i) +
                        " has a motion class or phase this model does not have");
+  // The same particle numbering: each particle's bond count at t = 0 must be this model's.
+  // (A random network's numbering changed once, to sort slot blocks by bond count: a
+  // checkpoint made before that would otherwise restart on a shuffled model.)
+  if (s.state.slots.initial_count.size() == state_.slots.initial_count.size())
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (s.state.slots.initial_count[i] != state_.slots.initial_count[i])
+        throw ModelError(
+            "the checkpoint does not fit this model: its particle " + std::to_string(i) + " had " +
+            std::to_string(s.state.slots.initial_count[i]) + " bonds at t = 0, this model's has " +
+            std::to_string(state_.slots.initial_count[i]) +
+            " (a checkpoint of another case, or of a random network made by an "
+            "older pmfrag, whose particles were numbered differently)");
   check_mass_scale(s.mass_scale, p.size());
   for (std::uint8_t c : s.state.slots.bond_class)
     if (c >= model_.classes.size())

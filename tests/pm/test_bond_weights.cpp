@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -144,8 +145,8 @@ TEST(BondWeights, ForcesAreMinusTheEnergyGradient) {
         p.x[d][i] = x0;
         const double fd = -(ep - em) / (2 * h);
         worst = std::max(worst, std::abs(f.f[d][i] - fd) / scale);
-        ASSERT_NEAR(f.f[d][i], fd, 1e-6 * scale) << "dim " << p.dim << " particle " << i << " c "
-                                                  << d;
+        ASSERT_NEAR(f.f[d][i], fd, 1e-6 * scale)
+            << "dim " << p.dim << " particle " << i << " c " << d;
       }
     }
     std::printf("dim %d: max |f + dU/dx| / |f| = %.2e\n", p.dim, worst);
@@ -224,7 +225,8 @@ TEST(BondWeights, OneBondHasTheScaledLaw) {
       const double kfd = (ob.tension(rest + dr) - ob.tension(rest - dr)) / (2 * dr);
       EXPECT_NEAR(kfd, w * kc, 1e-6 * w * kc) << "stiffness at rest, s " << sc << " w " << w;
       const double rp = sc * cl.law.peak_distance();
-      EXPECT_NEAR(ob.tension(rp), w * sc * cl.law.peak_force(), 1e-12 * w * sc * cl.law.peak_force());
+      EXPECT_NEAR(ob.tension(rp), w * sc * cl.law.peak_force(),
+                  1e-12 * w * sc * cl.law.peak_force());
       // Energy of the bond at 1.05 s r_c: the closed form, and what fracture books for it.
       const double r = 1.05 * rest;
       ob.place(r);
@@ -431,8 +433,8 @@ TEST(BondWeights, UnitScalesAreBitwiseTheRegularLattice) {
         for (int s = 0; s < 400; ++s)
           sim.step();
         const pm::EnergyLedger e = sim.energy();
-        return std::make_tuple(sim.state().particles.x, sim.state().particles.v, e.kinetic,
-                               e.bond, e.broken, sim.model().dt, sim.state().broken_bonds);
+        return std::make_tuple(sim.state().particles.x, sim.state().particles.v, e.kinetic, e.bond,
+                               e.broken, sim.model().dt, sim.state().broken_bonds);
       };
       const auto a = run(false), b = run(true);
       EXPECT_GT(std::get<6>(a), 0u) << "the run should break bonds";
@@ -504,6 +506,13 @@ TEST(BondWeights, CheckpointRestoresScalesAndMassesBitwise) {
     pm::SimulationSnapshot bad = sim.snapshot();
     bad.mass_scale.pop_back();
     EXPECT_THROW(again.restore(bad), pm::ModelError);
+    // So is one whose particles are numbered differently (bond counts at t = 0 differ).
+    pm::SimulationSnapshot shuffled = sim.snapshot();
+    std::vector<std::uint8_t>& ic = shuffled.state.slots.initial_count;
+    const auto other = std::find_if(ic.begin(), ic.end(), [&](auto v) { return v != ic[0]; });
+    ASSERT_NE(other, ic.end());
+    std::swap(ic[0], *other);
+    EXPECT_THROW(again.restore(shuffled), pm::ModelError);
   }
 }
 

@@ -55,7 +55,8 @@ Forces forces(const pm::BuiltModel& b, const pm::Particles& p) {
         r2 += std::pow(q.x[d][i] - q.x[d][j], 2);
       const auto& law = b.model.classes.classes[s.bond_class[at]].law;
       const double sc = s.scale(at);
-      f.bond_scale = std::max(f.bond_scale, std::abs(s.weight(at) * sc * law.force(std::sqrt(r2) / sc)));
+      f.bond_scale =
+          std::max(f.bond_scale, std::abs(s.weight(at) * sc * law.force(std::sqrt(r2) / sc)));
     }
   return f;
 }
@@ -90,6 +91,36 @@ TEST_P(NetworkModel, IsStressFreeAtTimeZero) {
   // Every bond's rest length is its initial length: the net force is round-off of k r0.
   const double worst = *std::max_element(f.net.begin(), f.net.end());
   EXPECT_LT(worst, 1e-9 * k * r0) << "largest net force at t = 0 [N]";
+}
+
+// Particle order (network_lattice.hpp): inside each slot block the bond counts never rise,
+// and a block is a compact patch of the specimen (Hilbert order between blocks), not a
+// scatter: its sites' RMS distance from their centroid is well below the specimen's.
+TEST_P(NetworkModel, SlotBlocksAreSortedByBondCountAndCompact) {
+  const int dim = GetParam();
+  const pm::BuiltModel b = pm::build_model(network_spec(dim, (dim == 2 ? 40 : 12) * r0, 3));
+  const pm::Particles& p = b.state.particles;
+  const std::size_t n = p.size();
+  ASSERT_GT(n, 4 * pm::kSlotBlock);
+  auto rms_radius = [&](std::size_t i0, std::size_t i1) {
+    double c[3] = {0, 0, 0}, r2 = 0;
+    for (std::size_t i = i0; i < i1; ++i)
+      for (int d = 0; d < dim; ++d)
+        c[d] += p.x[d][i] / double(i1 - i0);
+    for (std::size_t i = i0; i < i1; ++i)
+      for (int d = 0; d < dim; ++d)
+        r2 += std::pow(p.x[d][i] - c[d], 2) / double(i1 - i0);
+    return std::sqrt(r2);
+  };
+  double blocks = 0;
+  std::size_t nb = 0;
+  for (std::size_t i0 = 0; i0 + pm::kSlotBlock <= n; i0 += pm::kSlotBlock, ++nb) {
+    for (std::size_t i = i0 + 1; i < i0 + pm::kSlotBlock; ++i)
+      ASSERT_GE(b.state.slots.initial_count[i - 1], b.state.slots.initial_count[i])
+          << "particle " << i;
+    blocks += rms_radius(i0, i0 + pm::kSlotBlock) / double(n / pm::kSlotBlock);
+  }
+  EXPECT_LT(blocks, 0.6 * rms_radius(0, n)) << nb << " blocks";
 }
 
 TEST_P(NetworkModel, MassIsDensityTimesVolume) {
@@ -178,11 +209,13 @@ TEST(NetworkModel, SameSeedSameNetworkAndAHoleIsNotBridged) {
 TEST(NetworkModel, CaseFileReadsTheNetworkKeysAndRefusesThemOnRegularLattices) {
   const std::string head = "[run]\nname = \"n\"\nend_time = 1e-6\n[lattice]\nkind = \"random2d\"\n"
                            "r0 = 0.002\nthickness = 0.002\n";
-  const std::string rest = "[[phase]]\nname = \"rock\"\ndensity = 2600\n[[bond]]\nname = \"rr\"\n"
-                           "phases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = 1e8\nbreak = \"peak\"\n"
-                           "[specimen]\nphase = \"rock\"\n[specimen.shape]\ntype = \"rectangle\"\n"
-                           "lo = [0, 0]\nhi = [0.04, 0.02]\n";
-  const pm::CaseFile cf = pm::read_case_text(head + "seed = 4\nmin_distance = 0.65\n" + rest, "a.toml");
+  const std::string rest =
+      "[[phase]]\nname = \"rock\"\ndensity = 2600\n[[bond]]\nname = \"rr\"\n"
+      "phases = [\"rock\", \"rock\"]\np = 7\nq = 14\nk = 1e8\nbreak = \"peak\"\n"
+      "[specimen]\nphase = \"rock\"\n[specimen.shape]\ntype = \"rectangle\"\n"
+      "lo = [0, 0]\nhi = [0.04, 0.02]\n";
+  const pm::CaseFile cf =
+      pm::read_case_text(head + "seed = 4\nmin_distance = 0.65\n" + rest, "a.toml");
   EXPECT_EQ(cf.model.specimen.lattice, pm::LatticeKind::Random2D);
   EXPECT_EQ(cf.model.specimen.network.seed, 4u);
   EXPECT_DOUBLE_EQ(cf.model.specimen.network.min_distance, 0.65);
