@@ -194,9 +194,9 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 #pragma omp for schedule(static) nowait
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     const std::size_t i0 = blk * kBlock;
-    const std::size_t m = std::min(kBlock, n - i0);
+    const std::size_t m_block = std::min(kBlock, n - i0);
     for (int d = 0; d < D; ++d)
-      for (std::size_t l = 0; l < m; ++l)
+      for (std::size_t l = 0; l < m_block; ++l)
         f[d][i0 + l] = 0.0;
     int over = 0;
     // Slot by slot: each row's neighbour and class entries are contiguous (bond_slots.hpp),
@@ -204,6 +204,11 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     // runs in slot order for every particle: independent of the thread count.
     for (int k = 0; k < S; ++k) {
       const std::size_t r = slots.row(blk, k);
+      // Up to the row's last bond only: a random network's blocks are sorted by bond count
+      // (network_lattice.hpp), so its high rows hold bonds in a prefix of the block.
+      std::size_t m = m_block;
+      while (m > 0 && cls[r + m - 1] == 0)
+        --m;
       const int c_row = uniform_class(cls + r, m);
       if (c_row == 0)
         continue; // no bond in this row
@@ -233,7 +238,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     }
     over_break[blk] = std::uint8_t(over);
     if (kick)
-      kick_block<D>(p, i0, m, im, half_dt);
+      kick_block<D>(p, i0, m_block, im, half_dt);
   }
 }
 
@@ -433,11 +438,11 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
         const __mmask8 live = m - l0 >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l0)) - 1);
         // Prefetch the same chunk of the next block (256 particles, ~1.5 us ahead): one
         // line of each of x, v, f per component, and of every slot row of neighbour, class
-        // and (random networks) s and w data. Distances of 64 and 128 particles were no
-        // faster on random3d, whose next block's rows (~100 KB) exceed L1. The kernel walks ~20
-        // streams at once (S rows of each slot array, x, v, f), more than the hardware prefetcher
-        // keeps ahead of; +30% at N = 1e6. Prefetches past the end of an array are harmless (a
-        // prefetch never faults).
+        // and (random networks) s and w data. Distances of 64 and 128 particles, and L2
+        // hints, were no faster on random3d (within the noise at load 6), whose next block's rows
+        // (~100 KB) exceed L1. The kernel walks ~20 streams at once (S rows of each slot array, x,
+        // v, f), more than the hardware prefetcher keeps ahead of; +30% at N = 1e6. Prefetches past
+        // the end of an array are harmless (a prefetch never faults).
         const std::size_t pf = (blk + 1) * block_slots + l0; // slot(i + kBlock, 0)
         for (int d = 0; d < D; ++d) {
           _mm_prefetch(reinterpret_cast<const char*>(x[d] + i + kBlock), _MM_HINT_T0);
