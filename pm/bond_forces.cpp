@@ -194,9 +194,9 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
 #pragma omp for schedule(static) nowait
   for (std::size_t blk = 0; blk < nblocks; ++blk) {
     const std::size_t i0 = blk * kBlock;
-    const std::size_t m = std::min(kBlock, n - i0);
+    const std::size_t m_block = std::min(kBlock, n - i0);
     for (int d = 0; d < D; ++d)
-      for (std::size_t l = 0; l < m; ++l)
+      for (std::size_t l = 0; l < m_block; ++l)
         f[d][i0 + l] = 0.0;
     int over = 0;
     // Slot by slot: each row's neighbour and class entries are contiguous (bond_slots.hpp),
@@ -204,6 +204,11 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     // runs in slot order for every particle: independent of the thread count.
     for (int k = 0; k < S; ++k) {
       const std::size_t r = slots.row(blk, k);
+      // Up to the row's last bond only: a random network's blocks are sorted by bond count
+      // (network_lattice.hpp), so its high rows hold bonds in a prefix of the block.
+      std::size_t m = m_block;
+      while (m > 0 && cls[r + m - 1] == 0)
+        --m;
       const int c_row = uniform_class(cls + r, m);
       if (c_row == 0)
         continue; // no bond in this row
@@ -233,7 +238,7 @@ void kernel_generic(const BondSlots& slots, const BondClassTable& t, Particles& 
     }
     over_break[blk] = std::uint8_t(over);
     if (kick)
-      kick_block<D>(p, i0, m, im, half_dt);
+      kick_block<D>(p, i0, m_block, im, half_dt);
   }
 }
 
@@ -424,34 +429,46 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
       const double* const scl_b = Scaled ? scl + blk * block_slots : nullptr;
       const double* const wgt_b = Weighted ? wgt + blk * block_slots : nullptr;
       unsigned over = 0;
+      int pf_rows = S; // rows to prefetch: the previous chunk's
       for (std::size_t l0 = 0; l0 < m; l0 += 8) {
         const std::size_t i = i0 + l0;
         // Lanes past the last particle are masked out of every load and store of particle
         // data. Slot rows are padded to 256 entries, so the slot loads need no mask.
         const __mmask8 live = m - l0 >= 8 ? __mmask8(0xFF) : __mmask8((1u << (m - l0)) - 1);
         // Prefetch the same chunk of the next block (256 particles, ~1.5 us ahead): one
-        // line of each of x, v, f per component, and of every slot row of neighbour and
-        // class data. The kernel walks ~20 streams at once (S rows of each slot array, x,
-        // v, f), more than the hardware prefetcher keeps ahead of; +30% at N = 1e6.
-        // Prefetches past the end of an array are harmless (a prefetch never faults).
+        // line of each of x, v, f per component, and of every slot row of neighbour, class
+        // and (random networks) s and w data. Distances of 64 and 128 particles, and L2
+        // hints, were no faster on random3d (within the noise at load 6), whose next block's rows
+        // (~100 KB) exceed L1. The kernel walks ~20 streams at once (S rows of each slot array, x,
+        // v, f), more than the hardware prefetcher keeps ahead of; +30% at N = 1e6. Prefetches past
+        // the end of an array are harmless (a prefetch never faults).
+        const std::size_t pf = (blk + 1) * block_slots + l0; // slot(i + kBlock, 0)
         for (int d = 0; d < D; ++d) {
           _mm_prefetch(reinterpret_cast<const char*>(x[d] + i + kBlock), _MM_HINT_T0);
           _mm_prefetch(reinterpret_cast<const char*>(v[d] + i + kBlock), _MM_HINT_T0);
           _mm_prefetch(reinterpret_cast<const char*>(f[d] + i + kBlock), _MM_HINT_T0);
         }
-        for (int k = 0; k < S && (l0 & 15) == 0; ++k) // 16 neighbours per 64 B line
-          _mm_prefetch(
-              reinterpret_cast<const char*>(nbr_b + block_slots + std::size_t(k) * kBlock + l0),
-              _MM_HINT_T0);
+        // Slot rows: only as many as the previous chunk used (random networks: a chunk's
+        // rows past its largest degree are empty and never read, and their prefetch would
+        // only cost bandwidth), the per-bond s and w rows too (one 64 B line per chunk).
+        for (int k = 0; k < pf_rows && (l0 & 15) == 0; ++k) // 16 neighbours per 64 B line
+          _mm_prefetch(reinterpret_cast<const char*>(nbr + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
         for (int k = 0; k < S && (l0 & 63) == 0; ++k) // 64 classes per line
-          _mm_prefetch(
-              reinterpret_cast<const char*>(cls_b + block_slots + std::size_t(k) * kBlock + l0),
-              _MM_HINT_T0);
+          _mm_prefetch(reinterpret_cast<const char*>(cls + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
+        for (int k = 0; k < pf_rows && Scaled; ++k)
+          _mm_prefetch(reinterpret_cast<const char*>(scl + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
+        for (int k = 0; k < pf_rows && Weighted; ++k)
+          _mm_prefetch(reinterpret_cast<const char*>(wgt + pf + std::size_t(k) * kBlock),
+                       _MM_HINT_T0);
         __m512d xi[D], acc[D];
         for (int d = 0; d < D; ++d) {
           xi[d] = _mm512_maskz_loadu_pd(live, x[d] + i);
           acc[d] = zero;
         }
+        int rows_used = 0; // 1 + the chunk's last row with a bond
         // All S slots of the chunk with one law policy: an exponent type (every bonded lane
         // has that law) or SeveralGroups.
         auto chunk = [&](auto law) __attribute__((always_inline)) {
@@ -462,6 +479,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
             const __mmask8 bonded = _mm512_test_epi64_mask(c, c) & live;
             if (!bonded)
               continue; // an all-empty row segment adds nothing
+            rows_used = k + 1;
             const __m256i j = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nbr_b + s));
             const int j0 = _mm_cvtsi128_si32(_mm256_castsi256_si128(j));
             // How to fetch the partners: 8 consecutive particles j0 .. j0+7 (one load), two
@@ -531,6 +549,7 @@ void kernel_avx512(const BondSlots& slots, const BondClassTable& t, Particles& p
           else
             chunk(SeveralGroups{}); // also a chunk without bonds: every segment is skipped
         }
+        pf_rows = std::min(S, rows_used + 1);
         for (int d = 0; d < D; ++d)
           _mm512_mask_storeu_pd(f[d] + i, live, acc[d]);
         if (kick) {

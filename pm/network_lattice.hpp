@@ -1,7 +1,9 @@
 // A random network (random_network.hpp) in the form the model builder cuts and bonds:
 // LatticeSites with the network's largest bond count as the slot stride (one shell), plus
 // each bond's rest-length scale and Voronoi stiffness weight per site slot and each site's
-// mass scale.
+// mass scale. Sites are numbered in the network's Hilbert order, and inside each slot block
+// of kSlotBlock = 256 sites by bond count, largest first (stable): the bond kernel's
+// 8-particle chunks then hold nearly equal counts and skip their empty rows.
 //
 // Stiffness rule (doc/model.md, "Random networks"): bond b between sites i and j, of length
 // L_b, crossing the Voronoi facet of measure A_b (2-D: a length [m], 3-D: an area [m^2]),

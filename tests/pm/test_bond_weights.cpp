@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -558,6 +559,13 @@ TEST(BondWeights, CheckpointRestoresScalesAndMassesBitwise) {
     pm::SimulationSnapshot bad = sim.snapshot();
     bad.mass_scale.pop_back();
     EXPECT_THROW(again.restore(bad), pm::ModelError);
+    // So is one whose particles are numbered differently (bond counts at t = 0 differ).
+    pm::SimulationSnapshot shuffled = sim.snapshot();
+    std::vector<std::uint8_t>& ic = shuffled.state.slots.initial_count;
+    const auto other = std::find_if(ic.begin(), ic.end(), [&](auto v) { return v != ic[0]; });
+    ASSERT_NE(other, ic.end());
+    std::swap(ic[0], *other);
+    EXPECT_THROW(again.restore(shuffled), pm::ModelError);
   }
 }
 

@@ -93,6 +93,36 @@ TEST_P(NetworkModel, IsStressFreeAtTimeZero) {
   EXPECT_LT(worst, 1e-9 * k * r0) << "largest net force at t = 0 [N]";
 }
 
+// Particle order (network_lattice.hpp): inside each slot block the bond counts never rise,
+// and a block is a compact patch of the specimen (Hilbert order between blocks), not a
+// scatter: its sites' RMS distance from their centroid is well below the specimen's.
+TEST_P(NetworkModel, SlotBlocksAreSortedByBondCountAndCompact) {
+  const int dim = GetParam();
+  const pm::BuiltModel b = pm::build_model(network_spec(dim, (dim == 2 ? 40 : 12) * r0, 3));
+  const pm::Particles& p = b.state.particles;
+  const std::size_t n = p.size();
+  ASSERT_GT(n, 4 * pm::kSlotBlock);
+  auto rms_radius = [&](std::size_t i0, std::size_t i1) {
+    double c[3] = {0, 0, 0}, r2 = 0;
+    for (std::size_t i = i0; i < i1; ++i)
+      for (int d = 0; d < dim; ++d)
+        c[d] += p.x[d][i] / double(i1 - i0);
+    for (std::size_t i = i0; i < i1; ++i)
+      for (int d = 0; d < dim; ++d)
+        r2 += std::pow(p.x[d][i] - c[d], 2) / double(i1 - i0);
+    return std::sqrt(r2);
+  };
+  double blocks = 0;
+  std::size_t nb = 0;
+  for (std::size_t i0 = 0; i0 + pm::kSlotBlock <= n; i0 += pm::kSlotBlock, ++nb) {
+    for (std::size_t i = i0 + 1; i < i0 + pm::kSlotBlock; ++i)
+      ASSERT_GE(b.state.slots.initial_count[i - 1], b.state.slots.initial_count[i])
+          << "particle " << i;
+    blocks += rms_radius(i0, i0 + pm::kSlotBlock) / double(n / pm::kSlotBlock);
+  }
+  EXPECT_LT(blocks, 0.6 * rms_radius(0, n)) << nb << " blocks";
+}
+
 TEST_P(NetworkModel, MassIsDensityTimesVolume) {
   const int dim = GetParam();
   const double edge = (dim == 2 ? 40 : 12) * r0;
