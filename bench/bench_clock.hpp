@@ -1,9 +1,11 @@
-// Clocks and figures the whole-run benches share (bench_cases, bench_friction).
+// Clocks and figures the benches share (bench_cases, bench_friction, bench_network_kernel;
+// bench_lattice its split).
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,15 @@ inline std::string loadavg() {
 inline double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+// The comma-separated items of a list option ("1e5,1e6").
+inline std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  for (std::string item; std::getline(ss, item, ',');)
+    out.push_back(item);
+  return out;
 }
 
 } // namespace bench

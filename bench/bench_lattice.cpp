@@ -54,6 +54,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/case/case_file.hpp"
 #include "pm/lattice.hpp"
@@ -365,13 +366,7 @@ Timing run_steps(pm::Simulation& sim, long steps, int threads) {
   return t;
 }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    out.push_back(item);
-  return out;
-}
+using bench::split;
 
 struct Row {
   std::string name;

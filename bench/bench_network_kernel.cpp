@@ -6,10 +6,10 @@
 // seeded displacement of 1e-3 r0 (so every bond carries a force). Timed: pm::compute_bond_forces
 // alone, repeated for about `seconds` per timing, the repetitions interleaved over specimens
 // and thread counts so that background load hits all alike. Reported per specimen and thread
-// count: the median particle-evaluations/s, bond-evaluations/s (particle-evaluations times
-// the mean intact slots per particle: each bond is evaluated from both ends), the slot
-// stride and its occupancy, bytes per particle of the state the kernel reads and the model's
-// per-particle data, and the ratio of the random network's bond rate to the regular
+// count: the median (the upper one for an even --reps) particle-evaluations/s, bond-evaluations/s
+// (particle-evaluations times the mean intact slots per particle: each bond is evaluated from both
+// ends), the slot stride and its occupancy, bytes per particle of the state the kernel reads and
+// the model's per-particle data, and the ratio of the random network's bond rate to the regular
 // lattice's at the same N, dimension and threads. Also checked: the forces are bitwise the
 // same on 1 and 2 threads. /proc/loadavg before and after is printed.
 //
@@ -28,15 +28,19 @@
 #include <cstdlib>
 #include <cstring>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_clock.hpp"
 #include "pm/bond_forces.hpp"
 #include "pm/model_builder.hpp"
 #include "pm/shapes.hpp"
 
 namespace {
+
+using bench::loadavg;
+using bench::median;
+using bench::split;
 
 constexpr double kR0 = 0.002, kK = 8.660254e7, kRho = 2700;
 
@@ -102,34 +106,6 @@ Specimen make_specimen(const std::string& name, pm::LatticeKind kind, double n_t
        bytes(st.slots.stiffness_scale) + bytes(st.slots.break2) + bytes(sp.built.model.mass_scale);
   sp.bytes_per_particle = b / double(n);
   return sp;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-std::string loadavg() {
-  std::FILE* fp = std::fopen("/proc/loadavg", "r");
-  char buf[128] = "?";
-  if (fp) {
-    if (!std::fgets(buf, sizeof buf, fp))
-      buf[0] = 0;
-    std::fclose(fp);
-  }
-  std::string s = buf;
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' '))
-    s.pop_back();
-  return s;
-}
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    out.push_back(item);
-  return out;
 }
 
 // Seconds per kernel call, timed over `calls` calls on a copy of the particles.

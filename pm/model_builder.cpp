@@ -115,11 +115,14 @@ BuiltModel build_model(const ModelSpec& spec, const BuildOptions& options) {
       if (inc.region->contains(sites.position[i], tol))
         phase[i] = ph;
   }
+  // A network's sites are outside the voids by construction: nothing to remove.
+  const std::vector<RegionPtr> no_voids;
+  const std::vector<RegionPtr>& removing = network ? no_voids : sp.voids;
   std::vector<std::int64_t> new_id(n_all, -1);
   std::size_t n = 0;
   for (std::size_t i = 0; i < n_all; ++i) {
-    bool removed = false; // a network's sites are outside the voids by construction
-    for (const RegionPtr& v : network ? std::vector<RegionPtr>{} : sp.voids)
+    bool removed = false;
+    for (const RegionPtr& v : removing)
       removed = removed || v->contains(sites.position[i], tol);
     if (!removed)
       new_id[i] = std::int64_t(n++);

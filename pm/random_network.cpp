@@ -222,6 +222,18 @@ std::vector<std::uint32_t> hilbert_order(const std::vector<Vec3>& p, int dim, co
   return order;
 }
 
+EdgeList sorted_edge_list(std::vector<std::pair<std::uint32_t, std::uint32_t>> edges) {
+  std::sort(edges.begin(), edges.end());
+  EdgeList out;
+  out.i.reserve(edges.size());
+  out.j.reserve(edges.size());
+  for (const auto& [a, b] : edges) {
+    out.i.push_back(a);
+    out.j.push_back(b);
+  }
+  return out;
+}
+
 } // namespace detail
 
 RandomNetwork generate_random_network(const RandomNetworkSpec& spec, const Region& region) {

@@ -136,15 +136,7 @@ EdgeList delaunay_edges_2d(const std::vector<Vec3>& p) {
     const std::uint32_t b = it->first->vertex(Delaunay2::ccw(it->second))->info();
     e.emplace_back(std::min(a, b), std::max(a, b));
   }
-  std::sort(e.begin(), e.end());
-  EdgeList out;
-  out.i.reserve(e.size());
-  out.j.reserve(e.size());
-  for (const auto& [a, b] : e) {
-    out.i.push_back(a);
-    out.j.push_back(b);
-  }
-  return out;
+  return sorted_edge_list(std::move(e));
 }
 
 VoronoiCells voronoi_cells_2d(const std::vector<Vec3>& p, const EdgeList& delaunay,

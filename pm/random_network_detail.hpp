@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "random_network.hpp"
@@ -28,6 +29,8 @@ std::vector<std::uint32_t> hilbert_order(const std::vector<Vec3>& p, int dim, co
 struct EdgeList {
   std::vector<std::uint32_t> i, j;
 };
+// The pairs (min, max) of `edges` sorted, as an EdgeList (both Delaunay functions end here).
+EdgeList sorted_edge_list(std::vector<std::pair<std::uint32_t, std::uint32_t>> edges);
 EdgeList delaunay_edges_2d(const std::vector<Vec3>& p);
 EdgeList delaunay_edges_3d(const std::vector<Vec3>& p);
 

@@ -34,26 +34,19 @@ int run_validate_isotropy(const std::vector<std::string>& args, std::ostream& ou
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
-    auto positive = [&](const char* what) {
-      const double v = pm::option_number(a, value());
-      if (!(v > 0))
-        throw pm::UsageError(std::string(what) + " must be positive");
-      return v;
-    };
     if (a == "--help" || a == "-h") {
       out << kValidateIsotropyUsage;
       return pm::kExitOk;
     } else if (a == "--seeds") {
-      const double v = positive("--seeds");
-      if (v != std::floor(v) || v > 1000)
-        throw pm::UsageError("--seeds must be a whole number from 1 to 1000");
-      seeds = int(v);
+      seeds = int(pm::option_count(a, value(), 1000));
+      if (seeds < 1)
+        throw pm::UsageError("--seeds must be at least 1");
     } else if (a == "--radius") {
-      radius = positive("--radius");
+      radius = pm::option_positive(a, value());
     } else if (a == "--strain") {
-      strain = positive("--strain");
+      strain = pm::option_positive(a, value());
     } else if (a == "--tolerance") {
-      tolerance = positive("--tolerance");
+      tolerance = pm::option_positive(a, value());
     } else if (!a.empty() && a[0] == '-') {
       throw pm::UsageError("unknown option '" + a + "'");
     } else if (case_path.empty()) {

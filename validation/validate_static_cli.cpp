@@ -44,12 +44,6 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string& { return pm::option_value(args, i); };
-    auto positive = [&](const char* what) {
-      const double v = pm::option_number(a, value());
-      if (!(v > 0))
-        throw pm::UsageError(std::string(what) + " must be positive");
-      return v;
-    };
     if (a == "--help" || a == "-h") {
       out << kValidateStaticUsage;
       return pm::kExitOk;
@@ -58,28 +52,28 @@ int run(const std::vector<std::string>& args, std::ostream& out, std::ostream& e
     } else if (a == "--threads") {
       opt.threads = pm::option_thread_count(a, value());
     } else if (a == "--strain") {
-      opt.strain = positive("--strain");
+      opt.strain = pm::option_positive(a, value());
     } else if (a == "--boundary-layer") {
       opt.boundary_layer_r0 = pm::option_number(a, value());
       if (!(opt.boundary_layer_r0 >= 0))
         throw pm::UsageError("--boundary-layer must be >= 0 (in r0)");
     } else if (a == "--l2-tolerance") {
-      opt.l2_tolerance = positive("--l2-tolerance");
+      opt.l2_tolerance = pm::option_positive(a, value());
     } else if (a == "--max-tolerance") {
-      opt.max_tolerance = positive("--max-tolerance");
+      opt.max_tolerance = pm::option_positive(a, value());
     } else if (a == "--reaction-tolerance") {
-      opt.reaction_tolerance = positive("--reaction-tolerance");
+      opt.reaction_tolerance = pm::option_positive(a, value());
     } else if (a == "--kt-tolerance") {
-      opt.kt_tolerance = positive("--kt-tolerance");
+      opt.kt_tolerance = pm::option_positive(a, value());
     } else if (a == "--mesh-size") {
-      opt.fem_mesh_size = positive("--mesh-size");
+      opt.fem_mesh_size = pm::option_positive(a, value());
     } else if (a == "--degree") {
       const double d = pm::option_number(a, value());
       if (d != 1 && d != 2)
         throw pm::UsageError("--degree must be 1 or 2");
       opt.fem_degree = static_cast<unsigned>(d);
     } else if (a == "--fem-modulus-factor") {
-      opt.fem_modulus_factor = positive("--fem-modulus-factor");
+      opt.fem_modulus_factor = pm::option_positive(a, value());
     } else if (!a.empty() && a[0] == '-') {
       throw pm::UsageError("unknown option '" + a + "'");
     } else if (case_path.empty()) {

@@ -33,6 +33,14 @@ inline double option_number(const std::string& option, const std::string& text) 
   return x;
 }
 
+// A positive finite number (a tolerance, a size, a strain).
+inline double option_positive(const std::string& option, const std::string& text) {
+  const double x = option_number(option, text);
+  if (!(x > 0))
+    throw UsageError(option + " must be positive");
+  return x;
+}
+
 // A thread count: a positive integer.
 inline int option_thread_count(const std::string& option, const std::string& text) {
   std::size_t used = 0;

@@ -178,7 +178,7 @@ TEST_P(NetworkModel, AffineEstimateIsNearTheIsotropicClosedForm) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TwoAndThreeD, NetworkModel, ::testing::Values(2, 3),
-                         [](const auto& info) { return std::to_string(info.param) + "d"; });
+                         [](const auto& test) { return std::to_string(test.param) + "d"; });
 
 TEST(NetworkModel, SameSeedSameNetworkAndAHoleIsNotBridged) {
   pm::ModelSpec s = network_spec(2, 40 * r0, 9);
